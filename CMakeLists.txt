@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.18)
+project(granpack VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANPACK_OPENMP "Parallel force loops with OpenMP" OFF)
+option(GRANPACK_BENCHMARKS "Build the Google Benchmark kernels in tools/bench" OFF)
+option(GRANPACK_TESTS "Build the doctest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# One library per layer of DESIGN.md; lib/ never includes solvers/ or tools/.
+file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/*.cpp)
+add_library(granpack STATIC ${GRANPACK_LIB_SOURCES})
+target_include_directories(granpack PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(granpack PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+file(GLOB_RECURSE GRANPACK_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
+add_library(granpack_solvers STATIC ${GRANPACK_SOLVER_SOURCES})
+target_include_directories(granpack_solvers PUBLIC ${PROJECT_SOURCE_DIR}/solvers)
+target_link_libraries(granpack_solvers PUBLIC granpack)
+
+# Optional back-ends, guarded in one place (STYLE.md 7).
+pkg_check_modules(CHOLMOD IMPORTED_TARGET cholmod)
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+find_library(UMFPACK_LIBRARY umfpack)
+find_library(SPQR_LIBRARY spqr)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig)
+if(SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY)
+  target_include_directories(granpack_solvers PUBLIC ${SUITESPARSE_INCLUDE_DIR})
+  target_link_libraries(granpack_solvers PUBLIC ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
+                        ${SPQR_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  target_compile_definitions(granpack_solvers PUBLIC GRANPACK_HAVE_SUITESPARSE=1)
+endif()
+pkg_check_modules(NLOPT IMPORTED_TARGET nlopt)
+if(NLOPT_FOUND)
+  target_link_libraries(granpack_solvers PUBLIC PkgConfig::NLOPT)
+  target_compile_definitions(granpack_solvers PUBLIC GRANPACK_HAVE_NLOPT=1)
+endif()
+
+if(GRANPACK_OPENMP)
+  find_package(OpenMP REQUIRED)
+  target_link_libraries(granpack PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/cli/*.cpp)
+add_executable(granpack_cli ${GRANPACK_CLI_SOURCES})
+set_target_properties(granpack_cli PROPERTIES OUTPUT_NAME granpack
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(granpack_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
+target_link_libraries(granpack_cli PRIVATE granpack_solvers CLI11::CLI11)
+
+if(GRANPACK_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(GRANPACK_BENCHMARKS)
+  add_subdirectory(tools/bench)
+endif()

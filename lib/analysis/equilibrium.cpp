@@ -1,0 +1,44 @@
+#include "analysis/equilibrium.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/errors.hpp"
+
+namespace granpack {
+
+void EquilibriumCriteria::validate() const {
+  require_range("tol_force", tol_force, 0.0, INFINITY, false);
+  require_range("tol_energy", tol_energy, 0.0, INFINITY, false);
+}
+
+double kinetic_energy(const Packing& p) {
+  double e = 0.0;
+  for (int k = 0; k < p.size(); ++k)
+    e += 0.5 * p.mass(k) * p.velocity[k].squaredNorm() +
+         0.5 * p.inertia(k) * p.angular_velocity[k].squaredNorm();
+  return e;
+}
+
+EquilibriumReport check_equilibrium(const Packing& p, const std::vector<Vec3>& force,
+                                    const std::vector<Vec3>& moment, const Mat3& stress,
+                                    double pressure, const EquilibriumCriteria& c) {
+  EquilibriumReport r;
+  const double a = p.mean_diameter();
+  const double f_unit = pressure * a * a, m_unit = f_unit * a;
+  double fmax = 0.0, mmax = 0.0;
+  for (int k = 0; k < p.size(); ++k) {
+    fmax = std::max(fmax, force[k].cwiseAbs().maxCoeff());
+    mmax = std::max(mmax, moment[k].cwiseAbs().maxCoeff());
+  }
+  r.max_force_residual = fmax / f_unit;
+  r.max_moment_residual = mmax / m_unit;
+  for (int d = 0; d < 3; ++d)
+    r.stress_error = std::max(r.stress_error, std::abs(stress(d, d) - pressure) / pressure);
+  r.kinetic_energy = kinetic_energy(p) / p.size() / m_unit;
+  r.equilibrium = r.max_force_residual < c.tol_force && r.max_moment_residual < c.tol_force &&
+                  r.stress_error < c.tol_force && r.kinetic_energy < c.tol_energy;
+  return r;
+}
+
+}  // namespace granpack

@@ -1,0 +1,143 @@
+#pragma once
+// The contact law of paper section II.A as pure functions (STYLE.md 1-2): geometry and
+// history in, force (and stiffness) out. The DEM loop, the static force evaluation and the
+// Newton solver all call these, so they cannot drift apart.
+//
+// Conventions: the normal n points from grain i to grain j; forces are those exerted by
+// i on j (positive normal force = repulsive); h > 0 is the overlap (deflection).
+#include <algorithm>
+#include <cmath>
+
+#include "model/material.hpp"
+#include "model/vec.hpp"
+
+namespace granpack {
+
+// Per-pair constants, from the material and the two radii and masses.
+struct PairParams {
+  double modulus = 0.0;         // E~ = E/(1-nu^2), Pa
+  double eff_radius = 0.0;      // R* = R_i R_j / (R_i + R_j), m (a/4 for equal spheres)
+  double eff_mass = 0.0;        // m* = m_i m_j / (m_i + m_j), kg (m/2 for equal spheres)
+  double tangential_ratio = 0;  // alpha_T, eq. (2)
+  double friction = 0.0;        // mu
+  double damping = 0.0;         // zeta
+
+  static PairParams make(const Material& mat, double ri, double rj, double mi, double mj) {
+    PairParams p;
+    p.modulus = mat.effective_modulus();
+    p.eff_radius = ri * rj / (ri + rj);
+    p.eff_mass = mi * mj / (mi + mj);
+    p.tangential_ratio = mat.tangential_ratio();
+    p.friction = mat.friction;
+    p.damping = mat.damping;
+    return p;
+  }
+};
+
+// Hertz, eq. (1): N = (2/3) E~ sqrt(R*) h^(3/2), N. For equal spheres of diameter a,
+// R* = a/4 and this is N = E~ sqrt(a)/3 h^(3/2).
+inline double hertz_normal_force(double modulus, double eff_radius, double overlap) {
+  if (overlap <= 0.0) return 0.0;
+  return (2.0 / 3.0) * modulus * std::sqrt(eff_radius * overlap) * overlap;
+}
+
+// K_N = dN/dh = E~ sqrt(R* h), N/m.
+inline double hertz_normal_stiffness(double modulus, double eff_radius, double overlap) {
+  if (overlap <= 0.0) return 0.0;
+  return modulus * std::sqrt(eff_radius * overlap);
+}
+
+// Viscous coefficient, eqs. (3)-(4): alpha = zeta * 2 sqrt(m* K_N), kg/s, the fraction zeta
+// of the critical damping of the pair's relative normal motion. Equal masses (m* = m/2)
+// give the paper's zeta sqrt(2 m K_N).
+inline double normal_damping_coefficient(double damping, double eff_mass, double k_normal) {
+  return 2.0 * damping * std::sqrt(eff_mass * k_normal);
+}
+
+// Objectivity: carry T with the pair's rigid rotation. First the rotation that takes the
+// old normal onto the new one (Rodrigues), then the twist by `twist_angle` (rad) about the
+// new normal (the mean spin of the two grains about n, times dt). |T| is preserved
+// exactly and T ends in the new tangent plane.
+inline Vec3 rotate_tangential(const Vec3& t, const Vec3& n_old, const Vec3& n_new,
+                              double twist_angle) {
+  const double t_norm = t.norm();
+  if (t_norm == 0.0) return t;
+  const Vec3 k = n_old.cross(n_new);
+  const double c = n_old.dot(n_new);
+  const double s2 = k.squaredNorm();
+  Vec3 r = t;
+  if (s2 > 0.0) r = t * c + k.cross(t) + k * (k.dot(t) * (1.0 - c) / s2);
+  if (twist_angle != 0.0) {
+    const double ct = std::cos(twist_angle), st = std::sin(twist_angle);
+    r = r * ct + n_new.cross(r) * st;  // r is (nearly) orthogonal to n_new
+  }
+  r -= n_new * n_new.dot(r);
+  const double r_norm = r.norm();
+  return r_norm > 0.0 ? Vec3(r * (t_norm / r_norm)) : Vec3(Vec3::Zero());
+}
+
+// Incremental tangential elasticity with Coulomb projection, eq. (2):
+//   T <- T * K_T(h)/K_T(h_old)   if h < h_old (N decreased: no spurious elastic energy),
+//   T <- T - K_T(h) du_T          du_T: tangential displacement of j relative to i, m,
+//   T <- T * mu N / |T|          if |T| > mu N (N: elastic normal force only).
+// K_T = alpha_T K_N. Returns true when the contact slides (projection applied).
+inline bool update_tangential_force(Vec3& t, double kt_old, double kt_new, const Vec3& du_t,
+                                    double coulomb_limit) {
+  if (kt_new < kt_old) t *= (kt_old > 0.0 ? kt_new / kt_old : 0.0);
+  t -= kt_new * du_t;
+  const double t_norm = t.norm();
+  if (t_norm > coulomb_limit) {
+    t *= (t_norm > 0.0 ? coulomb_limit / t_norm : 0.0);
+    return true;
+  }
+  return false;
+}
+
+// Everything one contact needs for a step.
+struct ContactKinematics {
+  Vec3 normal;          // unit, i -> j
+  double overlap;       // h, m
+  Vec3 rel_velocity;    // velocity of j's contact point minus i's, m/s
+  double twist_rate;    // mean spin of the pair about the normal, rad/s
+};
+
+struct ContactResponse {
+  double normal_elastic = 0.0;  // N, elastic part (>= 0), N
+  double normal_viscous = 0.0;  // N^v = alpha hdot, N
+  Vec3 force = Vec3::Zero();    // total force on j by i: (N + N^v) n + T, N
+  double k_normal = 0.0;        // K_N, N/m
+  bool sliding = false;
+};
+
+// One time step dt of a touching pair (h > 0): updates the history (tangential force,
+// normal, overlap) in place and returns the force. With mu = 0 the tangential part is
+// skipped entirely (a scene pays only for the physics it uses).
+inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKinematics& k,
+                                          double dt, Vec3& t, Vec3& n_old, double& h_old) {
+  ContactResponse out;
+  out.normal_elastic = hertz_normal_force(p.modulus, p.eff_radius, k.overlap);
+  out.k_normal = hertz_normal_stiffness(p.modulus, p.eff_radius, k.overlap);
+  const double vn = k.rel_velocity.dot(k.normal);  // > 0 when separating
+  out.normal_viscous =
+      -normal_damping_coefficient(p.damping, p.eff_mass, out.k_normal) * vn;  // hdot = -vn
+  out.force = (out.normal_elastic + out.normal_viscous) * k.normal;
+  if (p.friction > 0.0) {
+    if (h_old > 0.0) {
+      t = rotate_tangential(t, n_old, k.normal, k.twist_rate * dt);
+    } else {
+      t.setZero();  // a new contact starts with no tangential force
+    }
+    const double kt_old = p.tangential_ratio * hertz_normal_stiffness(p.modulus, p.eff_radius, h_old);
+    const double kt_new = p.tangential_ratio * out.k_normal;
+    const Vec3 du_t = (k.rel_velocity - vn * k.normal) * dt;
+    out.sliding = update_tangential_force(t, kt_old, kt_new, du_t, p.friction * out.normal_elastic);
+    out.force += t;
+  } else {
+    t.setZero();
+  }
+  n_old = k.normal;
+  h_old = k.overlap;
+  return out;
+}
+
+}  // namespace granpack

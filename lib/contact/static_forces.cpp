@@ -1,0 +1,73 @@
+#include "contact/static_forces.hpp"
+
+#include <unordered_map>
+
+#include "contact/hertz_mindlin.hpp"
+#include "contact/neighbor_list.hpp"
+
+namespace granpack {
+
+ContactForces compute_static_forces(const Packing& p) {
+  NeighborList list;
+  list.build(p.position, p.radius, p.cell, 0.0);
+  std::unordered_map<std::uint64_t, std::size_t> history;
+  history.reserve(p.contacts.size());
+  for (std::size_t c = 0; c < p.contacts.size(); ++c)
+    history.emplace(ContactStore::key(p.contacts.i[c], p.contacts.j[c]), c);
+
+  const double modulus = p.material.effective_modulus();
+  const bool frictional = p.material.friction > 0.0;
+  ContactForces f;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const int a = list.first()[k], b = list.second()[k];
+    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    const double d = r.norm();
+    const double h = p.radius[a] + p.radius[b] - d;
+    if (h <= 0.0 || d == 0.0) continue;
+    const Vec3 n = r / d;
+    const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
+    const double nf = hertz_normal_force(modulus, rstar, h);
+    Vec3 t = Vec3::Zero();
+    if (frictional) {
+      auto it = history.find(ContactStore::key(a, b));
+      if (it != history.end() && p.contacts.overlap[it->second] > 0.0) {
+        t = rotate_tangential(p.contacts.tangential_force[it->second],
+                              p.contacts.normal[it->second], n, 0.0);
+      }
+    }
+    f.i.push_back(a);
+    f.j.push_back(b);
+    f.branch.push_back(r);
+    f.normal.push_back(n);
+    f.overlap.push_back(h);
+    f.normal_force.push_back(nf);
+    f.tangential.push_back(t);
+  }
+  return f;
+}
+
+void accumulate_grain_loads(const Packing& p, const ContactForces& f, std::vector<Vec3>& force,
+                            std::vector<Vec3>& moment) {
+  force.assign(p.size(), Vec3::Zero());
+  moment.assign(p.size(), Vec3::Zero());
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    const int a = f.i[c], b = f.j[c];
+    const Vec3 fc = f.force(c);
+    force[b] += fc;
+    force[a] -= fc;
+    // Torque of -F at R_a n on a and of F at -R_b n on b: both -R n x T.
+    const Vec3 nxt = f.normal[c].cross(f.tangential[c]);
+    moment[a] -= p.radius[a] * nxt;
+    moment[b] -= p.radius[b] * nxt;
+  }
+}
+
+Mat3 stress_tensor(const Packing& p, const ContactForces& f) {
+  Mat3 s = Mat3::Zero();
+  for (int k = 0; k < p.size(); ++k) s += p.mass(k) * p.velocity[k] * p.velocity[k].transpose();
+  for (std::size_t c = 0; c < f.size(); ++c) s += f.force(c) * f.branch[c].transpose();
+  s = 0.5 * (s + s.transpose());
+  return s / p.cell.volume();
+}
+
+}  // namespace granpack

@@ -1,0 +1,38 @@
+#pragma once
+// Periodic rectangular cell with lengths L_alpha along the axes (paper section II.B).
+//
+// Only diagonal stress control is needed (isotropic pressure cycles), so the cell is kept
+// diagonal: a length per axis and a strain rate per axis, eps_dot_alpha = dL_alpha/dt / L_alpha.
+// That keeps minimum-image arithmetic to three divisions; a full 3x3 cell would touch
+// only this file and the cell equation of motion in solvers/dem.
+#include <cmath>
+
+#include "model/vec.hpp"
+
+namespace granpack {
+
+struct Cell {
+  Vec3 length = Vec3::Ones();       // L_1, L_2, L_3, m
+  Vec3 strain_rate = Vec3::Zero();  // eps_dot_alpha, 1/s (positive = expansion)
+
+  double volume() const { return length.prod(); }
+
+  // Minimum-image separation vector x_j - x_i.
+  Vec3 minimum_image(const Vec3& d) const {
+    Vec3 r = d;
+    for (int a = 0; a < 3; ++a) r[a] -= length[a] * std::nearbyint(r[a] / length[a]);
+    return r;
+  }
+
+  // Position folded into [0, L_alpha).
+  Vec3 wrap(const Vec3& x) const {
+    Vec3 w = x;
+    for (int a = 0; a < 3; ++a) {
+      w[a] -= length[a] * std::floor(w[a] / length[a]);
+      if (w[a] >= length[a]) w[a] = 0.0;  // -tiny folds to L exactly; keep [0, L)
+    }
+    return w;
+  }
+};
+
+}  // namespace granpack

@@ -1,0 +1,65 @@
+#include "model/packing.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "model/errors.hpp"
+
+namespace granpack {
+
+void Packing::resize(int n) {
+  position.assign(n, Vec3::Zero());
+  velocity.assign(n, Vec3::Zero());
+  angular_velocity.assign(n, Vec3::Zero());
+  radius.assign(n, 0.0);
+}
+
+double Packing::mean_diameter() const {
+  double s = 0.0;
+  for (double r : radius) s += 2.0 * r;
+  return radius.empty() ? 0.0 : s / radius.size();
+}
+
+double Packing::mean_mass() const {
+  double s = 0.0;
+  for (int k = 0; k < size(); ++k) s += mass(k);
+  return radius.empty() ? 0.0 : s / radius.size();
+}
+
+double Packing::solid_volume() const {
+  double s = 0.0;
+  for (double r : radius) s += (4.0 / 3.0) * M_PI * r * r * r;
+  return s;
+}
+
+void Packing::validate() const {
+  material.validate();
+  const std::size_t n = radius.size();
+  if (n == 0) throw InputError("packing has no grains");
+  if (position.size() != n || velocity.size() != n || angular_velocity.size() != n)
+    throw InputError("packing arrays disagree in length (positions, velocities, radii)");
+  double rmax = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(radius[k] > 0.0) || !std::isfinite(radius[k]))
+      throw InputError("grain " + std::to_string(k) + ": radius " +
+                       std::to_string(radius[k]) + " must be positive");
+    if (!position[k].allFinite() || !velocity[k].allFinite() ||
+        !angular_velocity[k].allFinite())
+      throw InputError("grain " + std::to_string(k) + ": non-finite position or velocity");
+    rmax = std::max(rmax, radius[k]);
+  }
+  for (int a = 0; a < 3; ++a)
+    if (!(cell.length[a] > 4.0 * rmax))
+      throw InputError("cell length L" + std::to_string(a + 1) + " = " +
+                       std::to_string(cell.length[a]) +
+                       " m must exceed two largest diameters (" +
+                       std::to_string(4.0 * rmax) + " m) for minimum-image contacts");
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const int a = contacts.i[c], b = contacts.j[c];
+    if (a < 0 || b < 0 || a >= static_cast<int>(n) || b >= static_cast<int>(n) || a >= b)
+      throw InputError("contact " + std::to_string(c) + ": grains (" + std::to_string(a) +
+                       ", " + std::to_string(b) + ") must satisfy 0 <= i < j < n");
+  }
+}
+
+}  // namespace granpack

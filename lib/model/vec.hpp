@@ -1,0 +1,10 @@
+#pragma once
+// Common small types. Eigen types at API boundaries (STYLE.md 12).
+#include <Eigen/Core>
+
+namespace granpack {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+}  // namespace granpack

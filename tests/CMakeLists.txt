@@ -1,0 +1,20 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# Unit and physics tests: one doctest binary, each TEST_CASE its own ctest entry.
+file(GLOB GRANPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(granpack_tests ${GRANPACK_TEST_SOURCES})
+target_include_directories(granpack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(granpack_tests PRIVATE granpack_solvers doctest::doctest)
+target_compile_definitions(granpack_tests PRIVATE
+  GRANPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRANPACK_CLI="$<TARGET_FILE:granpack_cli>")
+doctest_discover_tests(granpack_tests)
+
+# CLI-level tests: shell scripts that drive build/granpack.
+file(GLOB GRANPACK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${GRANPACK_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:granpack_cli>)
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+endforeach()
