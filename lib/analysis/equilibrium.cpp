@@ -13,9 +13,13 @@ void EquilibriumCriteria::validate() const {
 }
 
 double kinetic_energy(const Packing& p) {
+  // The velocities of eq. (5) include the affine field eps_dot . x: its mean square about
+  // the cell centre is sum_a eps_dot_a^2 L_a^2 / 12 per unit mass. Counting it keeps a
+  // state whose cell still moves (its viscous forces load the stress) from passing.
+  const double affine = p.cell.strain_rate.cwiseProduct(p.cell.length).squaredNorm() / 12.0;
   double e = 0.0;
   for (int k = 0; k < p.size(); ++k)
-    e += 0.5 * p.mass(k) * p.velocity[k].squaredNorm() +
+    e += 0.5 * p.mass(k) * (p.velocity[k].squaredNorm() + affine) +
          0.5 * p.inertia(k) * p.angular_velocity[k].squaredNorm();
   return e;
 }

@@ -3,7 +3,7 @@
 //   every force component     < eps_F P a^2
 //   every moment component    < eps_F P a^3
 //   |sigma_aa - P| / P        < eps_F        (a = 1, 2, 3)
-//   kinetic energy per grain  < eps_E P a^3
+//   kinetic energy per grain  < eps_E P a^3  (affine motion of the cell included)
 // a is the mean diameter. Residuals are reported in these reduced units.
 #include <vector>
 
@@ -32,7 +32,8 @@ EquilibriumReport check_equilibrium(const Packing& packing, const std::vector<Ve
                                     const std::vector<Vec3>& moment, const Mat3& stress,
                                     double pressure, const EquilibriumCriteria& criteria);
 
-// Kinetic energy of the fluctuating motion, J (sum over grains).
+// Kinetic energy, J (sum over grains): fluctuating translation and rotation, plus the
+// affine motion of the cell (eps_dot_a x_a about the cell centre).
 double kinetic_energy(const Packing& packing);
 
 }  // namespace granpack

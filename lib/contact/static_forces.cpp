@@ -55,10 +55,11 @@ void accumulate_grain_loads(const Packing& p, const ContactForces& f, std::vecto
     const Vec3 fc = f.force(c);
     force[b] += fc;
     force[a] -= fc;
-    // Torque of -F at R_a n on a and of F at -R_b n on b: both -R n x T.
+    // Torque of -F at arm_a n on a and of F at -arm_b n on b: both -arm n x T, with the
+    // contact point at R - h/2 from each centre (as in the DEM loop).
     const Vec3 nxt = f.normal[c].cross(f.tangential[c]);
-    moment[a] -= p.radius[a] * nxt;
-    moment[b] -= p.radius[b] * nxt;
+    moment[a] -= (p.radius[a] - 0.5 * f.overlap[c]) * nxt;
+    moment[b] -= (p.radius[b] - 0.5 * f.overlap[c]) * nxt;
   }
 }
 

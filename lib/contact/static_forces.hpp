@@ -26,7 +26,7 @@ struct ContactForces {
 ContactForces compute_static_forces(const Packing& packing);
 
 // Net force and moment on every grain from a set of contact forces: the residuals an
-// equilibrium must drive to zero. Moment arms are R n (contact point on the sphere).
+// equilibrium must drive to zero. Moment arms are (R - h/2) n.
 void accumulate_grain_loads(const Packing& packing, const ContactForces& forces,
                             std::vector<Vec3>& force, std::vector<Vec3>& moment);
 

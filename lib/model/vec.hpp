@@ -1,6 +1,7 @@
 #pragma once
 // Common small types. Eigen types at API boundaries (STYLE.md 12).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 
 namespace granpack {
 

@@ -1,0 +1,27 @@
+#pragma once
+// Reading and writing packings by file name; the format follows the extension:
+//   .xyz, .extxyz (any case)   extended XYZ (io/xyz_state.hpp): no contact history
+//   anything else              native granpack state (io/native_state.hpp): exact
+#include <string>
+
+#include "model/packing.hpp"
+
+namespace granpack {
+
+enum class StateFormat { kNative, kExtendedXyz };
+
+// The format read_state / write_state use for `path` (decided by its extension only).
+StateFormat state_format_for_path(const std::string& path);
+
+// Reads a packing. Throws InputError "cannot open PATH: reason" when the file cannot be
+// opened, FileError "PATH:LINE: what" on malformed content, FileError "PATH: what" when
+// the packing fails Packing::validate().
+Packing read_state(const std::string& path);
+
+// Writes a packing atomically: the text goes to PATH.tmp.<pid> in the same directory,
+// is flushed and synced, and is renamed over PATH only when every write succeeded. On
+// failure the temporary is removed, any previous PATH is left untouched, and InputError
+// "cannot write PATH: reason" is thrown.
+void write_state(const Packing& packing, const std::string& path);
+
+}  // namespace granpack

@@ -1,0 +1,66 @@
+#include "io/text_fields.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <system_error>
+
+namespace granpack::detail {
+namespace {
+
+// Drops one leading '+' (from_chars takes only '-'); false when nothing numeric can follow.
+bool strip_plus(std::string_view* token) {
+  if (!token->empty() && token->front() == '+') {
+    token->remove_prefix(1);
+    if (!token->empty() && (token->front() == '-' || token->front() == '+')) return false;
+  }
+  return !token->empty();
+}
+
+}  // namespace
+
+std::string format_double(double value) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), value);
+  return std::string(buf, res.ptr);
+}
+
+bool parse_double(std::string_view token, double* value) {
+  if (!strip_plus(&token)) return false;
+  const char* end = token.data() + token.size();
+  const auto res = std::from_chars(token.data(), end, *value, std::chars_format::general);
+  return res.ec == std::errc() && res.ptr == end;
+}
+
+bool parse_long(std::string_view token, long* value) {
+  if (!strip_plus(&token)) return false;
+  const char* end = token.data() + token.size();
+  const auto res = std::from_chars(token.data(), end, *value);
+  return res.ec == std::errc() && res.ptr == end;
+}
+
+std::vector<std::string_view> split_tokens(std::string_view text) {
+  std::vector<std::string_view> tokens;
+  std::size_t k = 0;
+  while (k < text.size()) {
+    while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+    const std::size_t start = k;
+    while (k < text.size() && !std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+    if (k > start) tokens.push_back(text.substr(start, k - start));
+  }
+  return tokens;
+}
+
+std::string to_lower(std::string_view text) {
+  std::string s(text);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool LineReader::next(std::string* line) {
+  if (!std::getline(in_, *line)) return false;
+  ++line_number_;
+  if (!line->empty() && line->back() == '\r') line->pop_back();
+  return true;
+}
+
+}  // namespace granpack::detail

@@ -1,0 +1,44 @@
+#pragma once
+// Small text helpers shared by the state readers and writers in lib/io (not a public API).
+//
+// Numbers go through std::to_chars / std::from_chars: locale independent, and the shortest
+// decimal that reads back to the same double, so every double written here round-trips
+// bitwise (including -0, subnormals, inf and nan).
+#include <istream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace granpack::detail {
+
+// Shortest decimal text that parses back to exactly `value` ("0.1", "-0", "7e+10", "inf").
+std::string format_double(double value);
+
+// True and *value set when the whole token is a decimal floating-point number (an optional
+// leading '+' is accepted, as are "inf" and "nan"). Out-of-range tokens ("1e999") fail.
+bool parse_double(std::string_view token, double* value);
+
+// True and *value set when the whole token is a decimal integer (optional sign).
+bool parse_long(std::string_view token, long* value);
+
+// Whitespace-separated tokens of `text`; the views point into `text`.
+std::vector<std::string_view> split_tokens(std::string_view text);
+
+std::string to_lower(std::string_view text);
+
+// Reads a stream line by line and counts lines (1-based). A trailing '\r' (CRLF files) is
+// dropped.
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : in_(in) {}
+  // False at end of file (and on a read error: check bad()).
+  bool next(std::string* line);
+  long line_number() const { return line_number_; }
+  bool bad() const { return in_.bad(); }
+
+ private:
+  std::istream& in_;
+  long line_number_ = 0;
+};
+
+}  // namespace granpack::detail

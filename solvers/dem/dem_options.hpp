@@ -1,0 +1,71 @@
+#pragma once
+// Options and Summary of the DEM relaxation (STYLE.md 6): every field has a default from
+// the paper or from the design card, and validate() names the bad field and its range.
+#include <functional>
+#include <string>
+
+#include "analysis/equilibrium.hpp"
+
+namespace granpack {
+
+struct DemProgress {
+  long step = 0;
+  double time = 0.0;          // simulated time, in sqrt(m/(aP))
+  double mean_stress = 0.0;   // tr(sigma)/3, Pa
+  double solid_fraction = 0.0;
+  double coordination = 0.0;  // 2 * touching pairs / n
+  EquilibriumReport residual; // last equilibrium check
+};
+
+// Stress: the cell follows sigma_aa -> P (the paper's scheme). Fixed: the cell does not
+// move and the run ends only at max_steps (collisions, tests, constant-volume runs).
+enum class CellControl { Stress, Fixed };
+
+struct DemOptions {
+  CellControl cell_control = CellControl::Stress;
+  // Target pressure P, Pa; sigma_aa -> P on every axis. Required (> 0).
+  double pressure = 0.0;
+  // The paper's four equilibrium criteria (eps_F = 1e-4, eps_E = 1e-7).
+  EquilibriumCriteria criteria;
+  // Bound on the inertia number I = eps_dot sqrt(m/(aP)), eq. (8): |eps_dot_alpha| is
+  // clamped to inertia_max sqrt(aP/m). Paper: 1e-3 on compression, 1e-4 on decompression.
+  double inertia_max = 1e-3;
+  // Step budget; the run stops (status NoConvergence) after this many steps.
+  long max_steps = 20'000'000;
+  // dt = time_step_fraction * sqrt(m_min / K_N,max), K_N,max over the current contacts and
+  // never below K_N at the typical deflection h = a / kappa.
+  double time_step_fraction = 0.1;
+  // Verlet skin, in mean diameters.
+  double skin = 0.05;
+  // Cell "mass" M in M L_a'' = (sigma_aa - P) Omega / L_a: this factor times the total
+  // grain mass makes the cell respond on the time scale of the sample's slowest
+  // acoustic mode.
+  double cell_mass_factor = 1.0;
+  // Viscous damping of the cell motion, as a fraction of critical for the affine stiffness.
+  double cell_damping = 1.0;
+  // Steps between equilibrium checks (each check is O(n)).
+  int check_interval = 10;
+  // Progress callback, called at most every progress_seconds of wall time (empty: none).
+  std::function<void(const DemProgress&)> progress;
+  double progress_seconds = 2.0;
+  // Stops when this returns true (e.g. an interrupt flag); checked with progress.
+  std::function<bool()> interrupted;
+
+  void validate() const;  // throws InputError
+};
+
+enum class Termination { Converged, NoConvergence, Interrupted, NumericalFailure };
+std::string to_string(Termination t);
+
+struct DemSummary {
+  Termination termination = Termination::NoConvergence;
+  std::string message;
+  long steps = 0;
+  long rebuilds = 0;
+  double simulated_time = 0.0;  // in sqrt(m/(aP))
+  double wall_seconds = 0.0;
+  EquilibriumReport residual;  // of the final state, from the solver's own total forces
+  bool equilibrium() const { return termination == Termination::Converged; }
+};
+
+}  // namespace granpack

@@ -1,0 +1,259 @@
+#include "dem/dem_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "contact/hertz_mindlin.hpp"
+
+namespace granpack {
+
+DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) { opt_.validate(); }
+
+void DemSolver::compute_forces(Packing& p, double dt) {
+  const int n = p.size();
+  const Material& mat = p.material;
+  const double modulus = mat.effective_modulus();
+  const double alpha_t = mat.tangential_ratio();
+  const bool frictional = mat.friction > 0.0;
+  const Vec3 edot = p.cell.strain_rate;
+  std::fill(force_.begin(), force_.end(), Vec3::Zero());
+  if (frictional) std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
+  Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
+  Vec3 kcell = Vec3::Zero();
+  double kmax = 0.0;
+  long touching = 0;
+
+  const auto& x = p.position;
+  const auto& u = p.velocity;
+  const auto& w = p.angular_velocity;
+  const auto& R = p.radius;
+  PairParams pp;
+  pp.modulus = modulus;
+  pp.tangential_ratio = alpha_t;
+  pp.friction = mat.friction;
+  pp.damping = mat.damping;
+
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    const Vec3 r = p.cell.minimum_image(x[b] - x[a]);
+    const double rs = R[a] + R[b];
+    const double d2 = r.squaredNorm();
+    if (d2 >= rs * rs) {
+      pairs_.overlap[k] = 0.0;  // separated: the history goes
+      pairs_.tangential_force[k].setZero();
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    ContactKinematics kin;
+    kin.normal = r / d;
+    kin.overlap = rs - d;
+    kin.rel_velocity = u[b] - u[a] + edot.cwiseProduct(r);
+    kin.twist_rate = 0.0;
+    // Contact point at R - h/2 from each centre: the arms add up to d, so a rigid motion
+    // of the pair gives no relative velocity (objectivity).
+    const double arm_a = R[a] - 0.5 * kin.overlap, arm_b = R[b] - 0.5 * kin.overlap;
+    if (frictional) {
+      kin.rel_velocity -= (arm_a * w[a] + arm_b * w[b]).cross(kin.normal);
+      kin.twist_rate = 0.5 * (w[a] + w[b]).dot(kin.normal);
+    }
+    pp.eff_radius = R[a] * R[b] / rs;
+    pp.eff_mass = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
+    const ContactResponse c = hertz_mindlin_step(pp, kin, dt, pairs_.tangential_force[k],
+                                                 pairs_.normal[k], pairs_.overlap[k]);
+    force_[b] += c.force;
+    force_[a] -= c.force;
+    if (frictional) {
+      const Vec3 nxt = kin.normal.cross(pairs_.tangential_force[k]);
+      moment_[a] -= arm_a * nxt;
+      moment_[b] -= arm_b * nxt;
+    }
+    s.noalias() += c.force * r.transpose();
+    s_elastic.noalias() += (c.force - c.normal_viscous * kin.normal) * r.transpose();
+    kcell += c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
+    kmax = std::max(kmax, c.k_normal);
+    ++touching;
+  }
+  Mat3 s_kinetic = Mat3::Zero();
+  for (int q = 0; q < n; ++q) s_kinetic.noalias() += mass_[q] * u[q] * u[q].transpose();
+  const double vol = p.cell.volume();
+  s += s_kinetic;
+  s_elastic += s_kinetic;
+  stress_ = 0.5 * (s + s.transpose()) / vol;
+  static_stress_ = 0.5 * (s_elastic + s_elastic.transpose()) / vol;
+  for (int a = 0; a < 3; ++a) cell_stiffness_[a] = kcell[a] / (p.cell.length[a] * p.cell.length[a]);
+  k_normal_max_ = kmax;
+  touching_ = touching;
+}
+
+EquilibriumReport DemSolver::check(const Packing& p) const {
+  // The stress criterion is judged on the stress without the viscous forces: a cell still
+  // moving loads the contacts viscously, which can make sigma = P before the elastic
+  // network carries P.
+  return check_equilibrium(p, force_, moment_, static_stress_, opt_.pressure, opt_.criteria);
+}
+
+DemSummary DemSolver::run(Packing& p) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  p.validate();
+  const int n = p.size();
+  const double P = opt_.pressure;
+  const bool frictional = p.material.friction > 0.0;
+  const bool stress_control = opt_.cell_control == CellControl::Stress;
+  if (!stress_control) p.cell.strain_rate.setZero();
+  if (!frictional)
+    for (auto& w : p.angular_velocity) w.setZero();  // mu = 0: rotations play no part
+
+  mass_.resize(n);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  double m_total = 0.0, m_min = INFINITY;
+  for (int k = 0; k < n; ++k) {
+    mass_[k] = p.mass(k);
+    inv_mass_[k] = 1.0 / mass_[k];
+    inv_inertia_[k] = 1.0 / p.inertia(k);
+    m_total += mass_[k];
+    m_min = std::min(m_min, mass_[k]);
+  }
+  force_.assign(n, Vec3::Zero());
+  moment_.assign(n, Vec3::Zero());
+
+  const double a = p.mean_diameter();
+  const double m = m_total / n;
+  const double time_unit = std::sqrt(m / (a * P));           // sqrt(m/(aP)), s
+  const double rate_max = opt_.inertia_max / time_unit;     // eq. (8)
+  const double skin = opt_.skin * a;
+  const double cell_mass = opt_.cell_mass_factor * m_total;
+  // Stiffness floor: K_N at the typical deflection h = a / kappa of pressure P.
+  const double kappa = reduced_stiffness(p.material, P);
+  const double k_floor =
+      hertz_normal_stiffness(p.material.effective_modulus(), a / 4.0, a / kappa);
+
+  auto time_step = [&] {
+    return opt_.time_step_fraction * std::sqrt(m_min / std::max(k_normal_max_, k_floor));
+  };
+
+  pairs_.rebuild(p, skin);
+  pairs_.load_history(p.contacts);
+  build_position_ = p.position;
+  Vec3 build_length = p.cell.length;
+  double travel = 0.0;  // upper bound of any grain's displacement since the last build
+
+  DemSummary sum;
+  double dt = 0.0;
+  compute_forces(p, 0.0);
+  dt = time_step();
+  // Cell acceleration from the current stress (affine stiffness sets the damping).
+  auto cell_accel = [&](int ax) {
+    const double L = p.cell.length[ax];
+    const double drive = (stress_(ax, ax) - P) * p.cell.volume() / (cell_mass * L * L);
+    const double eta = 2.0 * opt_.cell_damping * std::sqrt(cell_stiffness_[ax] / cell_mass);
+    return drive - eta * p.cell.strain_rate[ax];
+  };
+
+  auto last_progress = t0;
+  sum.residual = check(p);
+  long step = 0;
+  double sim_time = 0.0;
+  auto report_progress = [&] {
+    if (!opt_.progress) return;
+    DemProgress pr;
+    pr.step = step;
+    pr.time = sim_time / time_unit;
+    pr.mean_stress = stress_.trace() / 3.0;
+    pr.solid_fraction = p.solid_fraction();
+    pr.coordination = 2.0 * touching_ / n;
+    pr.residual = sum.residual;
+    opt_.progress(pr);
+  };
+
+  for (;;) {
+    if (sum.residual.equilibrium && stress_control) {
+      sum.termination = Termination::Converged;
+      sum.message = "equilibrium reached";
+      break;
+    }
+    if (step >= opt_.max_steps) {
+      sum.termination = Termination::NoConvergence;
+      sum.message = "step budget (" + std::to_string(opt_.max_steps) + ") used up";
+      break;
+    }
+    // Half kick of grains and cell.
+    for (int k = 0; k < n; ++k) {
+      p.velocity[k] += 0.5 * dt * (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
+    }
+    if (frictional)
+      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
+    if (stress_control)
+      for (int ax = 0; ax < 3; ++ax) {
+        double& e = p.cell.strain_rate[ax];
+        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
+      }
+    // Drift: fluctuating motion, then the affine map of positions and cell.
+    double vmax2 = 0.0;
+    const Vec3 g = (Vec3::Ones() + dt * p.cell.strain_rate);
+    for (int k = 0; k < n; ++k) {
+      p.position[k] = (p.position[k] + dt * p.velocity[k]).cwiseProduct(g);
+      vmax2 = std::max(vmax2, p.velocity[k].squaredNorm());
+    }
+    p.cell.length = p.cell.length.cwiseProduct(g);
+    travel += std::sqrt(vmax2) * dt;
+    // Rebuild when a pair might have come within reach unseen: relative motion of two
+    // grains (2 travel) plus the affine change of the longest listed pair.
+    const double strain = (p.cell.length.cwiseQuotient(build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
+    double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+    if (2.0 * travel + (2.0 * rmax + skin) * strain >= skin) {
+      for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
+      pairs_.rebuild(p, skin);
+      build_length = p.cell.length;
+      travel = 0.0;
+      ++sum.rebuilds;
+    }
+    compute_forces(p, dt);
+    for (int k = 0; k < n; ++k)
+      p.velocity[k] += 0.5 * dt * (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
+    if (frictional)
+      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
+    if (stress_control)
+      for (int ax = 0; ax < 3; ++ax) {
+        double& e = p.cell.strain_rate[ax];
+        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
+      }
+    ++step;
+    sim_time += dt;
+    dt = time_step();
+
+    if (step % opt_.check_interval == 0) {
+      sum.residual = check(p);
+      if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
+        sum.termination = Termination::NumericalFailure;
+        sum.message = "non-finite forces or cell at step " + std::to_string(step);
+        break;
+      }
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= opt_.progress_seconds) {
+        last_progress = now;
+        report_progress();
+        if (opt_.interrupted && opt_.interrupted()) {
+          sum.termination = Termination::Interrupted;
+          sum.message = "interrupted at step " + std::to_string(step);
+          break;
+        }
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
+  pairs_.store_history(p.contacts);
+  p.pressure = P;
+  sum.residual = check(p);
+  if (sum.termination == Termination::Converged && !sum.residual.equilibrium)
+    sum.termination = Termination::NoConvergence;
+  report_progress();
+  sum.steps = step;
+  sum.simulated_time = sim_time / time_unit;
+  sum.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace granpack

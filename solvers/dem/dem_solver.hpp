@@ -1,0 +1,46 @@
+#pragma once
+// Damped molecular dynamics of the grains and of a stress-controlled periodic cell: the
+// paper's own way to reach an equilibrium at pressure P (section II.B, III.A).
+//
+// Grain positions x_i and fluctuating velocities u_i (the affine part eps_dot . x is not
+// stored); the cell lengths follow
+//   eps_dot_a' = (sigma_aa - P) Omega / (M L_a^2) - eta_a eps_dot_a,      (cell motion)
+// with sigma from eq. (5), kinetic term included, |eps_dot_a| <= I_max sqrt(aP/m). Grains:
+//   m u_i' = F_i - m eps_dot . u_i,   I w_i' = M_i,
+// integrated by velocity Verlet; the relative velocity of a pair across the cell includes
+// the affine term eps_dot . r_ij. Contacts follow the Hertz-Mindlin law of
+// contact/hertz_mindlin.hpp. The run ends when the paper's four criteria hold.
+#include <vector>
+
+#include "contact/pair_list.hpp"
+#include "dem/dem_options.hpp"
+#include "model/packing.hpp"
+
+namespace granpack {
+
+class DemSolver {
+ public:
+  explicit DemSolver(DemOptions options);  // validates (throws InputError)
+
+  // Moves `packing` towards equilibrium at options.pressure. Always leaves the packing
+  // in its last state (history stored), whatever the termination.
+  DemSummary run(Packing& packing);
+
+ private:
+  struct Loads;
+  void compute_forces(Packing& p, double dt);
+  EquilibriumReport check(const Packing& p) const;
+
+  DemOptions opt_;
+  PairList pairs_;
+  std::vector<Vec3> force_, moment_;
+  std::vector<double> inv_mass_, inv_inertia_, mass_;
+  std::vector<Vec3> build_position_;
+  Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
+  Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
+  Vec3 cell_stiffness_ = Vec3::Zero();  // affine sum K_N (r_a n_a)^2 / L_a^2, N/m
+  double k_normal_max_ = 0.0;
+  long touching_ = 0;
+};
+
+}  // namespace granpack

@@ -1,0 +1,112 @@
+// DEM with the stress-controlled cell: collisions and a lattice under pressure.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "analysis/equilibrium.hpp"
+#include "contact/hertz_mindlin.hpp"
+#include "dem/dem_solver.hpp"
+#include "approx.hpp"
+#include "lattice.hpp"
+
+using namespace granpack;
+using granpack::test::rel;
+
+namespace {
+
+// Two equal glass beads on the x axis, just touching, approaching at +-v.
+Packing head_on_pair(double v, double damping) {
+  Packing p;
+  p.resize(2);
+  p.material.damping = damping;
+  p.material.friction = 0.0;
+  const double a = 1e-3, L = 10 * a;
+  p.cell.length = Vec3::Constant(L);
+  p.radius = {a / 2, a / 2};
+  p.position[0] = Vec3(L / 2 - a / 2, L / 2, L / 2);
+  p.position[1] = Vec3(L / 2 + a / 2, L / 2, L / 2);
+  p.velocity[0] = Vec3(v, 0, 0);
+  p.velocity[1] = Vec3(-v, 0, 0);
+  return p;
+}
+
+// Runs a fixed-cell DEM in chunks until the pair has separated; returns the final
+// relative speed and checks that the energy never rises on the way.
+double collide(Packing& p, double* max_energy_ratio, double time_step_fraction = 0.1) {
+  DemOptions o;
+  o.pressure = 1e4;  // only sets units and the stiffness floor here
+  o.cell_control = CellControl::Fixed;
+  o.max_steps = 20;
+  o.time_step_fraction = time_step_fraction;
+  DemSolver dem(o);
+  const double e0 = kinetic_energy(p);
+  *max_energy_ratio = 0.0;
+  for (int chunk = 0; chunk < 5000; ++chunk) {
+    dem.run(p);
+    *max_energy_ratio = std::max(*max_energy_ratio, kinetic_energy(p) / e0);
+    const double d = p.cell.minimum_image(p.position[1] - p.position[0]).norm();
+    if (d > 1e-3 && p.velocity[1].x() > 0) break;
+  }
+  return (p.velocity[1] - p.velocity[0]).norm();
+}
+
+}  // namespace
+
+TEST_CASE("dem: an undamped head-on collision conserves kinetic energy") {
+  // Velocity Verlet is second order: the energy error of a collision falls as dt^2.
+  double err[3];
+  const double fractions[3] = {0.1, 0.05, 0.025};
+  for (int k = 0; k < 3; ++k) {
+    Packing p = head_on_pair(0.05, 0.0);
+    double emax = 0.0;
+    const double v_after = collide(p, &emax, fractions[k]);
+    CHECK(p.velocity[1].x() > 0);  // rebounded
+    err[k] = std::abs(v_after / 0.1 - 1.0);
+  }
+  MESSAGE("speed error at dt fractions 0.1, 0.05, 0.025: ", err[0], " ", err[1], " ", err[2]);
+  CHECK(err[0] < 1e-3);
+  CHECK(err[2] < 1e-4);
+  CHECK(err[1] / err[2] > 2.5);  // ~4 for a second-order scheme
+}
+
+TEST_CASE("dem: damped collisions lose energy with a speed-independent restitution") {
+  // With alpha = zeta sqrt(2 m K_N(h)) the damping scales like the Hertz stiffness, so the
+  // restitution coefficient cannot depend on the impact speed.
+  double e_rest[2];
+  const double speeds[2] = {0.01, 0.3};
+  for (int s = 0; s < 2; ++s) {
+    Packing p = head_on_pair(speeds[s] / 2, 0.3);
+    double emax = 0.0;
+    e_rest[s] = collide(p, &emax) / speeds[s];
+    CHECK(emax <= 1.0 + 1e-9);  // energy must not rise
+    CHECK(e_rest[s] > 0.0);
+    CHECK(e_rest[s] < 1.0);
+  }
+  CHECK(e_rest[0] == doctest::Approx(e_rest[1]).epsilon(2e-3));
+}
+
+TEST_CASE("dem: an FCC lattice relaxes to its analytic density under pressure") {
+  const double a = 1e-3, P = 1e5;
+  Packing p = test::fcc_lattice(3, a, a);  // touching, no force
+  p.material.friction = 0.3;
+  // Equilibrium: sigma_aa = 2 sqrt(2) N / d^2 = P with N = E~ sqrt(a)/3 h^(3/2), d = a - h.
+  const double Et = p.material.effective_modulus();
+  double h = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double d = a - h;
+    h = std::pow(3.0 * P * d * d / (2.0 * std::sqrt(2.0) * Et * std::sqrt(a)), 2.0 / 3.0);
+  }
+  const double d = a - h;
+  const double phi_expected = std::sqrt(2.0) * M_PI * a * a * a / (6.0 * d * d * d);
+  DemOptions o;
+  o.pressure = P;
+  o.max_steps = 200000;
+  DemSolver dem(o);
+  const DemSummary s = dem.run(p);
+  CHECK(s.equilibrium());
+  CHECK(s.residual.stress_error < 1e-4);
+  CHECK(p.solid_fraction() == doctest::Approx(phi_expected).epsilon(1e-5));
+  CHECK(p.contacts.size() == 6 * p.size());
+  for (double hc : p.contacts.overlap) CHECK(hc == rel(h, 2e-4));
+  MESSAGE("steps ", s.steps, " overlap ", p.contacts.overlap[0], " analytic ", h, " stress error ", s.residual.stress_error, " ke ", s.residual.kinetic_energy, " edot ", p.cell.strain_rate.transpose());
+}
