@@ -8,4 +8,6 @@ namespace granpack::test {
 inline doctest::Approx rel(double value, double epsilon) {
   return doctest::Approx(value).epsilon(epsilon).scale(0.0);
 }
+// doctest's default epsilon (~1.2e-5), relative only; chain .epsilon() to tighten.
+inline doctest::Approx approx(double value) { return doctest::Approx(value).scale(0.0); }
 }  // namespace granpack::test

@@ -2,6 +2,8 @@
 // Hand-built simple cubic lattices whose contact counts are known exactly.
 #include <doctest/doctest.h>
 
+#include "approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -20,9 +22,9 @@ using namespace granpack;
 
 namespace {
 
-constexpr double kDiameter = 1e-3;                  // a, m
-constexpr double kOverlap = 1e-3 * kDiameter;       // h, m
-constexpr double kSpacing = kDiameter - kOverlap;   // d = a - h, m
+constexpr double kDiameter = 1e-3;                 // a, m
+constexpr double kOverlap = 1e-3 * kDiameter;      // h, m
+constexpr double kSpacing = kDiameter - kOverlap;  // d = a - h, m
 
 // Simple cubic lattice of m^3 sites, spacing d = a - h, in a periodic cube of side m d:
 // every grain touches its 6 axis neighbours with overlap h. Sites where keep(x, y, z) is
@@ -65,19 +67,18 @@ TEST_CASE("analysis: stress of a simple cubic lattice is n N d / Omega per axis"
   const double N = lattice_contact_force(p.material);
   // One contact per grain per axis, branch d along the axis: sigma_aa = n N d / Omega.
   const double sigma = n * N * kSpacing / p.cell.volume();
-  CHECK(sigma == doctest::Approx(N / (kSpacing * kSpacing)).epsilon(1e-14));
+  CHECK(sigma == granpack::test::approx(N / (kSpacing * kSpacing)).epsilon(1e-14));
 
   const StateReport r = analyze_state(p, 0.0);
   for (int a = 0; a < 3; ++a) {
-    CHECK(r.stress(a, a) == doctest::Approx(sigma).epsilon(1e-12));
+    CHECK(r.stress(a, a) == granpack::test::approx(sigma).epsilon(1e-12));
     for (int b = 0; b < 3; ++b)
       if (a != b) CHECK(std::abs(r.stress(a, b)) < 1e-12 * sigma);
   }
-  CHECK(r.pressure == doctest::Approx(sigma).epsilon(1e-12));
-  CHECK(r.kappa ==
-        doctest::Approx(std::pow(p.material.effective_modulus() / sigma, 2.0 / 3.0)));
-  CHECK(r.phi == doctest::Approx(M_PI / 6.0 * std::pow(kDiameter / kSpacing, 3)));
-  CHECK(r.forces.mean_normal == doctest::Approx(N).epsilon(1e-12));
+  CHECK(r.pressure == granpack::test::approx(sigma).epsilon(1e-12));
+  CHECK(r.kappa == granpack::test::approx(std::pow(p.material.effective_modulus() / sigma, 2.0 / 3.0)));
+  CHECK(r.phi == granpack::test::approx(M_PI / 6.0 * std::pow(kDiameter / kSpacing, 3)));
+  CHECK(r.forces.mean_normal == granpack::test::approx(N).epsilon(1e-12));
   // Eq. (7), P = z Phi <N> / (pi a^2), holds to O(h/a).
   const double p_eq7 = r.z * r.phi * r.forces.mean_normal / (M_PI * kDiameter * kDiameter);
   CHECK(std::abs(p_eq7 / r.pressure - 1.0) < 2.0 * kOverlap / kDiameter);
@@ -86,12 +87,14 @@ TEST_CASE("analysis: stress of a simple cubic lattice is n N d / Omega per axis"
     const double u = 1e-3;  // m/s
     p.velocity[4] = Vec3(u, 0.0, 0.0);
     const StateReport rk = analyze_state(p, sigma);
-    CHECK(rk.stress(0, 0) - sigma ==
-          doctest::Approx(p.mass(4) * u * u / p.cell.volume()).epsilon(1e-6));
-    CHECK(rk.stress(1, 1) == doctest::Approx(sigma).epsilon(1e-12));
+    // The difference of two sums of ~sigma carries their round-off, ~1e-12 sigma.
+    const double kinetic = p.mass(4) * u * u / p.cell.volume();
+    CHECK(std::abs(rk.stress(0, 0) - sigma - kinetic) < 1e-12 * sigma + 1e-6 * kinetic);
+    CHECK(kinetic > 1e-10 * sigma);  // the term is resolvable at all
+    CHECK(rk.stress(1, 1) == granpack::test::approx(sigma).epsilon(1e-12));
     const double unit = sigma * std::pow(kDiameter, 3);  // P a^3
     CHECK(rk.equilibrium.kinetic_energy ==
-          doctest::Approx(0.5 * p.mass(4) * u * u / n / unit).epsilon(1e-12));
+          granpack::test::approx(0.5 * p.mass(4) * u * u / n / unit).epsilon(1e-12));
   }
 }
 
@@ -103,10 +106,10 @@ TEST_CASE("analysis: uniform frictionless lattice has Z(2) = 1, M1 = M2 = 0, z =
   CHECK(r.contacts == 81);
   CHECK(r.rattlers == 0);
   CHECK(r.min_contacts == 4);
-  CHECK(r.z == doctest::Approx(6.0).epsilon(1e-15));
-  CHECK(r.z_star == doctest::Approx(6.0).epsilon(1e-15));
+  CHECK(r.z == granpack::test::approx(6.0).epsilon(1e-15));
+  CHECK(r.z_star == granpack::test::approx(6.0).epsilon(1e-15));
   CHECK(r.x0 == 0.0);
-  CHECK(r.forces.Z2 == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(r.forces.Z2 == granpack::test::approx(1.0).epsilon(1e-12));
   CHECK(r.forces.M1 == 0.0);
   CHECK(r.forces.M2 == 0.0);
   // Balanced by symmetry, at rest, stress isotropic: an equilibrium state.
@@ -120,7 +123,8 @@ TEST_CASE("analysis: uniform frictionless lattice has Z(2) = 1, M1 = M2 = 0, z =
 TEST_CASE("analysis: a small loose grain in a hole is a rattler") {
   // 3^3 lattice, centre site emptied and a grain of diameter 0.6 a put there: gap
   // d - 0.8 a > 0 to each of its 6 former neighbours, which keep 5 contacts each.
-  Packing p = cubic_lattice(3, 0.0, [](int x, int y, int z) { return !(x == 1 && y == 1 && z == 1); });
+  Packing p =
+      cubic_lattice(3, 0.0, [](int x, int y, int z) { return !(x == 1 && y == 1 && z == 1); });
   add_grain(p, kSpacing * Vec3(1.5, 1.5, 1.5), 0.3 * kDiameter);
   const int loose = p.size() - 1;
   const ContactForces f = compute_static_forces(p);
@@ -132,11 +136,11 @@ TEST_CASE("analysis: a small loose grain in a hole is a rattler") {
     CHECK(b.n_rattlers == 1);
     CHECK(b.is_rattler[loose] == 1);
     CHECK(b.n_contacts == 75);
-    CHECK(b.rattler_fraction() == doctest::Approx(1.0 / 27.0));
-    CHECK(b.coordination() == doctest::Approx(150.0 / 27.0));
-    CHECK(b.backbone_coordination() == doctest::Approx(150.0 / 26.0));
+    CHECK(b.rattler_fraction() == granpack::test::approx(1.0 / 27.0));
+    CHECK(b.coordination() == granpack::test::approx(150.0 / 27.0));
+    CHECK(b.backbone_coordination() == granpack::test::approx(150.0 / 26.0));
     CHECK(b.backbone_coordination() ==
-          doctest::Approx(b.coordination() / (1.0 - b.rattler_fraction())));
+          granpack::test::approx(b.coordination() / (1.0 - b.rattler_fraction())));
   }
 }
 
@@ -156,9 +160,9 @@ TEST_CASE("analysis: a grain left with 3 contacts is a rattler without friction 
     CHECK(r.touching == 192 - 18);
     CHECK(r.rattlers == 1);
     CHECK(r.contacts == 192 - 18 - 3);
-    CHECK(r.x0 == doctest::Approx(1.0 / 61.0));
-    CHECK(r.z == doctest::Approx(342.0 / 61.0));
-    CHECK(r.z_star == doctest::Approx(342.0 / 60.0));
+    CHECK(r.x0 == granpack::test::approx(1.0 / 61.0));
+    CHECK(r.z == granpack::test::approx(342.0 / 61.0));
+    CHECK(r.z_star == granpack::test::approx(342.0 / 60.0));
     const Backbone b = find_backbone(p, compute_static_forces(p));
     CHECK(b.is_rattler[origin] == 1);
   }
@@ -167,8 +171,8 @@ TEST_CASE("analysis: a grain left with 3 contacts is a rattler without friction 
     const StateReport r = analyze_state(p, 0.0);
     CHECK(r.rattlers == 0);
     CHECK(r.contacts == 174);
-    CHECK(r.z == doctest::Approx(348.0 / 61.0));
-    CHECK(r.z_star == doctest::Approx(348.0 / 61.0));
+    CHECK(r.z == granpack::test::approx(348.0 / 61.0));
+    CHECK(r.z_star == granpack::test::approx(348.0 / 61.0));
     CHECK(r.x0 == 0.0);
   }
 }
@@ -184,9 +188,8 @@ TEST_CASE("analysis: elimination cascades along a dangling chain") {
     return x >= 1 && x <= 5 && y >= 1 && y <= 3 && z >= 1 && z <= 3;
   };
   auto in_chain = [](int x, int y, int z) { return x >= 1 && x <= 4 && y == 2 && z == 2; };
-  const Packing p = cubic_lattice(7, 0.3, [&](int x, int y, int z) {
-    return !in_cavity(x, y, z) || in_chain(x, y, z);
-  });
+  const Packing p = cubic_lattice(
+      7, 0.3, [&](int x, int y, int z) { return !in_cavity(x, y, z) || in_chain(x, y, z); });
   REQUIRE(p.size() == 343 - 45 + 4);
   const ContactForces f = compute_static_forces(p);
   CHECK(f.size() == 855 + 4);
@@ -197,15 +200,15 @@ TEST_CASE("analysis: elimination cascades along a dangling chain") {
   CHECK(b.n_contacts == 855);
   for (int k = 0; k < p.size(); ++k) {
     const Vec3 s = p.position[k] / kSpacing;
-    const bool chain = in_chain(static_cast<int>(s[0]), static_cast<int>(s[1]),
-                                static_cast<int>(s[2]));
+    const bool chain =
+        in_chain(static_cast<int>(s[0]), static_cast<int>(s[1]), static_cast<int>(s[2]));
     CHECK(b.is_rattler[k] == (chain ? 1 : 0));
   }
   for (std::size_t c = 0; c < f.size(); ++c)
     CHECK(b.contact_active[c] == (b.is_rattler[f.i[c]] || b.is_rattler[f.j[c]] ? 0 : 1));
-  CHECK(b.rattler_fraction() == doctest::Approx(4.0 / 302.0));
-  CHECK(b.coordination() == doctest::Approx(1710.0 / 302.0));
-  CHECK(b.backbone_coordination() == doctest::Approx(1710.0 / 298.0));
+  CHECK(b.rattler_fraction() == granpack::test::approx(4.0 / 302.0));
+  CHECK(b.coordination() == granpack::test::approx(1710.0 / 302.0));
+  CHECK(b.backbone_coordination() == granpack::test::approx(1710.0 / 298.0));
 
   SUBCASE("with k_min = 1 the chain stays") {
     BackboneOptions o;
@@ -286,10 +289,10 @@ TEST_CASE("analysis: force statistics by hand") {
   CHECK(s.n_contacts == 4);
   CHECK(s.n_strong == 2);
   CHECK(s.n_weak == 2);
-  CHECK(s.mean_normal == doctest::Approx(2.0));
-  CHECK(s.Z2 == doctest::Approx(20.0 / 4.0 / 4.0));  // <N^2> = 5, <N>^2 = 4
-  CHECK(s.M1 == doctest::Approx(0.25));
-  CHECK(s.M2 == doctest::Approx(0.2));
+  CHECK(s.mean_normal == granpack::test::approx(2.0));
+  CHECK(s.Z2 == granpack::test::approx(20.0 / 4.0 / 4.0));  // <N^2> = 5, <N>^2 = 4
+  CHECK(s.M1 == granpack::test::approx(0.25));
+  CHECK(s.M2 == granpack::test::approx(0.2));
 
   b.contact_active.pop_back();
   CHECK_THROWS_AS(force_statistics(f, b), InputError);
@@ -315,10 +318,23 @@ TEST_CASE("analysis: options are validated") {
 TEST_CASE("analysis: JSON report has exactly the listed keys") {
   const Packing p = cubic_lattice(3, 0.3);
   const nlohmann::json j = to_json(analyze_state(p, 0.0));
-  const std::set<std::string> expected = {
-      "n",  "pressure", "stress", "kappa", "phi", "z", "z_star", "x0", "contacts",
-      "Z2", "M1",       "M2",     "max_force_residual", "max_moment_residual",
-      "stress_error",   "kinetic_energy", "equilibrium"};
+  const std::set<std::string> expected = {"n",
+                                          "pressure",
+                                          "stress",
+                                          "kappa",
+                                          "phi",
+                                          "z",
+                                          "z_star",
+                                          "x0",
+                                          "contacts",
+                                          "Z2",
+                                          "M1",
+                                          "M2",
+                                          "max_force_residual",
+                                          "max_moment_residual",
+                                          "stress_error",
+                                          "kinetic_energy",
+                                          "equilibrium"};
   std::set<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
   CHECK(keys == expected);
@@ -329,8 +345,8 @@ TEST_CASE("analysis: JSON report has exactly the listed keys") {
   CHECK(j["stress"].size() == 3);
   CHECK(j["equilibrium"].is_boolean());
   CHECK(j["equilibrium"] == true);
-  CHECK(j["z_star"].get<double>() == doctest::Approx(6.0));
-  CHECK(j["pressure"].get<double>() == doctest::Approx(j["stress"][0].get<double>()));
+  CHECK(j["z_star"].get<double>() == granpack::test::approx(6.0));
+  CHECK(j["pressure"].get<double>() == granpack::test::approx(j["stress"][0].get<double>()));
 }
 
 TEST_CASE("analysis: reference pressure of the criteria, and solver residuals") {
@@ -340,18 +356,18 @@ TEST_CASE("analysis: reference pressure of the criteria, and solver residuals") 
   SUBCASE("given target") {
     const StateReport r = analyze_state(p, 2.0 * sigma);
     CHECK(r.reference_pressure == 2.0 * sigma);
-    CHECK(r.equilibrium.stress_error == doctest::Approx(0.5));
+    CHECK(r.equilibrium.stress_error == granpack::test::approx(0.5));
     CHECK_FALSE(r.equilibrium.equilibrium);
   }
   SUBCASE("packing.pressure when the target is <= 0") {
     p.pressure = 2.0 * sigma;
     const StateReport r = analyze_state(p, -1.0);
     CHECK(r.reference_pressure == 2.0 * sigma);
-    CHECK(r.equilibrium.stress_error == doctest::Approx(0.5));
+    CHECK(r.equilibrium.stress_error == granpack::test::approx(0.5));
   }
   SUBCASE("mean stress when both are 0") {
     const StateReport r = analyze_state(p, 0.0);
-    CHECK(r.reference_pressure == doctest::Approx(sigma).epsilon(1e-15));
+    CHECK(r.reference_pressure == granpack::test::approx(sigma).epsilon(1e-15));
     CHECK(r.equilibrium.stress_error < 1e-12);
   }
   SUBCASE("no stress at all: residuals undefined, null in JSON") {
@@ -391,9 +407,8 @@ TEST_CASE("analysis: reference pressure of the criteria, and solver residuals") 
 TEST_CASE("analysis: text summary names every quantity") {
   const Packing p = cubic_lattice(3, 0.3);
   const std::string text = format_report(analyze_state(p, 0.0));
-  for (const char* word : {"Phi", "kappa", "z*", "x0", "Z(2)", "M1", "M2", "rattlers",
-                           "max force", "max moment", "stress error", "kinetic energy",
-                           "equilibrium"})
+  for (const char* word : {"Phi", "kappa", "z*", "x0", "Z(2)", "M1", "M2", "rattlers", "max force",
+                           "max moment", "stress error", "kinetic energy", "equilibrium"})
     CHECK_MESSAGE(text.find(word) != std::string::npos, word);
   CHECK(text.back() == '\n');
   CHECK(std::count(text.begin(), text.end(), '\n') >= 10);

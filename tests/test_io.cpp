@@ -1,5 +1,7 @@
 // State-file input/output: exact round trips, format choice, error messages, atomic writes.
 #include <doctest/doctest.h>
+
+#include "approx.hpp"
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -322,12 +324,12 @@ TEST_CASE("io: xyz reader takes foreign column orders, extra columns and absent 
   CHECK(p.radius[1] == 0.002);
   CHECK(p.velocity[0] == Vec3(1, 2, 3));
   CHECK(p.angular_velocity[0] == Vec3::Zero());
-  CHECK(p.position[0][0] == doctest::Approx(0.001));  // origin subtracted
+  CHECK(p.position[0][0] == granpack::test::approx(0.001));  // origin subtracted
   CHECK(p.position[0][1] == 0.001);
   // Outside the cell: folded in.
-  CHECK(p.position[1][0] == doctest::Approx(0.001));
-  CHECK(p.position[1][1] == doctest::Approx(0.001));
-  CHECK(p.position[1][2] == doctest::Approx(0.028));
+  CHECK(p.position[1][0] == granpack::test::approx(0.001));
+  CHECK(p.position[1][1] == granpack::test::approx(0.001));
+  CHECK(p.position[1][2] == granpack::test::approx(0.028));
 }
 
 TEST_CASE("io: format is chosen by the file extension") {

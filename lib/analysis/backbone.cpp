@@ -37,14 +37,14 @@ Backbone find_backbone(const ContactForces& f, int n, double friction,
   if (n < 0) throw InputError("find_backbone: n_grains = " + std::to_string(n) + " < 0");
   const std::size_t nc = f.size();
   if (f.j.size() != nc || f.normal_force.size() != nc)
-    throw InputError("find_backbone: contact arrays disagree in length (i " +
-                     std::to_string(nc) + ", j " + std::to_string(f.j.size()) +
-                     ", normal_force " + std::to_string(f.normal_force.size()) + ")");
+    throw InputError("find_backbone: contact arrays disagree in length (i " + std::to_string(nc) +
+                     ", j " + std::to_string(f.j.size()) + ", normal_force " +
+                     std::to_string(f.normal_force.size()) + ")");
   for (std::size_t c = 0; c < nc; ++c)
     if (f.i[c] < 0 || f.j[c] < 0 || f.i[c] >= n || f.j[c] >= n)
       throw InputError("find_backbone: contact " + std::to_string(c) + " joins grains (" +
-                       std::to_string(f.i[c]) + ", " + std::to_string(f.j[c]) +
-                       ") outside [0, " + std::to_string(n) + ")");
+                       std::to_string(f.i[c]) + ", " + std::to_string(f.j[c]) + ") outside [0, " +
+                       std::to_string(n) + ")");
 
   Backbone b;
   b.min_contacts = minimum_contacts(options, friction);

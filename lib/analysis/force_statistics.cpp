@@ -8,9 +8,8 @@ namespace granpack {
 
 ForceStatistics force_statistics(const ContactForces& f, const Backbone& b) {
   if (b.contact_active.size() != f.size())
-    throw InputError("force_statistics: backbone has " +
-                     std::to_string(b.contact_active.size()) + " contact flags for " +
-                     std::to_string(f.size()) + " contacts");
+    throw InputError("force_statistics: backbone has " + std::to_string(b.contact_active.size()) +
+                     " contact flags for " + std::to_string(f.size()) + " contacts");
   ForceStatistics s;
   double sum = 0.0, sum2 = 0.0;
   for (std::size_t c = 0; c < f.size(); ++c) {

@@ -130,16 +130,15 @@ std::string format_report(const StateReport& r) {
   auto add = [&](int len) { out.append(line, std::min<std::size_t>(len, sizeof line - 1)); };
   add(std::snprintf(line, sizeof line, "grains            %d, Phi = %.6f\n", r.n, r.phi));
   add(std::snprintf(line, sizeof line,
-                    "stress            P = %.6g Pa  (s11 %.6g, s22 %.6g, s33 %.6g)\n",
-                    r.pressure, r.stress(0, 0), r.stress(1, 1), r.stress(2, 2)));
+                    "stress            P = %.6g Pa  (s11 %.6g, s22 %.6g, s33 %.6g)\n", r.pressure,
+                    r.stress(0, 0), r.stress(1, 1), r.stress(2, 2)));
   add(std::snprintf(line, sizeof line, "kappa             %.6g\n", r.kappa));
   add(std::snprintf(line, sizeof line,
                     "contacts          %d force-carrying of %d touching; %d rattlers "
                     "(k_min = %d)\n",
                     r.contacts, r.touching, r.rattlers, r.min_contacts));
-  add(std::snprintf(line, sizeof line,
-                    "coordination      z = %.4f, z* = %.4f, x0 = %.2f %%\n", r.z, r.z_star,
-                    100.0 * r.x0));
+  add(std::snprintf(line, sizeof line, "coordination      z = %.4f, z* = %.4f, x0 = %.2f %%\n", r.z,
+                    r.z_star, 100.0 * r.x0));
   add(std::snprintf(line, sizeof line,
                     "forces            <N> = %.6g N, Z(2) = %.4f, M1 = %.4f, M2 = %.4f\n",
                     r.forces.mean_normal, r.forces.Z2, r.forces.M1, r.forces.M2));

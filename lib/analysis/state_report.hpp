@@ -4,9 +4,8 @@
 //
 // Undefined values are NaN or +inf in the struct (null in JSON): kappa when the mean
 // stress is not positive; the reduced residuals when no positive reference pressure exists.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "analysis/backbone.hpp"
 #include "analysis/equilibrium.hpp"
@@ -18,8 +17,8 @@
 namespace granpack {
 
 struct AnalysisOptions {
-  BackboneOptions backbone;       // rattler rule (analysis/backbone.hpp)
-  EquilibriumCriteria criteria;   // eps_F, eps_E of section III.A
+  BackboneOptions backbone;      // rattler rule (analysis/backbone.hpp)
+  EquilibriumCriteria criteria;  // eps_F, eps_E of section III.A
   void validate() const;
 };
 
@@ -35,10 +34,10 @@ struct StateReport {
   int contacts = 0;            // force-carrying contacts N_c
   int touching = 0;            // all touching pairs (h > 0)
   int rattlers = 0;
-  int min_contacts = 0;        // k_min used by the rattler rule
-  ForceStatistics forces;      // <N>, Z(2) eq. (11), M1, M2 over the backbone
-  double reference_pressure = 0;  // P of the equilibrium criteria, Pa (NaN if none)
-  EquilibriumReport equilibrium;  // residuals in P a^2, P a^3, relative stress, P a^3
+  int min_contacts = 0;                // k_min used by the rattler rule
+  ForceStatistics forces;              // <N>, Z(2) eq. (11), M1, M2 over the backbone
+  double reference_pressure = 0;       // P of the equilibrium criteria, Pa (NaN if none)
+  EquilibriumReport equilibrium;       // residuals in P a^2, P a^3, relative stress, P a^3
   bool residuals_from_solver = false;  // equilibrium was handed in, not recomputed here
 };
 

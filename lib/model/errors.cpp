@@ -1,6 +1,7 @@
 #include "model/errors.hpp"
 
 #include <cmath>
+#include <charconv>
 #include <sstream>
 
 namespace granpack {
@@ -14,9 +15,10 @@ void require_range(const std::string& name, double value, double lo, double hi,
   const bool ok = std::isfinite(value) && (lo_inclusive ? value >= lo : value > lo) &&
                   value < hi;
   if (ok) return;
+  char shortest[32];  // the shortest text that reads back as `value`: 0.7, not 0.69999...
+  const auto end = std::to_chars(shortest, shortest + sizeof shortest, value).ptr;
   std::ostringstream msg;
-  msg.precision(17);
-  msg << name << " = " << value << ": must be in " << (lo_inclusive ? "[" : "(") << lo
+  msg << name << " = " << std::string(shortest, end) << ": must be in " << (lo_inclusive ? "[" : "(") << lo
       << ", " << hi << ")";
   throw InputError(msg.str());
 }

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-analysis/tests/granpack_tests_tests-b858cb2.cmake")
-  include("/work/main/build-analysis/tests/granpack_tests_tests-b858cb2.cmake")
-else()
-  add_test(granpack_tests_NOT_BUILT-b858cb2 granpack_tests_NOT_BUILT-b858cb2)
-endif()

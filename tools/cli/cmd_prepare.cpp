@@ -1,0 +1,76 @@
+// granpack prepare: assemble an initial state by one of the paper's procedures.
+#include <chrono>
+#include <memory>
+
+#include "commands.hpp"
+#include "io/state_io.hpp"
+#include "progress.hpp"
+#include "protocol/preparation.hpp"
+#include "shared_options.hpp"
+
+namespace granpack::cli {
+
+namespace {
+struct PrepareArgs {
+  std::string protocol = "A", output;
+  bool json = false, quiet = false;
+  PreparationOptions prep;
+};
+}  // namespace
+
+Command add_prepare(CLI::App& app) {
+  auto args = std::make_shared<PrepareArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "prepare",
+      "Assemble an isotropic equilibrium state: A = granular gas compressed with mu = 0, "
+      "D = the same with mu = 0.3 (paper I). Writes OUT in every case; exits 3 if "
+      "equilibrium was not reached.");
+  sub->add_option("--protocol", args->protocol, "Preparation procedure: A or D")
+      ->capture_default_str()->check(CLI::IsMember({"A", "D", "a", "d"}));
+  sub->add_option("--n", args->prep.gas.n, "Number of grains")
+      ->capture_default_str()->check(CLI::Range(2, 100000000));
+  sub->add_option("--seed", args->prep.gas.seed, "Random seed of the gas")->capture_default_str();
+  sub->add_option("--pressure,-p", args->prep.pressure, "Final pressure P, Pa")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--phi0", args->prep.gas.solid_fraction,
+                  "Solid fraction of the initial gas (random sequential addition, < 0.38)")
+      ->capture_default_str()->check(CLI::Range(0.01, 0.379));
+  sub->add_option("--diameter", args->prep.gas.diameter, "Grain diameter a, m")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--polydispersity", args->prep.gas.polydispersity,
+                  "Radii uniform in R(1 +- this); 0 = equal spheres as in the paper")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  Material& m = args->prep.gas.material;
+  sub->add_option("--young", m.young, "Young modulus E, Pa")->capture_default_str();
+  sub->add_option("--poisson", m.poisson, "Poisson ratio nu")->capture_default_str();
+  sub->add_option("--mu", m.friction, "Friction coefficient of protocol D")->capture_default_str();
+  sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str();
+  sub->add_option("--damping", m.damping, "zeta, fraction of critical normal damping")
+      ->capture_default_str();
+  sub->add_option("-o,--output", args->output, "Output state file (.gps or .xyz)")->required();
+  sub->add_flag("--json", args->json, "Print the result as JSON");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
+  add_dem_options(sub, args->prep.dem, 1e-2);
+  sub->get_option("--imax")->description(
+      "Bound on I = eps_dot sqrt(m/(aP)) while the gas is compressed and relaxed");
+
+  return [args]() {
+    const auto t0 = std::chrono::steady_clock::now();
+    PreparationOptions prep = args->prep;
+    prep.protocol = protocol_from_string(args->protocol);
+    prep.inertia_max = prep.dem.inertia_max;
+    ProgressPrinter printer(args->quiet, "prepare " + args->protocol);
+    prep.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
+    prep.dem.progress_seconds = printer.interval_seconds();
+    prep.dem.interrupted = interrupted;
+    const PreparationResult r = prepare(prep);
+    write_state(r.packing, args->output);
+    const StateReport rep = analyze_state(r.packing, prep.pressure, {}, &r.summary.residual);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    print_result(rep, &r.summary, args->json, wall);
+    if (r.summary.termination == Termination::Interrupted) return kExitInterrupted;
+    return r.summary.equilibrium() ? kExitOk : kExitNotConverged;
+  };
+}
+
+}  // namespace granpack::cli

@@ -1,0 +1,18 @@
+#pragma once
+// Sub-commands of the granpack CLI. Each registers its options on the app and returns
+// the function that runs it; errors are exceptions, caught once in main().
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace granpack::cli {
+
+// Exit statuses: 0 done, 1 error, 3 equilibrium not reached (output written anyway),
+// 130 interrupted (output written anyway).
+constexpr int kExitOk = 0, kExitError = 1, kExitNotConverged = 3, kExitInterrupted = 130;
+
+using Command = std::function<int()>;
+Command add_relax(CLI::App& app);
+Command add_analyze(CLI::App& app);
+Command add_prepare(CLI::App& app);
+
+}  // namespace granpack::cli
