@@ -84,13 +84,13 @@ TEST_CASE("analysis: stress of a simple cubic lattice is n N d / Omega per axis"
   CHECK(std::abs(p_eq7 / r.pressure - 1.0) < 2.0 * kOverlap / kDiameter);
 
   SUBCASE("the kinetic term m u u / Omega enters the stress and the energy") {
-    const double u = 1e-3;  // m/s
+    const double u = 1.0;  // m/s: m u^2 / Omega ~ 1e-4 sigma, well above round-off
     p.velocity[4] = Vec3(u, 0.0, 0.0);
     const StateReport rk = analyze_state(p, sigma);
     // The difference of two sums of ~sigma carries their round-off, ~1e-12 sigma.
     const double kinetic = p.mass(4) * u * u / p.cell.volume();
     CHECK(std::abs(rk.stress(0, 0) - sigma - kinetic) < 1e-12 * sigma + 1e-6 * kinetic);
-    CHECK(kinetic > 1e-10 * sigma);  // the term is resolvable at all
+    CHECK(kinetic > 1e-6 * sigma);  // the term is resolvable at all
     CHECK(rk.stress(1, 1) == granpack::test::approx(sigma).epsilon(1e-12));
     const double unit = sigma * std::pow(kDiameter, 3);  // P a^3
     CHECK(rk.equilibrium.kinetic_energy ==
