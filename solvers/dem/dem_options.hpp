@@ -43,6 +43,12 @@ struct DemOptions {
   double cell_mass_factor = 1.0;
   // Viscous damping of the cell motion, as a fraction of critical for the affine stiffness.
   double cell_damping = 1.0;
+  // Free rattlers: a grain without any contact keeps its spin forever (there is no
+  // tangential viscosity) and flies freely between cage walls, so the kinetic-energy
+  // criterion may never hold although the force network is at rest. When the force,
+  // moment and stress criteria hold but the energy one does not, grains that touch
+  // nothing are stopped. They carry no force: the backbone's equilibrium is unchanged.
+  bool quench_free_grains = true;
   // Steps between equilibrium checks (each check is O(n)).
   int check_interval = 10;
   // Progress callback, called at most every progress_seconds of wall time (empty: none).
@@ -62,6 +68,7 @@ struct DemSummary {
   std::string message;
   long steps = 0;
   long rebuilds = 0;
+  long quenched = 0;  // free grains stopped (see DemOptions::quench_free_grains)
   double simulated_time = 0.0;  // in sqrt(m/(aP))
   double wall_seconds = 0.0;
   EquilibriumReport residual;  // of the final state, from the solver's own total forces

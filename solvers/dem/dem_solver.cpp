@@ -18,6 +18,7 @@ void DemSolver::compute_forces(Packing& p, double dt) {
   const bool frictional = mat.friction > 0.0;
   const Vec3 edot = p.cell.strain_rate;
   std::fill(force_.begin(), force_.end(), Vec3::Zero());
+  std::fill(in_contact_.begin(), in_contact_.end(), 0);
   if (frictional) std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
   Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
   Vec3 kcell = Vec3::Zero();
@@ -63,6 +64,7 @@ void DemSolver::compute_forces(Packing& p, double dt) {
                                                  pairs_.normal[k], pairs_.overlap[k]);
     force_[b] += c.force;
     force_[a] -= c.force;
+    in_contact_[a] = in_contact_[b] = 1;
     if (frictional) {
       const Vec3 nxt = kin.normal.cross(pairs_.tangential_force[k]);
       moment_[a] -= arm_a * nxt;
@@ -84,6 +86,23 @@ void DemSolver::compute_forces(Packing& p, double dt) {
   for (int a = 0; a < 3; ++a) cell_stiffness_[a] = kcell[a] / (p.cell.length[a] * p.cell.length[a]);
   k_normal_max_ = kmax;
   touching_ = touching;
+}
+
+bool DemSolver::static_criteria_met(const EquilibriumReport& r) const {
+  const double tol = opt_.criteria.tol_force;
+  return r.max_force_residual < tol && r.max_moment_residual < tol && r.stress_error < tol;
+}
+
+long DemSolver::quench_free_grains(Packing& p) {
+  long count = 0;
+  for (int k = 0; k < p.size(); ++k) {
+    if (in_contact_[k]) continue;
+    if (p.velocity[k].squaredNorm() + p.angular_velocity[k].squaredNorm() == 0.0) continue;
+    p.velocity[k].setZero();
+    p.angular_velocity[k].setZero();
+    ++count;
+  }
+  return count;
 }
 
 EquilibriumReport DemSolver::check(const Packing& p) const {
@@ -118,6 +137,7 @@ DemSummary DemSolver::run(Packing& p) {
   }
   force_.assign(n, Vec3::Zero());
   moment_.assign(n, Vec3::Zero());
+  in_contact_.assign(n, 0);
 
   const double a = p.mean_diameter();
   const double m = m_total / n;
@@ -136,7 +156,6 @@ DemSummary DemSolver::run(Packing& p) {
 
   pairs_.rebuild(p, skin);
   pairs_.load_history(p.contacts);
-  build_position_ = p.position;
   Vec3 build_length = p.cell.length;
   double travel = 0.0;  // upper bound of any grain's displacement since the last build
 
@@ -226,6 +245,8 @@ DemSummary DemSolver::run(Packing& p) {
 
     if (step % opt_.check_interval == 0) {
       sum.residual = check(p);
+      if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
+        sum.quenched += quench_free_grains(p);
       if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
         sum.termination = Termination::NumericalFailure;
         sum.message = "non-finite forces or cell at step " + std::to_string(step);

@@ -30,12 +30,14 @@ class DemSolver {
   struct Loads;
   void compute_forces(Packing& p, double dt);
   EquilibriumReport check(const Packing& p) const;
+  bool static_criteria_met(const EquilibriumReport& r) const;
+  long quench_free_grains(Packing& p);
 
   DemOptions opt_;
   PairList pairs_;
   std::vector<Vec3> force_, moment_;
   std::vector<double> inv_mass_, inv_inertia_, mass_;
-  std::vector<Vec3> build_position_;
+  std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
   Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
   Vec3 cell_stiffness_ = Vec3::Zero();  // affine sum K_N (r_a n_a)^2 / L_a^2, N/m
