@@ -10,7 +10,7 @@ namespace granpack {
 
 DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) { opt_.validate(); }
 
-void DemSolver::compute_forces(Packing& p, double dt) {
+void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   const int n = p.size();
   const Material& mat = p.material;
   const double modulus = mat.effective_modulus();
@@ -18,6 +18,7 @@ void DemSolver::compute_forces(Packing& p, double dt) {
   const bool frictional = mat.friction > 0.0;
   const Vec3 edot = p.cell.strain_rate;
   std::fill(force_.begin(), force_.end(), Vec3::Zero());
+  if (elastic_loads) std::fill(elastic_force_.begin(), elastic_force_.end(), Vec3::Zero());
   std::fill(in_contact_.begin(), in_contact_.end(), 0);
   if (frictional) std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
   Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
@@ -65,6 +66,11 @@ void DemSolver::compute_forces(Packing& p, double dt) {
     force_[b] += c.force;
     force_[a] -= c.force;
     in_contact_[a] = in_contact_[b] = 1;
+    if (elastic_loads) {
+      const Vec3 fe = c.force - c.normal_viscous * kin.normal;
+      elastic_force_[b] += fe;
+      elastic_force_[a] -= fe;
+    }
     if (frictional) {
       const Vec3 nxt = kin.normal.cross(pairs_.tangential_force[k]);
       moment_[a] -= arm_a * nxt;
@@ -109,7 +115,11 @@ EquilibriumReport DemSolver::check(const Packing& p) const {
   // The stress criterion is judged on the stress without the viscous forces: a cell still
   // moving loads the contacts viscously, which can make sigma = P before the elastic
   // network carries P.
-  return check_equilibrium(p, force_, moment_, static_stress_, opt_.pressure, opt_.criteria);
+  // Likewise the force criterion is judged on the elastic forces alone: near rest the
+  // viscous forces (zeta sqrt(2 m K_N) hdot, large for stiff contacts) can balance an
+  // elastic imbalance that the static network, as written to a file, would still carry.
+  return check_equilibrium(p, elastic_force_, moment_, static_stress_, opt_.pressure,
+                           opt_.criteria);
 }
 
 DemSummary DemSolver::run(Packing& p) {
@@ -136,6 +146,7 @@ DemSummary DemSolver::run(Packing& p) {
     m_min = std::min(m_min, mass_[k]);
   }
   force_.assign(n, Vec3::Zero());
+  elastic_force_.assign(n, Vec3::Zero());
   moment_.assign(n, Vec3::Zero());
   in_contact_.assign(n, 0);
 
@@ -161,7 +172,7 @@ DemSummary DemSolver::run(Packing& p) {
 
   DemSummary sum;
   double dt = 0.0;
-  compute_forces(p, 0.0);
+  compute_forces(p, 0.0, true);
   dt = time_step();
   // Cell acceleration from the current stress (affine stiffness sets the damping).
   auto cell_accel = [&](int ax) {
@@ -229,7 +240,7 @@ DemSummary DemSolver::run(Packing& p) {
       travel = 0.0;
       ++sum.rebuilds;
     }
-    compute_forces(p, dt);
+    compute_forces(p, dt, (step + 1) % opt_.check_interval == 0);
     for (int k = 0; k < n; ++k)
       p.velocity[k] += 0.5 * dt * (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
     if (frictional)
@@ -265,6 +276,7 @@ DemSummary DemSolver::run(Packing& p) {
     }
   }
   for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
+  compute_forces(p, 0.0, true);  // loads of the final state (a zero step: history unchanged)
   pairs_.store_history(p.contacts);
   p.pressure = P;
   sum.residual = check(p);

@@ -28,14 +28,16 @@ class DemSolver {
 
  private:
   struct Loads;
-  void compute_forces(Packing& p, double dt);
+  // Forces, moments and stress at the current state; with elastic_loads also the grain
+  // loads without viscous forces (what the equilibrium test judges).
+  void compute_forces(Packing& p, double dt, bool elastic_loads);
   EquilibriumReport check(const Packing& p) const;
   bool static_criteria_met(const EquilibriumReport& r) const;
   long quench_free_grains(Packing& p);
 
   DemOptions opt_;
   PairList pairs_;
-  std::vector<Vec3> force_, moment_;
+  std::vector<Vec3> force_, moment_, elastic_force_;
   std::vector<double> inv_mass_, inv_inertia_, mass_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa

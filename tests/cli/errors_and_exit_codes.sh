@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# CLI: exit statuses (0 done, 1 error, 3 not converged with output written), error
+# messages naming file and line, --help on every subcommand.
+set -uo pipefail
+gp=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+for sub in "" prepare relax analyze; do
+  "$gp" $sub --help > "$tmp/help.txt" 2>&1 || fail "--help of '$sub' exits non-zero"
+  grep -q -- "--help" "$tmp/help.txt" || fail "--help of '$sub' prints no options"
+done
+"$gp" relax --help | grep -q -- "--tol-force" || fail "relax --help lacks --tol-force"
+"$gp" relax --help | grep -q -- "--max-steps" || fail "relax --help lacks --max-steps"
+
+"$gp" prepare --protocol D --n 100 --seed 1 --pressure 1e4 -o "$tmp/s.gps" --quiet --max-steps 50 > /dev/null
+status=$?
+[ $status -eq 3 ] || fail "a run out of steps must exit 3, got $status"
+[ -s "$tmp/s.gps" ] || fail "a run out of steps must still write its output"
+
+"$gp" relax "$tmp/s.gps" --pressure 1e4 --max-steps 10 -o "$tmp/r.gps" --quiet --json > "$tmp/r.json"
+status=$?
+[ $status -eq 3 ] || fail "relax out of steps must exit 3, got $status"
+[ -s "$tmp/r.gps" ] || fail "relax out of steps must still write OUT"
+grep -q '"equilibrium": false' "$tmp/r.json" || fail "JSON must say equilibrium false"
+
+# A broken grain line: the message names the file and the line.
+head -n 20 "$tmp/s.gps" > "$tmp/bad.gps"
+echo "7 0.0005 1 2" >> "$tmp/bad.gps"
+"$gp" analyze "$tmp/bad.gps" > /dev/null 2> "$tmp/err.txt"
+status=$?
+[ $status -eq 1 ] || fail "a bad file must exit 1, got $status"
+grep -q "bad.gps:21" "$tmp/err.txt" || fail "error must name bad.gps:21, got: $(cat "$tmp/err.txt")"
+
+"$gp" relax "$tmp/missing.gps" --pressure 1e4 -o "$tmp/x.gps" 2> "$tmp/err.txt"
+[ $? -ne 0 ] || fail "a missing input must fail"
+grep -qi "missing.gps" "$tmp/err.txt" || fail "error must name the missing file"
+
+"$gp" relax "$tmp/s.gps" --pressure -5 -o "$tmp/x.gps" 2> "$tmp/err.txt"
+[ $? -ne 0 ] || fail "a negative pressure must be refused"
+grep -qi "pressure" "$tmp/err.txt" || fail "error must name --pressure"
+echo "errors_and_exit_codes: ok"
