@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# DEM throughput in particle-steps per second, one thread, on a dense equilibrium state
+# at 10 kPa (docs/performance.md). The run is forced to continue (tolerances 1e-30) for a
+# fixed number of steps. Usage: tools/bench/dem_throughput.sh STATE.gps [STEPS]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+state=$1
+steps=${2:-20000}
+build/granpack relax "$state" --pressure 1e4 --tol-force 1e-30 --tol-energy 1e-30 \
+  --max-steps "$steps" -o /tmp/granpack-throughput.gps --json --quiet > /tmp/granpack-throughput.json || true
+python3 - /tmp/granpack-throughput.json <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+print(f"n={j['n']} steps={j['steps']} wall={j['wall_seconds']:.2f} s "
+      f"throughput={j['n'] * j['steps'] / j['wall_seconds']:.3e} particle-steps/s")
+PY

@@ -1,0 +1,60 @@
+// Kernel benchmarks: one Hertz-Mindlin contact step, the neighbour-list build, and a DEM
+// step on a dense state. Run: build/granpack_bench_kernels [GRANPACK_BENCH_STATE=file.gps]
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "contact/hertz_mindlin.hpp"
+#include "contact/neighbor_list.hpp"
+#include "dem/dem_solver.hpp"
+#include "io/state_io.hpp"
+#include "protocol/granular_gas.hpp"
+
+using namespace granpack;
+
+static void BM_HertzMindlinStep(benchmark::State& state) {
+  const Material m;
+  const PairParams p = PairParams::make(m, 5e-4, 5e-4, 1.3e-6, 1.3e-6);
+  Vec3 t(1e-4, 0, 0), n(0, 0, 1);
+  double h_old = 1e-7;
+  ContactKinematics k{Vec3(0, 0.001, 1).normalized(), 1.01e-7, Vec3(1e-6, 2e-6, -1e-7), 0.3};
+  for (auto _ : state) {
+    ContactResponse c = hertz_mindlin_step(p, k, 1e-8, t, n, h_old);
+    benchmark::DoNotOptimize(c);
+    h_old = 1e-7;
+  }
+}
+BENCHMARK(BM_HertzMindlinStep);
+
+static Packing bench_state() {
+  if (const char* f = std::getenv("GRANPACK_BENCH_STATE")) return read_state(f);
+  GasOptions g;
+  g.n = 4000;
+  return make_granular_gas(g);
+}
+
+static void BM_NeighborListBuild(benchmark::State& state) {
+  const Packing p = bench_state();
+  NeighborList list;
+  for (auto _ : state) {
+    list.build(p.position, p.radius, p.cell, 0.05e-3);
+    benchmark::DoNotOptimize(list.size());
+  }
+  state.SetItemsProcessed(state.iterations() * p.size());
+}
+BENCHMARK(BM_NeighborListBuild)->Unit(benchmark::kMillisecond);
+
+static void BM_DemStep(benchmark::State& state) {
+  Packing p = bench_state();
+  DemOptions o;
+  o.pressure = p.pressure > 0 ? p.pressure : 1e4;
+  o.cell_control = CellControl::Fixed;
+  o.max_steps = 1000;
+  DemSolver dem(o);
+  for (auto _ : state) benchmark::DoNotOptimize(dem.run(p).steps);
+  state.SetItemsProcessed(state.iterations() * o.max_steps * p.size());  // particle-steps
+}
+BENCHMARK(BM_DemStep)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
