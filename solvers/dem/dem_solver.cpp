@@ -155,6 +155,7 @@ DemSummary DemSolver::run(Packing& p) {
   const double time_unit = std::sqrt(m / (a * P));           // sqrt(m/(aP)), s
   const double rate_max = opt_.inertia_max / time_unit;     // eq. (8)
   const double skin = opt_.skin * a;
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
   const double cell_mass = opt_.cell_mass_factor * m_total;
   // Stiffness floor: K_N at the typical deflection h = a / kappa of pressure P.
   const double kappa = reduced_stiffness(p.material, P);
@@ -180,6 +181,20 @@ DemSummary DemSolver::run(Packing& p) {
     const double drive = (stress_(ax, ax) - P) * p.cell.volume() / (cell_mass * L * L);
     const double eta = 2.0 * opt_.cell_damping * std::sqrt(cell_stiffness_[ax] / cell_mass);
     return drive - eta * p.cell.strain_rate[ax];
+  };
+
+  // Half kick of grains (m u' = F - m eps_dot . u, I w' = M) and of the cell.
+  auto half_kick = [&] {
+    for (int k = 0; k < n; ++k)
+      p.velocity[k] += 0.5 * dt *
+                       (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
+    if (frictional)
+      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
+    if (stress_control)
+      for (int ax = 0; ax < 3; ++ax) {
+        double& e = p.cell.strain_rate[ax];
+        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
+      }
   };
 
   auto last_progress = t0;
@@ -209,17 +224,7 @@ DemSummary DemSolver::run(Packing& p) {
       sum.message = "step budget (" + std::to_string(opt_.max_steps) + ") used up";
       break;
     }
-    // Half kick of grains and cell.
-    for (int k = 0; k < n; ++k) {
-      p.velocity[k] += 0.5 * dt * (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
-    }
-    if (frictional)
-      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
-    if (stress_control)
-      for (int ax = 0; ax < 3; ++ax) {
-        double& e = p.cell.strain_rate[ax];
-        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
-      }
+    half_kick();
     // Drift: fluctuating motion, then the affine map of positions and cell.
     double vmax2 = 0.0;
     const Vec3 g = (Vec3::Ones() + dt * p.cell.strain_rate);
@@ -232,7 +237,6 @@ DemSummary DemSolver::run(Packing& p) {
     // Rebuild when a pair might have come within reach unseen: relative motion of two
     // grains (2 travel) plus the affine change of the longest listed pair.
     const double strain = (p.cell.length.cwiseQuotient(build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
-    double rmax = *std::max_element(p.radius.begin(), p.radius.end());
     if (2.0 * travel + (2.0 * rmax + skin) * strain >= skin) {
       for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
       pairs_.rebuild(p, skin);
@@ -241,15 +245,7 @@ DemSummary DemSolver::run(Packing& p) {
       ++sum.rebuilds;
     }
     compute_forces(p, dt, (step + 1) % opt_.check_interval == 0);
-    for (int k = 0; k < n; ++k)
-      p.velocity[k] += 0.5 * dt * (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
-    if (frictional)
-      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
-    if (stress_control)
-      for (int ax = 0; ax < 3; ++ax) {
-        double& e = p.cell.strain_rate[ax];
-        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
-      }
+    half_kick();
     ++step;
     sim_time += dt;
     dt = time_step();

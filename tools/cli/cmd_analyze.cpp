@@ -1,9 +1,18 @@
-// granpack analyze: measure a state (section II.C-D quantities and residuals).
+// granpack analyze: measure a state (section II.C-D quantities and residuals), and on
+// request the per-state distributions of section III: P(f), g(r), z^I(h) and z^II(h).
 #include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
 #include <memory>
 
+#include "analysis/elastic_energy.hpp"
+#include "analysis/force_distribution.hpp"
+#include "analysis/gap_coordination.hpp"
+#include "analysis/pair_correlation.hpp"
 #include "commands.hpp"
 #include "io/state_io.hpp"
+#include "model/errors.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -14,15 +23,35 @@ struct AnalyzeArgs {
   double pressure = 0.0;
   bool json = false;
   AnalysisOptions analysis;
+  std::string pf_file, gr_file, zh_file, pushed_file;
+  double phi0 = 0.0;
+  ForceDistributionOptions pf;
+  PairCorrelationOptions gr;
+  GapCoordinationOptions zh;
+  RattlerPushOptions push;
 };
+
+// Opens `path` for writing; InputError naming the file on failure.
+std::ofstream open_csv(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write " + path);
+  out.precision(10);
+  return out;
+}
+
+void close_csv(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (!out) throw InputError("cannot write " + path);
+}
 }  // namespace
 
 Command add_analyze(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   CLI::App* sub = app.add_subcommand(
       "analyze",
-      "Measure a state: Phi, z, z*, x0 (rattlers), Z(2), M1, M2, stress and the "
-      "equilibrium residuals of its elastic contact forces.");
+      "Measure a state: Phi, z, z*, x0 (rattlers), Z(2), M1, M2, w~ and Z~(5/3) "
+      "(eqs. 12-13), stress and the equilibrium residuals of its elastic contact forces; "
+      "optionally P(f), g(r), z^I(h) and z^II(h) as CSV tables.");
   sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--pressure,-p", args->pressure,
@@ -34,12 +63,103 @@ Command add_analyze(CLI::App& app) {
   sub->add_option("--tol-energy", args->analysis.criteria.tol_energy, "eps_E of the test")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--json", args->json, "Print the result as JSON");
+
+  sub->add_option("--pf", args->pf_file,
+                  "Write the normal force distribution P(f), f = N/<N> over the backbone "
+                  "contacts, as CSV (f_center,density,count); density integrates to 1");
+  sub->add_option("--pf-bin", args->pf.bin_width, "Bin width of P(f), in <N>")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--pf-max", args->pf.f_max, "Centre of the last P(f) bin, in <N>")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--gr", args->gr_file,
+                  "Write the pair correlation g(r) of the centres as CSV "
+                  "(r,r_star,g,count,cumulative), r in mean diameters a");
+  sub->add_option("--gr-rmax", args->gr.r_max,
+                  "Largest r of g(r), in a (must be < half the shortest cell length)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--gr-dr", args->gr.bin_width, "Bin width of g(r), in a")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--phi0", args->phi0,
+                  "Phi0 of the rescalings r* = r (Phi/Phi0)^(1/3) (--gr) and "
+                  "h* = (Phi/Phi0)^(1/3) (a + h) - a (--zh, adds an h_star column); "
+                  "default: no rescaling")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--zh", args->zh_file,
+                  "Write the gap-dependent coordination numbers as CSV (h,zI,zII[,h_star]), "
+                  "h in a; zII after pushing the rattlers against the backbone");
+  sub->add_option("--zh-max", args->zh.h_max, "Largest gap h of z(h), in a")
+      ->capture_default_str()->check(CLI::Range(1e-9, 10.0));
+  sub->add_option("--zh-step", args->zh.h_step, "Grid step of z(h), in a")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--push-rattlers", args->pushed_file,
+                  "Write the state with every rattler pushed against the backbone in a random "
+                  "direction (the z^II configuration) to this state file");
+  sub->add_option("--push-seed", args->push.seed, "Seed of the random push directions")
+      ->capture_default_str();
+
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Packing p = read_state(args->input);
-    const StateReport r = analyze_state(p, args->pressure, args->analysis);
-    print_result(r, nullptr, args->json,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const ContactForces forces = compute_static_forces(p);
+    const StateReport r = analyze_state(p, forces, args->pressure, args->analysis);
+    const Backbone backbone = find_backbone(p, forces, args->analysis.backbone);
+    const ElasticEnergy energy = elastic_energy(p, forces, backbone);
+
+    if (!args->pf_file.empty()) {
+      const ForceDistribution d = force_distribution(forces, backbone, args->pf);
+      std::ofstream out = open_csv(args->pf_file);
+      out << "f_center,density,count\n";
+      for (const ForceHistogramBin& b : d.bins)
+        out << b.f_center << ',' << b.density << ',' << b.count << '\n';
+      close_csv(out, args->pf_file);
+    }
+    if (!args->gr_file.empty()) {
+      PairCorrelationOptions o = args->gr;
+      o.phi0 = args->phi0;
+      const PairCorrelation g = pair_correlation(p, o);
+      std::ofstream out = open_csv(args->gr_file);
+      out << "r,r_star,g,count,cumulative\n";
+      for (const PairCorrelationBin& b : g.bins)
+        out << b.r << ',' << b.r_star << ',' << b.g << ',' << b.count << ',' << b.cumulative << '\n';
+      close_csv(out, args->gr_file);
+    }
+    if (!args->zh_file.empty() || !args->pushed_file.empty()) {
+      const RattlerPushResult pushed = push_rattlers(p, backbone, args->push);
+      if (!args->pushed_file.empty()) write_state(pushed.packing, args->pushed_file);
+      if (!args->zh_file.empty()) {
+        GapCoordinationOptions o = args->zh;
+        o.phi0 = args->phi0;
+        const GapCoordination z1 = gap_coordination(p, o), z2 = gap_coordination(pushed.packing, o);
+        std::ofstream out = open_csv(args->zh_file);
+        out << "h,zI,zII" << (o.phi0 > 0.0 ? ",h_star" : "") << '\n';
+        for (std::size_t k = 0; k < z1.h.size(); ++k) {
+          out << z1.h[k] << ',' << z1.z[k] << ',' << z2.z[k];
+          if (o.phi0 > 0.0) out << ',' << z1.h_star[k];
+          out << '\n';
+        }
+        close_csv(out, args->zh_file);
+      }
+      std::fprintf(stderr,
+                   "rattlers pushed: %d, stable with 3 contacts: %d, unsettled: %d, "
+                   "rattler-rattler contacts: %d\n",
+                   pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
+                   pushed.n_rattler_contacts);
+    }
+
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (args->json) {
+      nlohmann::json j = to_json(r);
+      j["steps"] = 0;
+      j["wall_seconds"] = wall;
+      j["w_tilde"] = energy.w_tilde;
+      j["Z53_tilde"] = energy.Z53_tilde;
+      std::cout << j.dump(2) << std::endl;
+    } else {
+      print_result(r, nullptr, false, wall);
+      std::printf("elastic energy: w~ = %.6g (E~ a^3 per grain), Z~(5/3) = %.6g, W_el = %.6g J\n",
+                  energy.w_tilde, energy.Z53_tilde, energy.W_el_joule);
+    }
     return kExitOk;
   };
 }
