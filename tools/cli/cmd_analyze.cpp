@@ -123,8 +123,10 @@ Command add_analyze(CLI::App& app) {
         out << b.r << ',' << b.r_star << ',' << b.g << ',' << b.count << ',' << b.cumulative << '\n';
       close_csv(out, args->gr_file);
     }
-    if (!args->zh_file.empty() || !args->pushed_file.empty()) {
-      const RattlerPushResult pushed = push_rattlers(p, backbone, args->push);
+    RattlerPushResult pushed;
+    const bool push = !args->zh_file.empty() || !args->pushed_file.empty();
+    if (push) {
+      pushed = push_rattlers(p, backbone, args->push);
       if (!args->pushed_file.empty()) write_state(pushed.packing, args->pushed_file);
       if (!args->zh_file.empty()) {
         GapCoordinationOptions o = args->zh;
@@ -139,11 +141,6 @@ Command add_analyze(CLI::App& app) {
         }
         close_csv(out, args->zh_file);
       }
-      std::fprintf(stderr,
-                   "rattlers pushed: %d, stable with 3 contacts: %d, unsettled: %d, "
-                   "rattler-rattler contacts: %d\n",
-                   pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
-                   pushed.n_rattler_contacts);
     }
 
     const double wall =
@@ -154,11 +151,21 @@ Command add_analyze(CLI::App& app) {
       j["wall_seconds"] = wall;
       j["w_tilde"] = energy.w_tilde;
       j["Z53_tilde"] = energy.Z53_tilde;
+      if (push) {
+        j["pushed_rattlers"] = pushed.n_rattlers;
+        j["pushed_stable"] = pushed.n_stable;
+        j["pushed_unsettled"] = pushed.n_unsettled;
+      }
       std::cout << j.dump(2) << std::endl;
     } else {
       print_result(r, nullptr, false, wall);
       std::printf("elastic energy: w~ = %.6g (E~ a^3 per grain), Z~(5/3) = %.6g, W_el = %.6g J\n",
                   energy.w_tilde, energy.Z53_tilde, energy.W_el_joule);
+      if (push)
+        std::printf("rattlers pushed: %d, stable with 3 contacts: %d, unsettled: %d, "
+                    "rattler-rattler contacts: %d\n",
+                    pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
+                    pushed.n_rattler_contacts);
     }
     return kExitOk;
   };

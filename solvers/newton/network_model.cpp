@@ -1,0 +1,362 @@
+#include "newton/network_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact/hertz_mindlin.hpp"
+
+namespace granpack {
+
+NetworkModel::NetworkModel(const Packing& p, double pressure, double skin)
+    : pressure_(pressure) {
+  diameter_ = p.mean_diameter();
+  skin_ = skin * diameter_;
+  max_radius_ = p.size() ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
+  frictional_ = p.material.friction > 0.0;
+  law_.modulus = p.material.effective_modulus();
+  law_.tangential_ratio = p.material.tangential_ratio();
+  law_.friction = p.material.friction;
+  rotation_.assign(p.size(), Vec3::Zero());
+  force_.assign(p.size(), Vec3::Zero());
+  moment_.assign(p.size(), Vec3::Zero());
+  std::vector<char> all(p.size(), 1);
+  set_active(all, p.size() ? 0 : -1);
+}
+
+void NetworkModel::rebuild_if_needed(const Packing& p) {
+  const int n = p.size();
+  bool rebuild = static_cast<int>(build_position_.size()) != n;
+  if (!rebuild) {
+    const Vec3 g = p.cell.length.cwiseQuotient(build_length_);
+    const double strain = (g - Vec3::Ones()).cwiseAbs().maxCoeff();
+    double disp2 = 0.0;
+    for (int k = 0; k < n; ++k)
+      disp2 = std::max(disp2, (p.position[k] - build_position_[k].cwiseProduct(g)).squaredNorm());
+    rebuild = 2.0 * std::sqrt(disp2) + (2.0 * max_radius_ + skin_) * strain >= skin_;
+  }
+  if (!rebuild) return;
+  list_.build(p.position, p.radius, p.cell, skin_);
+  build_position_ = p.position;
+  build_length_ = p.cell.length;
+  const std::size_t m = list_.size();
+  state_.assign(m, ContactState{});
+  pair_start_.assign(m, -1);
+  adj_start_.assign(n + 1, 0);
+  for (std::size_t c = 0; c < m; ++c) {
+    ++adj_start_[list_.first()[c] + 1];
+    ++adj_start_[list_.second()[c] + 1];
+  }
+  for (int k = 0; k < n; ++k) adj_start_[k + 1] += adj_start_[k];
+  adj_.assign(2 * m, 0);
+  std::vector<int> fill(adj_start_.begin(), adj_start_.end() - 1);
+  for (std::size_t c = 0; c < m; ++c) {
+    adj_[fill[list_.first()[c]]++] = static_cast<int>(c);
+    adj_[fill[list_.second()[c]]++] = static_cast<int>(c);
+  }
+}
+
+IncrementStart& NetworkModel::start_of(int i, int j, const Vec3& r, const Vec3& n) {
+  const auto key = ContactStore::key(i, j);
+  auto it = start_index_.find(key);
+  if (it != start_index_.end()) return starts_[it->second];
+  IncrementStart s;  // a contact closing during the increment: no force history yet
+  s.n0 = n;
+  s.r0 = r;
+  start_index_.emplace(key, static_cast<int>(starts_.size()));
+  starts_.push_back(s);
+  return starts_.back();
+}
+
+void NetworkModel::begin_increment(const Packing& p) {
+  starts_.clear();
+  start_index_.clear();
+  std::fill(rotation_.begin(), rotation_.end(), Vec3::Zero());
+  build_position_.clear();
+  rebuild_if_needed(p);
+  std::unordered_map<std::uint64_t, std::size_t> history;
+  if (frictional_) {
+    history.reserve(p.contacts.size());
+    for (std::size_t c = 0; c < p.contacts.size(); ++c)
+      history.emplace(ContactStore::key(p.contacts.i[c], p.contacts.j[c]), c);
+  }
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    const int a = list_.first()[c], b = list_.second()[c];
+    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    const double d = r.norm();
+    const double h = p.radius[a] + p.radius[b] - d;
+    if (h <= 0.0 || d == 0.0) continue;
+    const Vec3 n = r / d;
+    IncrementStart s;
+    s.n0 = n;
+    s.r0 = r;
+    s.h0 = h;
+    if (frictional_) {
+      auto it = history.find(ContactStore::key(a, b));
+      // The same rotation onto the current normal as compute_static_forces: the
+      // increment starts from the forces `analyze` sees.
+      if (it != history.end() && p.contacts.overlap[it->second] > 0.0)
+        s.t0 = rotate_tangential(p.contacts.tangential_force[it->second],
+                                 p.contacts.normal[it->second], n, 0.0);
+      const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
+      const double limit = law_.friction * hertz_normal_force(law_.modulus, rstar, h);
+      if (s.t0.norm() >= (1.0 - 1e-9) * limit) s.status = SlipStatus::Slip;
+    }
+    start_index_.emplace(ContactStore::key(a, b), static_cast<int>(starts_.size()));
+    starts_.push_back(s);
+  }
+}
+
+void NetworkModel::set_active(const std::vector<char>& active, int pinned) {
+  const int n = static_cast<int>(active.size());
+  active_ = active;
+  ydof_.assign(n, -1);
+  tdof_.assign(n, -1);
+  int next = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!active_[k]) continue;
+    if (k != pinned) {
+      ydof_[k] = next;
+      next += 3;
+    }
+    if (frictional_) {
+      tdof_[k] = next;
+      next += 3;
+    }
+  }
+  edof_ = next;
+  n_dofs_ = next + 3;
+}
+
+void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
+  rebuild_if_needed(p);
+  const int n = p.size();
+  const double a = diameter_;
+  std::fill(force_.begin(), force_.end(), Vec3::Zero());
+  std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
+  Mat3 s = Mat3::Zero();
+  touching_ = sliding_ = 0;
+  double hsum = 0.0;
+  triplets_.clear();
+  const Vec3 inv_len = p.cell.length.cwiseInverse();
+
+  ContactJacobian J;
+  Eigen::Matrix<double, 9, 15> G;
+  Eigen::Matrix<double, 15, 15> D;
+  int idx[15];
+  double scale[15];
+  for (int q = 0; q < 3; ++q) scale[q] = scale[3 + q] = 1.0;
+  for (int q = 6; q < 12; ++q) scale[q] = 1.0 / a;
+  for (int q = 0; q < 3; ++q) scale[12 + q] = inv_len[q];
+  const int nloc = frictional_ ? 15 : 9;  // mu = 0: [y_i, y_j, e] only
+  auto local = [&](int q) { return frictional_ || q < 6 ? q : q + 6; };
+
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    const int i = list_.first()[c], j = list_.second()[c];
+    const Vec3 r = p.cell.minimum_image(p.position[j] - p.position[i]);
+    const double rs = p.radius[i] + p.radius[j];
+    const double d2 = r.squaredNorm();
+    if (d2 >= rs * rs || d2 == 0.0) {
+      state_[c].touching = false;
+      pair_start_[c] = -1;
+      continue;
+    }
+    const Vec3 n_ij = r / std::sqrt(d2);
+    IncrementStart& st = start_of(i, j, r, n_ij);
+    pair_start_[c] = static_cast<int>(&st - starts_.data());
+    law_.eff_radius = p.radius[i] * p.radius[j] / rs;
+    const ContactState cs = evaluate_contact(law_, p.radius[i], p.radius[j], r, rotation_[i],
+                                             rotation_[j], st, with_stiffness ? &J : nullptr);
+    state_[c] = cs;
+    if (!cs.touching) {
+      pair_start_[c] = -1;
+      continue;
+    }
+    ++touching_;
+    if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
+    hsum += cs.overlap;
+    force_[j] += cs.force;
+    force_[i] -= cs.force;
+    moment_[i] += cs.moment_i;
+    moment_[j] += cs.moment_j;
+    s.noalias() += cs.force * r.transpose();
+    if (!with_stiffness) continue;
+
+    // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de.
+    const auto Jr = J.block<9, 3>(0, 0);
+    G.block<9, 3>(0, 0) = -Jr;
+    G.block<9, 3>(0, 3) = Jr;
+    G.block<9, 3>(0, 6) = J.block<9, 3>(0, 3);
+    G.block<9, 3>(0, 9) = J.block<9, 3>(0, 6);
+    G.block<9, 3>(0, 12) = Jr * r.asDiagonal();
+    // d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i (M_i),
+    // theta_j (M_j), e_a (F_a r_a).
+    D.block<3, 15>(0, 0) = -G.topRows<3>();
+    D.block<3, 15>(3, 0) = G.topRows<3>();
+    D.block<3, 15>(6, 0) = G.middleRows<3>(3);
+    D.block<3, 15>(9, 0) = G.bottomRows<3>();
+    D.block<3, 15>(12, 0) = r.asDiagonal() * G.topRows<3>();
+    for (int q = 0; q < 3; ++q) {  // + F_a dr_a / d(y_i, y_j, e_a)
+      D(12 + q, q) -= cs.force[q];
+      D(12 + q, 3 + q) += cs.force[q];
+      D(12 + q, 12 + q) += cs.force[q] * r[q];
+    }
+    for (int q = 0; q < 3; ++q) {
+      idx[q] = ydof_[i] < 0 ? -1 : ydof_[i] + q;
+      idx[3 + q] = ydof_[j] < 0 ? -1 : ydof_[j] + q;
+      idx[6 + q] = tdof_[i] < 0 ? -1 : tdof_[i] + q;
+      idx[9 + q] = tdof_[j] < 0 ? -1 : tdof_[j] + q;
+      idx[12 + q] = edof_ + q;
+    }
+    for (int lr = 0; lr < nloc; ++lr) {
+      const int row = local(lr);
+      if (idx[row] < 0) continue;
+      for (int lc = 0; lc < nloc; ++lc) {
+        const int col = local(lc);
+        if (idx[col] < 0) continue;
+        const double v = D(row, col);
+        if (v != 0.0) triplets_.emplace_back(idx[row], idx[col], -v * scale[row] * scale[col]);
+      }
+    }
+  }
+  const double vol = p.cell.volume();
+  stress_ = 0.5 * (s + s.transpose()) / vol;
+  mean_overlap_ = touching_ ? hsum / touching_ : 0.0;
+
+  residual_.setZero(n_dofs_);
+  for (int k = 0; k < n; ++k) {
+    if (ydof_[k] >= 0) residual_.segment<3>(ydof_[k]) = force_[k];
+    if (tdof_[k] >= 0) residual_.segment<3>(tdof_[k]) = moment_[k] / a;
+  }
+  Vec3 fe;
+  for (int q = 0; q < 3; ++q) {
+    fe[q] = vol * (stress_(q, q) - pressure_);  // Omega (sigma_aa - P), N m
+    residual_[edof_ + q] = fe[q] * inv_len[q];
+  }
+  if (with_stiffness) {
+    // d[(1 + e) o F_k]/de at e = 0, and d[Omega (sigma_aa - P) / (1 + e_a)]/de beyond the
+    // contact terms: -P Omega (every b) - Omega (sigma_aa - P) (b = a).
+    for (int k = 0; k < n; ++k) {
+      if (ydof_[k] < 0) continue;
+      for (int q = 0; q < 3; ++q)
+        if (force_[k][q] != 0.0)
+          triplets_.emplace_back(ydof_[k] + q, edof_ + q, -force_[k][q] * inv_len[q]);
+    }
+    for (int q = 0; q < 3; ++q)
+      for (int b = 0; b < 3; ++b)
+        triplets_.emplace_back(edof_ + q, edof_ + b,
+                               (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b]);
+    stiffness_.resize(n_dofs_, n_dofs_);
+    stiffness_.setFromTriplets(triplets_.begin(), triplets_.end());
+  }
+  EquilibriumCriteria crit;
+  report_ = check_equilibrium(p, force_, moment_, stress_, pressure_, crit);
+  report_.kinetic_energy = 0.0;
+}
+
+ContactForces NetworkModel::contact_forces() const {
+  ContactForces f;
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    const ContactState& s = state_[c];
+    if (!s.touching) continue;
+    f.i.push_back(list_.first()[c]);
+    f.j.push_back(list_.second()[c]);
+    f.normal.push_back(s.normal);
+    f.overlap.push_back(s.overlap);
+    f.branch.push_back(s.normal);  // direction only; not used by find_backbone
+    f.normal_force.push_back(s.normal_force);
+    f.tangential.push_back(s.tangential);
+  }
+  return f;
+}
+
+void NetworkModel::apply_step(Packing& p, const Eigen::VectorXd& dq, double t) {
+  const double a = diameter_;
+  Vec3 e;
+  for (int q = 0; q < 3; ++q) e[q] = t * dq[edof_ + q] / p.cell.length[q];
+  const Vec3 g = Vec3::Ones() + e;
+  for (int k = 0; k < p.size(); ++k) {
+    Vec3 x = p.position[k];
+    if (ydof_[k] >= 0) x += t * dq.segment<3>(ydof_[k]);
+    if (tdof_[k] >= 0) rotation_[k] += (t / a) * dq.segment<3>(tdof_[k]);
+    p.position[k] = x.cwiseProduct(g);
+  }
+  p.cell.length = p.cell.length.cwiseProduct(g);
+}
+
+void NetworkModel::apply_affine(Packing& p, const Vec3& strain) {
+  const Vec3 g = Vec3::Ones() + strain;
+  for (auto& x : p.position) x = x.cwiseProduct(g);
+  p.cell.length = p.cell.length.cwiseProduct(g);
+}
+
+void NetworkModel::save(const Packing& p, Snapshot& s) const {
+  s.position = p.position;
+  s.rotation = rotation_;
+  s.length = p.cell.length;
+}
+
+void NetworkModel::restore(Packing& p, const Snapshot& s) {
+  p.position = s.position;
+  rotation_ = s.rotation;
+  p.cell.length = s.length;
+}
+
+bool NetworkModel::free_grain(Packing& p, int k, double margin) {
+  rebuild_if_needed(p);
+  for (int iter = 0; iter < 100; ++iter) {
+    Vec3 move = Vec3::Zero();
+    bool touching = false;
+    for (int q = adj_start_[k]; q < adj_start_[k + 1]; ++q) {
+      const int c = adj_[q];
+      const int other = list_.first()[c] == k ? list_.second()[c] : list_.first()[c];
+      const Vec3 r = p.cell.minimum_image(p.position[other] - p.position[k]);
+      const double d = r.norm();
+      const double h = p.radius[k] + p.radius[other] - d;
+      if (h <= 0.0 || d == 0.0) continue;
+      touching = true;
+      move -= (h + margin) * r / d;
+    }
+    if (!touching) return true;
+    p.position[k] += move;
+  }
+  return false;
+}
+
+int NetworkModel::update_statuses() {
+  if (!frictional_) return 0;
+  constexpr double eta = 1e-9;  // dead band: a contact exactly on the cone keeps its status
+  int changed = 0;
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    if (pair_start_[c] < 0) continue;
+    IncrementStart& st = starts_[pair_start_[c]];
+    const double trial = state_[c].trial.norm();
+    const double limit = law_.friction * state_[c].normal_force;
+    if (st.status == SlipStatus::Stick && trial > (1.0 + eta) * limit) {
+      st.status = SlipStatus::Slip;
+      ++changed;
+    } else if (st.status == SlipStatus::Slip && trial < (1.0 - eta) * limit) {
+      st.status = SlipStatus::Stick;
+      ++changed;
+    }
+  }
+  return changed;
+}
+
+void NetworkModel::commit(Packing& p) {
+  p.contacts.clear();
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    const ContactState& s = state_[c];
+    if (!s.touching) continue;
+    p.contacts.push_back(list_.first()[c], list_.second()[c],
+                         frictional_ ? s.tangential : Vec3(Vec3::Zero()), s.normal, s.overlap);
+  }
+  for (int k = 0; k < p.size(); ++k) {
+    p.velocity[k].setZero();
+    p.angular_velocity[k].setZero();
+    p.position[k] = p.cell.wrap(p.position[k]);
+  }
+  p.cell.strain_rate.setZero();
+  p.pressure = pressure_;
+}
+
+}  // namespace granpack

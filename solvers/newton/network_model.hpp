@@ -1,0 +1,142 @@
+#pragma once
+// The contact network of a packing as a nonlinear system for Newton's method: unknowns,
+// residual (out-of-balance generalised forces) and its exact Jacobian (the stiffness).
+//
+// Unknowns, relative to the current configuration (re-referenced after every step):
+//   y_k      displacement of active grain k, m           (3 per active grain; the pinned
+//                                                         grain's are fixed: translations)
+//   theta_k  rotation of active grain k, rad             (3 per active grain, mu > 0 only)
+//   e_a      cell strain, x -> (1 + e) o (x + y), L_a -> (1 + e_a) L_a   (3)
+// Residual: the generalised forces f = -dH/dq for mu = 0 (H = W_el + P Omega):
+//   f_y,k = (1 + e) o F_k,  f_theta,k = M_k,  f_e,a = Omega (sigma_aa - P) / (1 + e_a),
+// with F_k, M_k the net contact force and moment on k and sigma the static stress
+// (eq. (5) without kinetic term: a quasistatic state has no velocities). The same
+// definition serves mu > 0 (then f is no gradient and the stiffness is unsymmetric).
+// Stiffness K = -df/dq at q = 0, i.e. the normal (K_N n n), geometric (-N/d P_n),
+// tangential stick/slip (contact_linearization.hpp) and cell coupling terms.
+//
+// Scaling (units, and the conditioning of the linear solves): the solver works with
+//   q~ = (y, a theta, L_a e_a)   (all lengths, m),   f~ = (f_y, f_theta / a, f_e,a / L_a)
+// (all forces, N), K~ = -df~/dq~ = S^-1 K S^-1, which keeps K~ symmetric when K is.
+//
+// Friction is incremental (contact_linearization.hpp): begin_increment() freezes the
+// history (T0, n0, h0, r0) of every touching contact and zeroes the grain rotations;
+// statuses stay fixed until update_statuses(); commit() writes the tangential forces,
+// normals and overlaps of the current state into packing.contacts, so that analyze and a
+// following DEM run see the same forces.
+#include <Eigen/Sparse>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "analysis/equilibrium.hpp"
+#include "contact/neighbor_list.hpp"
+#include "contact/static_forces.hpp"
+#include "model/packing.hpp"
+#include "newton/contact_linearization.hpp"
+
+namespace granpack {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+class NetworkModel {
+ public:
+  // skin: neighbour-search skin, in mean diameters.
+  NetworkModel(const Packing& packing, double pressure, double skin);
+
+  void set_pressure(double pressure) { pressure_ = pressure; }
+  double pressure() const { return pressure_; }
+  bool frictional() const { return frictional_; }
+
+  // Freezes the history at the current configuration (see above). Statuses: slip for
+  // contacts whose stored force is on the Coulomb cone (|T| >= (1 - 1e-9) mu N).
+  void begin_increment(const Packing& packing);
+
+  // Unknowns: grains with active[k] != 0; `pinned` (an active grain) keeps its
+  // translations fixed (removes the 3 translation modes). Inactive grains follow the
+  // affine map of the cell.
+  void set_active(const std::vector<char>& active, int pinned);
+  const std::vector<char>& active() const { return active_; }
+  int dofs() const { return n_dofs_; }
+  // First dof of y_k / theta_k (-1 when fixed or absent), first cell dof (= dofs() - 3).
+  int translation_dof(int k) const { return ydof_[k]; }
+  int rotation_dof(int k) const { return tdof_[k]; }
+  int cell_dof() const { return edof_; }
+
+  // Contacts, residual f~ and (when asked) K~ at the current configuration.
+  void evaluate(const Packing& packing, bool with_stiffness);
+  const Eigen::VectorXd& residual() const { return residual_; }
+  const SparseMatrix& stiffness() const { return stiffness_; }
+  // Residuals of the paper's criteria over all grains (velocities taken as zero), in
+  // P a^2, P a^3 and relative stress; kinetic energy 0.
+  const EquilibriumReport& report() const { return report_; }
+  double mean_stress() const { return stress_.trace() / 3.0; }
+  double mean_overlap() const { return mean_overlap_; }
+  int touching() const { return touching_; }
+  int sliding() const { return sliding_; }
+  // The current touching contacts as ContactForces rows (for find_backbone).
+  ContactForces contact_forces() const;
+
+  // q~ += scale * dq~ (sizes: dofs()). Rotations accumulate in the increment.
+  void apply_step(Packing& packing, const Eigen::VectorXd& dq, double scale);
+  // Affine strain of every grain and of the cell: x -> (1 + e) o x, L -> (1 + e) o L.
+  void apply_affine(Packing& packing, const Vec3& strain);
+  // Snapshot of what apply_step changes (line search).
+  struct Snapshot {
+    std::vector<Vec3> position, rotation;
+    Vec3 length;
+  };
+  void save(const Packing& packing, Snapshot& s) const;
+  void restore(Packing& packing, const Snapshot& s);
+
+  // Moves grain k, which must not be active, out of contact with its neighbours (a
+  // rattler carries no force). Returns false if it could not be freed.
+  bool free_grain(Packing& packing, int k, double margin);
+
+  // Return mapping between passes: stick -> slip where |T_tr| > mu N, slip -> stick where
+  // |T_tr| < mu N. Uses the last evaluate(). Returns the number of changes.
+  int update_statuses();
+
+  // Writes the history of the current state into packing.contacts (rows sorted by
+  // (i, j)), zeroes velocities and the strain rate, folds positions into the cell.
+  void commit(Packing& packing);
+
+ private:
+  void rebuild_if_needed(const Packing& packing);
+  IncrementStart& start_of(int i, int j, const Vec3& r, const Vec3& n);
+
+  double pressure_;
+  double skin_;           // m
+  double diameter_;       // mean diameter a, m
+  double max_radius_;
+  bool frictional_;
+  ContactLaw law_;
+
+  NeighborList list_;
+  std::vector<Vec3> build_position_;
+  Vec3 build_length_;
+  std::vector<int> adj_start_, adj_;  // candidate pairs of each grain (CSR, pair indices)
+
+  std::unordered_map<std::uint64_t, int> start_index_;
+  std::vector<IncrementStart> starts_;
+  std::vector<Vec3> rotation_;  // Theta_k since the increment start, rad
+
+  std::vector<char> active_;
+  std::vector<int> ydof_, tdof_;  // first dof of y_k / theta_k, -1 when fixed
+  int edof_ = 0;
+  int n_dofs_ = 0;
+
+  // per candidate pair, last evaluation
+  std::vector<ContactState> state_;
+  std::vector<int> pair_start_;  // index into starts_ (-1: not touching)
+  std::vector<Vec3> force_, moment_;
+  Mat3 stress_ = Mat3::Zero();
+  Eigen::VectorXd residual_;
+  SparseMatrix stiffness_;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  EquilibriumReport report_;
+  double mean_overlap_ = 0.0;
+  int touching_ = 0, sliding_ = 0;
+};
+
+}  // namespace granpack

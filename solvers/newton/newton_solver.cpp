@@ -1,0 +1,268 @@
+#include "newton/newton_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "analysis/backbone.hpp"
+#include "model/errors.hpp"
+#include "newton/network_model.hpp"
+
+namespace granpack {
+
+void NewtonOptions::validate() const {
+  require_range("pressure", pressure, 0.0, INFINITY, false);
+  require_range("tol_force", tol_force, 0.0, 1.0, false);
+  require_range("max_iterations", max_iterations, 1.0, 1e6 + 1, true);
+  require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
+  require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
+  require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
+  require_range("armijo", armijo, 0.0, 0.5, false);
+  require_range("skin", skin, 0.0, 1.0 + 1e-12, false);
+  require_range("rattler_margin", rattler_margin, 0.0, 1.0 + 1e-12, false);
+}
+
+NewtonSolver::NewtonSolver(NewtonOptions options) : opt_(std::move(options)) {
+  opt_.validate();
+}
+
+namespace {
+
+bool converged(const EquilibriumReport& r, double tol, bool frictional) {
+  return r.max_force_residual < tol && r.stress_error < tol &&
+         (!frictional || r.max_moment_residual < tol);
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+}  // namespace
+
+NewtonSummary NewtonSolver::run(Packing& p) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  p.validate();
+  NewtonSummary sum;
+  const int n = p.size();
+  const double P = opt_.pressure;
+  const double a = p.mean_diameter();
+  for (int k = 0; k < n; ++k) {
+    p.velocity[k].setZero();
+    p.angular_velocity[k].setZero();
+  }
+  p.cell.strain_rate.setZero();
+
+  NetworkModel model(p, P, opt_.skin);
+  SparseSolver solver(opt_.linear_solver);
+  const bool frictional = model.frictional();
+  const double mu = p.material.friction;
+  const bool symmetric = !frictional;  // mu = 0: enthalpy Hessian
+
+  model.begin_increment(p);
+  model.evaluate(p, false);
+  ++sum.residual_evaluations;
+  double P0 = model.mean_stress();
+  if (!(P0 > 0.0)) P0 = P;
+  const double decades = std::abs(std::log10(P / P0));
+  const int n_inc =
+      decades < 1e-6 ? 1 : std::max(1, static_cast<int>(std::ceil(decades * opt_.increments_per_decade - 1e-9)));
+
+  std::vector<char> active;
+  std::vector<int> degree;
+  Eigen::VectorXd dq;
+  NetworkModel::Snapshot snap;
+  SparseMatrix shifted, identity;
+
+  // Backbone of the current contacts (every touching pair counts); rattlers are moved
+  // out of contact. Returns true when grains moved or the unknowns changed.
+  auto update_active = [&]() {
+    const ContactForces cf = model.contact_forces();
+    BackboneOptions bo;
+    bo.relative_threshold = 0.0;
+    const Backbone bb = find_backbone(cf, n, mu, bo);
+    active.assign(n, 0);
+    degree.assign(n, 0);
+    for (std::size_t c = 0; c < cf.size(); ++c) {
+      ++degree[cf.i[c]];
+      ++degree[cf.j[c]];
+    }
+    int pinned = -1;
+    for (int k = 0; k < n; ++k) {
+      active[k] = !bb.is_rattler[k];
+      if (active[k] && (pinned < 0 || degree[k] > degree[pinned])) pinned = k;
+    }
+    bool moved = false;
+    const double margin = opt_.rattler_margin * std::max(model.mean_overlap(), 1e-12 * a);
+    for (int k = 0; k < n; ++k)
+      if (!active[k] && degree[k] > 0) {
+        model.free_grain(p, k, margin);
+        moved = true;
+      }
+    sum.rattlers = bb.n_rattlers;
+    if (active == model.active()) return moved;
+    model.set_active(active, pinned);
+    return true;
+  };
+
+  auto finish = [&](Termination t, const std::string& msg) {
+    sum.termination = t;
+    sum.message = msg;
+  };
+
+  bool failed = false;
+  for (int inc = 1; inc <= n_inc && !failed; ++inc) {
+    const double Pk = inc == n_inc ? P : P0 * std::pow(P / P0, static_cast<double>(inc) / n_inc);
+    ++sum.increments;
+    if (inc > 1) model.begin_increment(p);
+    model.set_pressure(Pk);
+    // Affine predictor: the mean overlap scales as P^(2/3) (Hertz), h -> h - e d, d ~ a.
+    model.evaluate(p, false);
+    ++sum.residual_evaluations;
+    const double Pc = model.mean_stress();
+    if (Pc > 0.0 && model.mean_overlap() > 0.0) {
+      const double dh = model.mean_overlap() * (std::pow(Pk / Pc, 2.0 / 3.0) - 1.0);
+      model.apply_affine(p, Vec3::Constant(-dh / a));
+    }
+
+    int iterations = 0;
+    long passes = 0;
+    for (;;) {
+      if (opt_.interrupted && opt_.interrupted()) {
+        finish(Termination::Interrupted, "interrupted");
+        failed = true;
+        break;
+      }
+      model.evaluate(p, false);
+      ++sum.residual_evaluations;
+      if (update_active()) {
+        model.evaluate(p, false);
+        ++sum.residual_evaluations;
+      }
+      const EquilibriumReport rep = model.report();
+      if (!std::isfinite(rep.max_force_residual) || !std::isfinite(rep.stress_error)) {
+        finish(Termination::NumericalFailure, "non-finite residual");
+        failed = true;
+        break;
+      }
+      const bool done = converged(rep, opt_.tol_force, frictional);
+      // Return mapping once the iterate is close: fewer passes than waiting for full
+      // convergence, and always once more at convergence.
+      if (frictional && (done || rep.max_force_residual < 1e-6)) {
+        const int changed = model.update_statuses();
+        if (changed > 0) {
+          ++passes;
+          ++sum.status_passes;
+          if (passes > opt_.max_status_passes) {
+            finish(Termination::NoConvergence,
+                   "stick/slip statuses did not settle in " + std::to_string(opt_.max_status_passes) +
+                       " passes (increment " + std::to_string(inc) + ")");
+            failed = true;
+            break;
+          }
+          continue;
+        }
+      }
+      if (done) break;
+      if (iterations >= opt_.max_iterations) {
+        finish(Termination::NoConvergence,
+               "no convergence in " + std::to_string(opt_.max_iterations) +
+                   " iterations (increment " + std::to_string(inc) + ", force residual " +
+                   fmt(rep.max_force_residual) + " P a^2)");
+        failed = true;
+        break;
+      }
+      ++iterations;
+      ++sum.iterations;
+      model.evaluate(p, true);
+      ++sum.residual_evaluations;
+      const Eigen::VectorXd f = model.residual();
+      const double phi0 = 0.5 * f.squaredNorm();
+      const SparseMatrix& K = model.stiffness();
+      const double diag_scale = K.diagonal().cwiseAbs().mean();
+      // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
+      const double hbar = std::max(model.mean_overlap(), 1e-12 * a);
+      const int nd = model.dofs();
+      bool accepted = false;
+      bool factorized = false;
+      static const double kShifts[] = {0.0, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2};
+      for (double shift : kShifts) {
+        ++sum.factorizations;
+        bool ok;
+        if (shift == 0.0) {
+          ok = solver.factorize(K, symmetric);
+        } else {
+          identity.resize(nd, nd);
+          identity.setIdentity();
+          shifted = K + (shift * diag_scale) * identity;
+          ok = solver.factorize(shifted, symmetric);
+        }
+        sum.linear_solver = solver.backend();
+        if (!ok || !solver.solve(f, dq)) continue;
+        factorized = true;
+        double step_max = 0.0;
+        for (int q = 0; q < nd - 3; ++q) step_max = std::max(step_max, std::abs(dq[q]));
+        double cap = step_max > hbar ? hbar / step_max : 1.0;
+        for (int q = nd - 3; q < nd; ++q) {
+          const double lim = hbar * p.cell.length[q - (nd - 3)] / a;
+          if (std::abs(dq[q]) * cap > lim) cap = lim / std::abs(dq[q]);
+        }
+        model.save(p, snap);
+        double t = cap;
+        for (int b = 0; b <= opt_.max_backtracks; ++b) {
+          model.apply_step(p, dq, t);
+          model.evaluate(p, false);
+          ++sum.residual_evaluations;
+          const double phi = 0.5 * model.residual().squaredNorm();
+          if (std::isfinite(phi) && phi <= (1.0 - 2.0 * opt_.armijo * t) * phi0) {
+            accepted = true;
+            break;
+          }
+          model.restore(p, snap);
+          t *= 0.5;
+        }
+        if (accepted) break;
+      }
+      if (!accepted) {
+        model.evaluate(p, false);
+        ++sum.residual_evaluations;
+        const EquilibriumReport r = model.report();
+        if (factorized && r.max_force_residual < 1e-7 && r.stress_error < 1e-7) {
+          finish(Termination::NoConvergence,
+                 "line search stalled at force residual " + fmt(r.max_force_residual) +
+                     " P a^2, stress error " + fmt(r.stress_error) + " (round-off level)");
+        } else {
+          sum.lost_rigidity = true;
+          finish(Termination::NumericalFailure,
+                 std::string("network lost rigidity: ") +
+                     (factorized ? "no descent step" : "singular stiffness matrix") +
+                     " even with a Levenberg-Marquardt shift (increment " +
+                     std::to_string(inc) + ", force residual " + fmt(r.max_force_residual) +
+                     " P a^2)");
+        }
+        failed = true;
+        break;
+      }
+    }
+    model.evaluate(p, false);
+    ++sum.residual_evaluations;
+    model.commit(p);
+  }
+  p.pressure = P;
+  sum.residual = model.report();
+  sum.sliding = model.sliding();
+  if (!failed) {
+    finish(Termination::Converged,
+           "converged: force residual " + fmt(sum.residual.max_force_residual) +
+               " P a^2, stress error " + fmt(sum.residual.stress_error) + " in " +
+               std::to_string(sum.iterations) + " iterations, " + std::to_string(sum.increments) +
+               " increment(s)");
+  }
+  sum.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace granpack

@@ -1,0 +1,91 @@
+#pragma once
+// Quasistatic equilibrium at pressure P by Newton's method on the contact network
+// (network_model.hpp): tight equilibria (residuals 1e-10 and below) that DEM approaches
+// only slowly.
+//
+// Procedure:
+//   - the change from the state's current mean stress P0 to P is split into increments
+//     (geometric in P, `increments_per_decade`; one when P0 ~ P). Each increment starts
+//     with an affine predictor (the strain that scales the mean overlap as P^(2/3)), then
+//     Newton iterations with the stick/slip statuses fixed; statuses are then updated by
+//     return mapping and the increment continued until they are consistent (mu > 0);
+//   - rattlers: grains outside the backbone (find_backbone, every touching contact
+//     counted) are no unknowns; they are moved just out of contact (they carry no force,
+//     Phi and the backbone are unchanged); the backbone is recomputed whenever the
+//     contact set changes (contacts open and close during the iterations);
+//   - rigid-body modes: the translations are removed by fixing the displacement of one
+//     backbone grain (the net internal force vanishes identically, so its balance
+//     follows from the others'); the cell has no rotation (diagonal cell);
+//   - every step is bounded (|y| <= mean overlap) and guarded by a backtracking (Armijo)
+//     line search on |f~|^2 / 2;
+//   - a failed factorisation (singular, or indefinite for CHOLMOD) is retried with a
+//     Levenberg-Marquardt shift; when no shift gives a descent step the network has lost
+//     rigidity: Termination::NumericalFailure with `lost_rigidity` set, and the caller
+//     (relax, --solver auto) hands back to DEM.
+#include <functional>
+#include <string>
+
+#include "dem/dem_options.hpp"
+#include "model/packing.hpp"
+#include "newton/sparse_solver.hpp"
+
+namespace granpack {
+
+struct NewtonOptions {
+  // Target pressure P, Pa. Required (> 0).
+  double pressure = 0.0;
+  // Convergence: every force component < tol_force P a^2, every moment component
+  // < tol_force P a^3, |sigma_aa - P|/P < tol_force. Range (0, 1).
+  double tol_force = 1e-10;
+  // Newton iterations per increment (all status passes together). Range [1, 1e6].
+  int max_iterations = 200;
+  // Return-mapping passes per increment (mu > 0). Range [1, 1e6].
+  int max_status_passes = 50;
+  // Pressure increments per decade of |log10(P/P0)|. Range (0, 1000].
+  double increments_per_decade = 4.0;
+  // Backtracking halvings per line search. Range [0, 60].
+  int max_backtracks = 30;
+  // Armijo constant c in |f(q + t d)|^2 <= (1 - 2 c t) |f(q)|^2. Range (0, 0.5).
+  double armijo = 1e-4;
+  // Neighbour-search skin, in mean diameters. Range (0, 1].
+  double skin = 0.1;
+  // Back-end of the linear solves (sparse_solver.hpp).
+  LinearSolverKind linear_solver = LinearSolverKind::Auto;
+  // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
+  double rattler_margin = 0.01;
+  // Stops when this returns true (checked once per iteration).
+  std::function<bool()> interrupted;
+
+  void validate() const;  // throws InputError naming the field, its value and the range
+};
+
+struct NewtonSummary {
+  Termination termination = Termination::NoConvergence;
+  std::string message;
+  bool lost_rigidity = false;  // singular / indefinite stiffness with no descent
+  long iterations = 0;         // Newton iterations (linear solves accepted or not)
+  long factorizations = 0;
+  long residual_evaluations = 0;
+  int increments = 0;
+  long status_passes = 0;      // return-mapping updates that changed some status
+  int rattlers = 0;            // grains outside the backbone at the end
+  int sliding = 0;             // contacts with slip status at the end
+  std::string linear_solver;   // back-end of the last factorisation
+  double wall_seconds = 0.0;
+  EquilibriumReport residual;  // of the final state (static forces; no velocities)
+  bool equilibrium() const { return termination == Termination::Converged; }
+};
+
+class NewtonSolver {
+ public:
+  explicit NewtonSolver(NewtonOptions options);  // validates
+
+  // Moves `packing` to equilibrium at options.pressure. Leaves the packing in its last
+  // state, history written (velocities zero), whatever the termination.
+  NewtonSummary run(Packing& packing);
+
+ private:
+  NewtonOptions opt_;
+};
+
+}  // namespace granpack

@@ -1,0 +1,115 @@
+#include "newton/sparse_solver.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+
+#include "model/errors.hpp"
+
+#ifdef GRANPACK_HAVE_SUITESPARSE
+#include <Eigen/CholmodSupport>
+#include <Eigen/UmfPackSupport>
+#endif
+
+namespace granpack {
+
+LinearSolverKind linear_solver_from_string(const std::string& s) {
+  if (s == "auto") return LinearSolverKind::Auto;
+  if (s == "cholmod") return LinearSolverKind::Cholmod;
+  if (s == "umfpack") return LinearSolverKind::Umfpack;
+  if (s == "eigen-ldlt") return LinearSolverKind::EigenLdlt;
+  if (s == "eigen-lu") return LinearSolverKind::EigenLu;
+  throw InputError("linear_solver = '" + s +
+                   "': must be one of auto, cholmod, umfpack, eigen-ldlt, eigen-lu");
+}
+
+std::string to_string(LinearSolverKind k) {
+  switch (k) {
+    case LinearSolverKind::Auto: return "auto";
+    case LinearSolverKind::Cholmod: return "cholmod";
+    case LinearSolverKind::Umfpack: return "umfpack";
+    case LinearSolverKind::EigenLdlt: return "eigen-ldlt";
+    case LinearSolverKind::EigenLu: return "eigen-lu";
+  }
+  return "?";
+}
+
+bool have_suitesparse() {
+#ifdef GRANPACK_HAVE_SUITESPARSE
+  return true;
+#else
+  return false;
+#endif
+}
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+struct SparseSolver::Impl {
+  LinearSolverKind active = LinearSolverKind::Auto;
+#ifdef GRANPACK_HAVE_SUITESPARSE
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod;
+  Eigen::UmfPackLU<SpMat> umfpack;
+#endif
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
+  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+};
+
+SparseSolver::SparseSolver(LinearSolverKind kind) : kind_(kind), impl_(new Impl) {
+  if (!have_suitesparse() &&
+      (kind == LinearSolverKind::Cholmod || kind == LinearSolverKind::Umfpack))
+    throw InputError("linear_solver = '" + to_string(kind) +
+                     "': not available (built without SuiteSparse); use auto, eigen-ldlt "
+                     "or eigen-lu");
+}
+
+SparseSolver::~SparseSolver() = default;
+
+bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
+  LinearSolverKind k = kind_;
+  if (k == LinearSolverKind::Auto) {
+    if (have_suitesparse())
+      k = symmetric ? LinearSolverKind::Cholmod : LinearSolverKind::Umfpack;
+    else
+      k = symmetric ? LinearSolverKind::EigenLdlt : LinearSolverKind::EigenLu;
+  }
+  if (!symmetric && (k == LinearSolverKind::Cholmod || k == LinearSolverKind::EigenLdlt))
+    throw InputError("linear_solver = '" + to_string(k) +
+                     "': needs a symmetric matrix (mu = 0); use umfpack or eigen-lu");
+  impl_->active = k;
+  backend_ = to_string(k);
+  switch (k) {
+#ifdef GRANPACK_HAVE_SUITESPARSE
+    case LinearSolverKind::Cholmod:
+      impl_->cholmod.compute(K);
+      return impl_->cholmod.info() == Eigen::Success;
+    case LinearSolverKind::Umfpack:
+      impl_->umfpack.compute(K);
+      return impl_->umfpack.info() == Eigen::Success;
+#endif
+    case LinearSolverKind::EigenLdlt: {
+      impl_->ldlt.compute(K);
+      if (impl_->ldlt.info() != Eigen::Success) return false;
+      // LDL^T without pivoting: a zero or non-finite pivot means a singular matrix.
+      const auto& dv = impl_->ldlt.vectorD();
+      for (int q = 0; q < dv.size(); ++q)
+        if (!(std::abs(dv[q]) > 0.0) || !std::isfinite(dv[q])) return false;
+      return true;
+    }
+    default:
+      impl_->lu.compute(K);
+      return impl_->lu.info() == Eigen::Success;
+  }
+}
+
+bool SparseSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  switch (impl_->active) {
+#ifdef GRANPACK_HAVE_SUITESPARSE
+    case LinearSolverKind::Cholmod: x = impl_->cholmod.solve(b); break;
+    case LinearSolverKind::Umfpack: x = impl_->umfpack.solve(b); break;
+#endif
+    case LinearSolverKind::EigenLdlt: x = impl_->ldlt.solve(b); break;
+    default: x = impl_->lu.solve(b); break;
+  }
+  return x.size() == b.size() && x.allFinite();
+}
+
+}  // namespace granpack

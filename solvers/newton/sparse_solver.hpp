@@ -1,0 +1,42 @@
+#pragma once
+// Sparse direct solvers behind one switch (STYLE.md 7): CHOLMOD (symmetric positive
+// definite: mu = 0 stiffness), UMFPACK (unsymmetric: friction), with Eigen's own
+// SimplicialLDLT / SparseLU as fallbacks when SuiteSparse is not built in.
+#include <Eigen/Sparse>
+#include <memory>
+#include <string>
+
+namespace granpack {
+
+enum class LinearSolverKind { Auto, Cholmod, Umfpack, EigenLdlt, EigenLu };
+LinearSolverKind linear_solver_from_string(const std::string& s);  // throws InputError
+std::string to_string(LinearSolverKind k);
+bool have_suitesparse();
+
+class SparseSolver {
+ public:
+  // Auto: CHOLMOD for symmetric systems, UMFPACK otherwise (Eigen's solvers without
+  // SuiteSparse). An explicit kind is used for every system; Cholmod/EigenLdlt on an
+  // unsymmetric matrix is an InputError at factorize().
+  explicit SparseSolver(LinearSolverKind kind);
+  ~SparseSolver();
+  SparseSolver(const SparseSolver&) = delete;
+  SparseSolver& operator=(const SparseSolver&) = delete;
+
+  // Factorises K (square, column-major). `symmetric`: K is symmetric (and the solver may
+  // read only one triangle). Returns false when the factorisation fails: singular, or
+  // not positive definite for CHOLMOD's LL^T (the matrix is then indefinite).
+  bool factorize(const Eigen::SparseMatrix<double>& K, bool symmetric);
+  // x = K^-1 b with the last successful factorisation; false on failure or non-finite x.
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  // Back-end of the last factorisation ("cholmod", "umfpack", "eigen-ldlt", "eigen-lu").
+  const std::string& backend() const { return backend_; }
+
+ private:
+  struct Impl;
+  LinearSolverKind kind_;
+  std::unique_ptr<Impl> impl_;
+  std::string backend_;
+};
+
+}  // namespace granpack

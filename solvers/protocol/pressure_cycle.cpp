@@ -1,0 +1,96 @@
+#include "protocol/pressure_cycle.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "analysis/state_report.hpp"
+#include "model/errors.hpp"
+#include "protocol/cycle_energy.hpp"
+
+namespace granpack {
+
+std::string to_string(Branch b) { return b == Branch::Up ? "up" : "down"; }
+
+std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
+  require_range("p0", p0, 0.0, INFINITY, false);
+  require_range("pmax", pmax, 0.0, INFINITY, false);
+  require_range("factor", factor, 1.0, INFINITY, false);
+  if (pmax < p0)
+    throw InputError("pmax = " + std::to_string(pmax) + " Pa: must be >= P0 = " +
+                     std::to_string(p0) + " Pa");
+  constexpr double kSnap = 1e-9;  // relative
+  std::vector<double> up{p0};
+  if (std::fabs(pmax - p0) > kSnap * pmax) {
+    for (int k = 1;; ++k) {
+      const double p = p0 * std::pow(factor, k);
+      if (std::fabs(p - pmax) <= kSnap * pmax || p > pmax) {
+        up.push_back(pmax);
+        break;
+      }
+      up.push_back(p);
+    }
+  } else {
+    up[0] = p0;
+  }
+  std::vector<CycleLevel> levels;
+  for (double p : up) levels.push_back({static_cast<int>(levels.size()), Branch::Up, p});
+  for (int k = static_cast<int>(up.size()) - 2; k >= 0; --k)
+    levels.push_back({static_cast<int>(levels.size()), Branch::Down, up[k]});
+  return levels;
+}
+
+void CycleOptions::validate() const {
+  if (initial_pressure > 0.0) require_range("pmin", initial_pressure, 0.0, INFINITY, false);
+  require_range("pmax", max_pressure, 0.0, INFINITY, false);
+  require_range("factor", factor, 1.0, INFINITY, false);
+  require_range("imax_up", inertia_up, 0.0, 1.0, false);
+  require_range("imax_down", inertia_down, 0.0, 1.0, false);
+  require_range("mu", friction, 0.0, INFINITY, true);
+  DemOptions d = dem;
+  d.pressure = max_pressure;  // set per level; any valid value checks the rest
+  d.validate();
+}
+
+CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSummary& summary,
+                  double wall_seconds) {
+  const ContactForces forces = compute_static_forces(packing);
+  const StateReport rep = analyze_state(packing, forces, level.pressure, {}, &summary.residual);
+  const Backbone backbone = find_backbone(packing, forces);
+  const ContactEnergy energy = contact_energy(packing, forces, backbone);
+  CycleRow r;
+  r.level = level;
+  r.kappa = reduced_stiffness(packing.material, level.pressure);  // eq. (6)
+  r.phi = rep.phi;
+  r.z = rep.z;
+  r.z_star = rep.z_star;
+  r.x0 = rep.x0;
+  r.Z2 = rep.forces.Z2;
+  r.M1 = rep.forces.M1;
+  r.M2 = rep.forces.M2;
+  r.w_tilde = energy.w_tilde;
+  r.Z53_tilde = energy.Z53_tilde;
+  r.max_force_residual = summary.residual.max_force_residual;
+  r.steps = summary.dem_steps + summary.iterations;
+  r.wall_seconds = wall_seconds;
+  return r;
+}
+
+LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& o) {
+  o.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  packing.material.friction = o.friction;
+  RelaxOptions ro;
+  ro.solver = o.solver;
+  ro.dem = o.dem;
+  ro.dem.pressure = level.pressure;
+  ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
+  ro.dem.cell_control = CellControl::Stress;
+  LevelOutcome out;
+  out.summary = relax(packing, ro);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.row = make_row(packing, level, out.summary, wall);
+  return out;
+}
+
+}  // namespace granpack

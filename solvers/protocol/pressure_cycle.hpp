@@ -1,0 +1,86 @@
+#pragma once
+// The isotropic pressure cycle of paper section III.A: P goes P0 -> Pmax -> P0 in steps of
+// a factor sqrt(10), and every level is an equilibrium state by the paper's four criteria
+// (analysis/equilibrium.hpp), reached by relax() (solvers/relax) with the strain rate
+// bounded by I <= I_max (eq. (8)): 1e-3 on the way up, 1e-4 on the way down.
+//
+// Levels (cycle_levels):
+//   level 0        P0, branch up: the input relaxed at P0 once mu is set (mu = 0.3 for
+//                  every quasistatic step: "the lubricant ceases to operate", sec. III.A)
+//   levels 1..K    P0 f^k, branch up, for P0 f^k < Pmax; the top level K is Pmax itself
+//                  (a last P0 f^k within 1e-9 relative of Pmax is snapped to Pmax; if the
+//                  grid misses Pmax, Pmax is added as a shorter last step)
+//   levels K+1..2K the up pressures below Pmax in reverse order, branch down, ending at
+//                  P0: down levels have exactly the up pressures, so that Delta Phi_irr(P)
+//                  (eq. (14)) compares states at equal P.
+// This file does one level in memory; protocol/cycle_run.hpp runs a whole cycle into a
+// directory (table, states, resume).
+#include <string>
+#include <vector>
+
+#include "dem/dem_options.hpp"
+#include "model/packing.hpp"
+#include "relax/relaxer.hpp"
+
+namespace granpack {
+
+enum class Branch { Up, Down };
+std::string to_string(Branch b);  // "up", "down"
+
+struct CycleLevel {
+  int index = 0;
+  Branch branch = Branch::Up;
+  double pressure = 0.0;  // Pa
+};
+
+// Throws InputError unless 0 < p0 <= pmax and factor > 1.
+std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor);
+
+struct CycleOptions {
+  // P0, Pa. <= 0: the input state's pressure (Packing::pressure).
+  double initial_pressure = 0.0;
+  // Pmax, Pa. Paper: 100 MPa (kappa ~ 84); shorter A cycles to 0.316 and 1 MPa.
+  double max_pressure = 1e8;
+  // Ratio of successive levels. Paper: sqrt(10).
+  double factor = 3.1622776601683795;
+  // Bounds on the inertia number I, eq. (8), on the up and down branches. Paper: 1e-3 and
+  // 1e-4 (1e-5 down for D).
+  double inertia_up = 1e-3;
+  double inertia_down = 1e-4;
+  // Friction coefficient of every level, level 0 included. Paper: 0.3; 0 gives the A0
+  // series.
+  double friction = 0.3;
+  // Back-end of the per-level relaxation (relax/relaxer.hpp).
+  SolverKind solver = SolverKind::Dem;
+  // Criteria, step budget, time step, cell parameters, progress and interrupt hooks;
+  // pressure, inertia_max and cell_control are set per level.
+  DemOptions dem;
+  void validate() const;  // throws InputError
+};
+
+// One row of the cycle table (docs/cycle.md). pressure and kappa are the level's target
+// P and (E~/P)^(2/3); the rest is measured on the equilibrated state.
+struct CycleRow {
+  CycleLevel level;
+  double kappa = 0, phi = 0, z = 0, z_star = 0, x0 = 0, Z2 = 0, M1 = 0, M2 = 0;
+  double w_tilde = 0, Z53_tilde = 0;  // eqs. (12)-(13), protocol/cycle_energy.hpp
+  double max_force_residual = 0;      // max force component, in P a^2
+  long steps = 0;                     // DEM steps + quasistatic iterations of the level
+  double wall_seconds = 0;
+};
+
+struct LevelOutcome {
+  CycleRow row;
+  RelaxSummary summary;
+};
+
+// Sets mu = options.friction on `packing` and relaxes it to equilibrium at the level's
+// pressure, I bounded by the branch's inertia bound. The packing is left in its last
+// state whatever the outcome; the row is filled in every case.
+LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& options);
+
+// The row of a state already at the level (residuals and cost from `summary`).
+CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSummary& summary,
+                  double wall_seconds);
+
+}  // namespace granpack

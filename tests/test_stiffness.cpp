@@ -1,0 +1,197 @@
+// The Newton stiffness K~ = -df~/dq~ (solvers/newton/network_model.hpp) against central
+// finite differences of the generalised forces, block by block (STYLE.md 9).
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "approx.hpp"
+#include "lattice.hpp"
+#include "newton/network_model.hpp"
+
+using namespace granpack;
+
+namespace {
+
+constexpr double kDiameter = 1e-3;
+constexpr double kPressure = 1e6;
+
+// A compressed FCC lattice, positions jittered so that no contact is degenerate.
+Packing jittered_lattice(double friction, unsigned seed) {
+  Packing p = test::fcc_lattice(2, kDiameter, 0.998 * kDiameter);
+  p.material.friction = friction;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& x : p.position) x += 2e-5 * kDiameter * Vec3(u(rng), u(rng), u(rng));
+  return p;
+}
+
+Eigen::VectorXd random_step(int n, double size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd v(n);
+  for (int q = 0; q < n; ++q) v[q] = size * u(rng);
+  return v;
+}
+
+// Generalised forces f~(q) at q = t e_col from the current reference (network_model.hpp):
+// f~_y = (1 + e) o F, f~_theta = M / a, f~_e = Omega (sigma - P) / L_new.
+Eigen::VectorXd forces_at(NetworkModel& m, Packing& p, int col, double t) {
+  NetworkModel::Snapshot snap;
+  m.save(p, snap);
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(m.dofs());
+  dq[col] = 1.0;
+  Vec3 e = Vec3::Zero();
+  if (col >= m.cell_dof()) e[col - m.cell_dof()] = t / p.cell.length[col - m.cell_dof()];
+  m.apply_step(p, dq, t);
+  m.evaluate(p, false);
+  Eigen::VectorXd f = m.residual();
+  for (int k = 0; k < p.size(); ++k)
+    if (m.translation_dof(k) >= 0)
+      for (int q = 0; q < 3; ++q) f[m.translation_dof(k) + q] *= 1.0 + e[q];
+  m.restore(p, snap);
+  return f;
+}
+
+Eigen::MatrixXd fd_stiffness(NetworkModel& m, Packing& p, double step) {
+  const int nd = m.dofs();
+  Eigen::MatrixXd K(nd, nd);
+  for (int c = 0; c < nd; ++c)
+    K.col(c) = -(forces_at(m, p, c, step) - forces_at(m, p, c, -step)) / (2.0 * step);
+  m.evaluate(p, true);
+  return K;
+}
+
+struct Blocks {
+  std::vector<int> y, theta, e;
+};
+Blocks dof_blocks(const NetworkModel& m, int n) {
+  Blocks b;
+  for (int k = 0; k < n; ++k) {
+    for (int q = 0; q < 3; ++q) {
+      if (m.translation_dof(k) >= 0) b.y.push_back(m.translation_dof(k) + q);
+      if (m.rotation_dof(k) >= 0) b.theta.push_back(m.rotation_dof(k) + q);
+    }
+  }
+  for (int q = 0; q < 3; ++q) b.e.push_back(m.cell_dof() + q);
+  return b;
+}
+
+// max |A - B| over rows x cols, relative to max |B| over the same block (0 if B = 0).
+double block_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const std::vector<int>& rows,
+                   const std::vector<int>& cols, double* scale = nullptr) {
+  double err = 0.0, ref = 0.0;
+  for (int r : rows)
+    for (int c : cols) {
+      err = std::max(err, std::abs(A(r, c) - B(r, c)));
+      ref = std::max(ref, std::abs(B(r, c)));
+    }
+  if (scale) *scale = ref;
+  return ref > 0.0 ? err / ref : err;
+}
+
+double overlap_of(const Packing& p) { return 0.002 * kDiameter; }
+
+}  // namespace
+
+TEST_CASE("stiffness: frictionless normal, geometric and cell blocks match finite differences") {
+  Packing p = jittered_lattice(0.0, 1);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  REQUIRE(m.touching() == 6 * p.size());
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+  const Blocks b = dof_blocks(m, p.size());
+  CHECK(b.theta.empty());  // mu = 0: no rotations
+  double s = 0.0;
+  CHECK(block_error(K, Kfd, b.y, b.y) < 1e-6);  // K_N n n - (N/d) P_n
+  CHECK(block_error(K, Kfd, b.y, b.e) < 1e-6);  // cell coupling
+  CHECK(block_error(K, Kfd, b.e, b.y) < 1e-6);
+  CHECK(block_error(K, Kfd, b.e, b.e, &s) < 1e-6);
+  CHECK(s > 0.0);
+  // The geometric term is what makes the y-y block differ from sum K_N n n: check it is
+  // resolved, i.e. the FD agreement is better than its size.
+  // mu = 0: the stiffness is the enthalpy Hessian, symmetric.
+  CHECK((K - K.transpose()).cwiseAbs().maxCoeff() < 1e-9 * K.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("stiffness: the geometric term -N/d (I - n n) is resolved by the finite differences") {
+  // One axis stretched: normal forces stay large while the check isolates the transverse
+  // response of a single pair row.
+  Packing p = jittered_lattice(0.0, 2);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+  // Rebuild the normal-only part sum K_N n n^T for grain 1's diagonal block and compare the
+  // geometric remainder with finite differences.
+  const ContactForces cf = m.contact_forces();
+  const int g = 1;
+  Mat3 kn = Mat3::Zero(), geo = Mat3::Zero();
+  for (std::size_t c = 0; c < cf.size(); ++c) {
+    if (cf.i[c] != g && cf.j[c] != g) continue;
+    const Vec3& n = cf.normal[c];
+    const double h = cf.overlap[c];
+    const double d = kDiameter - h;
+    const double KN = p.material.effective_modulus() * std::sqrt(0.25 * kDiameter * h);
+    kn += KN * n * n.transpose();
+    geo -= cf.normal_force[c] / d * (Mat3::Identity() - n * n.transpose());
+  }
+  const int r = m.translation_dof(g);
+  REQUIRE(r >= 0);
+  const Mat3 Kg = K.block<3, 3>(r, r), Kgfd = Kfd.block<3, 3>(r, r);
+  CHECK((Kg - kn - geo).cwiseAbs().maxCoeff() < 1e-9 * kn.cwiseAbs().maxCoeff());
+  CHECK((Kgfd - kn - geo).cwiseAbs().maxCoeff() < 0.05 * geo.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations match finite differences") {
+  Packing p = jittered_lattice(0.3, 3);
+  NetworkModel m(p, kPressure, 0.1);
+  // First increment: a random displacement and rotation builds tangential forces.
+  m.begin_increment(p);
+  m.evaluate(p, false);
+  m.apply_step(p, random_step(m.dofs(), 2e-3 * overlap_of(p), 7), 1.0);
+  m.evaluate(p, false);
+  m.commit(p);
+  // Second increment, moved again: T0 != 0, r0 != r, Theta != 0, K_T scaling.
+  m.begin_increment(p);
+  m.evaluate(p, false);
+  m.apply_step(p, random_step(m.dofs(), 1e-3 * overlap_of(p), 8), 1.0);
+  m.evaluate(p, true);
+  REQUIRE(m.sliding() == 0);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+  const Blocks b = dof_blocks(m, p.size());
+  CHECK(b.theta.size() == 3u * p.size());
+  CHECK(block_error(K, Kfd, b.y, b.y) < 1e-6);
+  CHECK(block_error(K, Kfd, b.y, b.theta) < 1e-6);
+  CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-6);
+  CHECK(block_error(K, Kfd, b.theta, b.theta) < 1e-6);
+  CHECK(block_error(K, Kfd, b.y, b.e) < 1e-6);
+  CHECK(block_error(K, Kfd, b.theta, b.e) < 1e-6);
+  CHECK(block_error(K, Kfd, b.e, b.e) < 1e-6);
+  CHECK(block_error(K, Kfd, b.e, b.theta) < 1e-6);
+}
+
+TEST_CASE("stiffness: sliding contacts (consistent tangent on the cone) match finite differences") {
+  Packing p = jittered_lattice(0.02, 4);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, false);
+  m.apply_step(p, random_step(m.dofs(), 0.05 * overlap_of(p), 9), 1.0);
+  m.evaluate(p, false);
+  CHECK(m.update_statuses() > 0);
+  m.evaluate(p, true);
+  REQUIRE(m.sliding() > 0);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+  const Blocks b = dof_blocks(m, p.size());
+  std::vector<int> all(m.dofs());
+  for (int q = 0; q < m.dofs(); ++q) all[q] = q;
+  CHECK(block_error(K, Kfd, all, all) < 1e-6);
+  CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-6);
+  // Sliding makes the stiffness unsymmetric.
+  CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-6 * K.cwiseAbs().maxCoeff());
+}
