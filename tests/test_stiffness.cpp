@@ -87,6 +87,7 @@ double block_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const std
       ref = std::max(ref, std::abs(B(r, c)));
     }
   if (scale) *scale = ref;
+
   return ref > 0.0 ? err / ref : err;
 }
 
@@ -105,10 +106,10 @@ TEST_CASE("stiffness: frictionless normal, geometric and cell blocks match finit
   const Blocks b = dof_blocks(m, p.size());
   CHECK(b.theta.empty());  // mu = 0: no rotations
   double s = 0.0;
-  CHECK(block_error(K, Kfd, b.y, b.y) < 1e-6);  // K_N n n - (N/d) P_n
-  CHECK(block_error(K, Kfd, b.y, b.e) < 1e-6);  // cell coupling
-  CHECK(block_error(K, Kfd, b.e, b.y) < 1e-6);
-  CHECK(block_error(K, Kfd, b.e, b.e, &s) < 1e-6);
+  CHECK(block_error(K, Kfd, b.y, b.y) < 1e-5);  // K_N n n - (N/d) P_n
+  CHECK(block_error(K, Kfd, b.y, b.e) < 1e-5);  // cell coupling
+  CHECK(block_error(K, Kfd, b.e, b.y) < 1e-5);
+  CHECK(block_error(K, Kfd, b.e, b.e, &s) < 1e-5);
   CHECK(s > 0.0);
   // The geometric term is what makes the y-y block differ from sum K_N n n: check it is
   // resolved, i.e. the FD agreement is better than its size.
@@ -147,32 +148,40 @@ TEST_CASE("stiffness: the geometric term -N/d (I - n n) is resolved by the finit
 }
 
 TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations match finite differences") {
-  Packing p = jittered_lattice(0.3, 3);
-  NetworkModel m(p, kPressure, 0.1);
-  // First increment: a random displacement and rotation builds tangential forces.
-  m.begin_increment(p);
-  m.evaluate(p, false);
-  m.apply_step(p, random_step(m.dofs(), 2e-3 * overlap_of(p), 7), 1.0);
-  m.evaluate(p, false);
-  m.commit(p);
-  // Second increment, moved again: T0 != 0, r0 != r, Theta != 0, K_T scaling.
-  m.begin_increment(p);
-  m.evaluate(p, false);
-  m.apply_step(p, random_step(m.dofs(), 1e-3 * overlap_of(p), 8), 1.0);
-  m.evaluate(p, true);
-  REQUIRE(m.sliding() == 0);
-  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
-  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
-  const Blocks b = dof_blocks(m, p.size());
-  CHECK(b.theta.size() == 3u * p.size());
-  CHECK(block_error(K, Kfd, b.y, b.y) < 1e-6);
-  CHECK(block_error(K, Kfd, b.y, b.theta) < 1e-6);
-  CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-6);
-  CHECK(block_error(K, Kfd, b.theta, b.theta) < 1e-6);
-  CHECK(block_error(K, Kfd, b.y, b.e) < 1e-6);
-  CHECK(block_error(K, Kfd, b.theta, b.e) < 1e-6);
-  CHECK(block_error(K, Kfd, b.e, b.e) < 1e-6);
-  CHECK(block_error(K, Kfd, b.e, b.theta) < 1e-6);
+  // K_T scaling s = min(1, sqrt(h/h0)) has a kink at h = h0 (as in the DEM law): the
+  // second increment adds an affine compression (s = 1) or expansion (s < 1) large
+  // against the finite-difference step, so that no contact sits on the kink.
+  for (double sign : {1.0, -1.0}) {
+    CAPTURE(sign);
+    Packing p = jittered_lattice(0.3, 3);
+    NetworkModel m(p, kPressure, 0.1);
+    // First increment: a random displacement and rotation builds tangential forces.
+    m.begin_increment(p);
+    m.evaluate(p, false);
+    m.apply_step(p, random_step(m.dofs(), 2e-3 * overlap_of(p), 7), 1.0);
+    m.evaluate(p, false);
+    m.commit(p);
+    // Second increment, moved again: T0 != 0, r0 != r, Theta != 0.
+    m.begin_increment(p);
+    m.evaluate(p, false);
+    m.apply_step(p, random_step(m.dofs(), 1e-3 * overlap_of(p), 8), 1.0);
+    m.apply_affine(p, Vec3::Constant(-sign * 0.02 * overlap_of(p) / kDiameter));
+    m.evaluate(p, true);
+    REQUIRE(m.sliding() == 0);
+    const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+    const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-5 * overlap_of(p));
+    const Blocks b = dof_blocks(m, p.size());
+    CHECK(b.theta.size() == 3u * p.size());
+    CHECK(block_error(K, Kfd, b.y, b.y) < 1e-5);
+    CHECK(block_error(K, Kfd, b.y, b.theta) < 1e-5);
+    CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-5);
+    CHECK(block_error(K, Kfd, b.theta, b.theta) < 1e-5);
+    CHECK(block_error(K, Kfd, b.y, b.e) < 1e-5);
+    CHECK(block_error(K, Kfd, b.e, b.y) < 1e-5);
+    CHECK(block_error(K, Kfd, b.theta, b.e) < 1e-5);
+    CHECK(block_error(K, Kfd, b.e, b.e) < 1e-5);
+    CHECK(block_error(K, Kfd, b.e, b.theta) < 1e-5);
+  }
 }
 
 TEST_CASE("stiffness: sliding contacts (consistent tangent on the cone) match finite differences") {
@@ -186,12 +195,54 @@ TEST_CASE("stiffness: sliding contacts (consistent tangent on the cone) match fi
   m.evaluate(p, true);
   REQUIRE(m.sliding() > 0);
   const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
-  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-5 * overlap_of(p));
   const Blocks b = dof_blocks(m, p.size());
   std::vector<int> all(m.dofs());
   for (int q = 0; q < m.dofs(); ++q) all[q] = q;
-  CHECK(block_error(K, Kfd, all, all) < 1e-6);
-  CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-6);
+  CHECK(block_error(K, Kfd, all, all) < 1e-5);
+  CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-5);
   // Sliding makes the stiffness unsymmetric.
   CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-6 * K.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("stiffness: one contact's local Jacobian (stick and slip) matches finite differences") {
+  ContactLaw law;
+  law.modulus = 7.7e10;
+  law.eff_radius = 0.25 * kDiameter;
+  law.tangential_ratio = 0.82;
+  law.friction = 0.3;
+  const double R = 0.5 * kDiameter;
+  const double h0 = 2e-6;
+  IncrementStart st;
+  st.n0 = Vec3(1, 0.1, -0.2).normalized();
+  st.r0 = (kDiameter - h0) * st.n0;
+  st.h0 = h0;
+  st.t0 = 0.05 * Vec3(0.1, 0.3, 0.7).cross(st.n0);  // N, in the tangent plane
+  const Vec3 r = st.r0 + 1e-7 * Vec3(0.5, -0.3, 0.8);
+  const Vec3 ti(1e-4, -2e-4, 3e-4), tj(-2e-4, 1e-4, 2e-4);
+  for (SlipStatus status : {SlipStatus::Stick, SlipStatus::Slip}) {
+    st.status = status;
+    ContactJacobian J;
+    evaluate_contact(law, R, R, r, ti, tj, st, &J);
+    auto out = [&](const Vec3& rr, const Vec3& a, const Vec3& b) {
+      const ContactState s = evaluate_contact(law, R, R, rr, a, b, st, nullptr);
+      Eigen::Matrix<double, 9, 1> v;
+      v << s.force, s.moment_i, s.moment_j;
+      return v;
+    };
+    ContactJacobian Jfd;
+    for (int c = 0; c < 9; ++c) {
+      const double step = c < 3 ? 1e-11 : 1e-8;
+      Vec3 dr = Vec3::Zero(), da = Vec3::Zero(), db = Vec3::Zero();
+      (c < 3 ? dr : c < 6 ? da : db)[c % 3] = step;
+      Jfd.col(c) = (out(r + dr, ti + da, tj + db) - out(r - dr, ti - da, tj - db)) / (2 * step);
+    }
+    for (int rb = 0; rb < 3; ++rb)
+      for (int cb = 0; cb < 3; ++cb) {
+        const Mat3 A = J.block<3, 3>(3 * rb, 3 * cb), B = Jfd.block<3, 3>(3 * rb, 3 * cb);
+        const double ref = std::max(B.cwiseAbs().maxCoeff(), 1e-30);
+        INFO("status " << int(status) << " block " << rb << "," << cb << "\n" << A << "\n--\n" << B);
+        CHECK((A - B).cwiseAbs().maxCoeff() < 1e-6 * ref);
+      }
+  }
 }

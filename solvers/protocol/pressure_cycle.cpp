@@ -29,8 +29,6 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
       }
       up.push_back(p);
     }
-  } else {
-    up[0] = p0;
   }
   std::vector<CycleLevel> levels;
   for (double p : up) levels.push_back({static_cast<int>(levels.size()), Branch::Up, p});

@@ -14,5 +14,6 @@ using Command = std::function<int()>;
 Command add_relax(CLI::App& app);
 Command add_analyze(CLI::App& app);
 Command add_prepare(CLI::App& app);
+Command add_cycle(CLI::App& app);
 
 }  // namespace granpack::cli

@@ -1,0 +1,315 @@
+#include "protocol/cycle_run.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/state_io.hpp"
+#include "model/errors.hpp"
+
+namespace granpack {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& cycle_columns() {
+  static const std::vector<std::string> columns = {
+      "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
+      "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
+      "wall_seconds"};
+  return columns;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+std::string header_line() {
+  std::string h;
+  for (const auto& c : cycle_columns()) h += (h.empty() ? "" : ",") + c;
+  return h;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+std::string state_name(int level, const char* suffix = "") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "level-%03d%s.gps", level, suffix);
+  return buf;
+}
+
+// Row text fields -> JSON object keyed by column (numbers where they parse).
+nlohmann::json fields_json(const std::vector<std::string>& f) {
+  nlohmann::json j;
+  const auto& cols = cycle_columns();
+  for (std::size_t c = 0; c < cols.size() && c < f.size(); ++c) {
+    if (cols[c] == "branch") {
+      j[cols[c]] = f[c];
+      continue;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(f[c].c_str(), &end);
+    if (cols[c] == "level" || cols[c] == "steps")
+      j[cols[c]] = static_cast<long>(v);
+    else
+      j[cols[c]] = v;
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string format_cycle_row(const CycleRow& r) {
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.3f", r.wall_seconds);
+  std::string s = std::to_string(r.level.index) + "," + to_string(r.level.branch);
+  for (double v : {r.level.pressure, r.kappa, r.phi, r.z, r.z_star, r.x0, r.Z2, r.M1, r.M2,
+                   r.w_tilde, r.Z53_tilde, r.max_force_residual})
+    s += "," + fmt(v);
+  s += "," + std::to_string(r.steps) + "," + wall;
+  return s;
+}
+
+std::string file_digest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open " + path);
+  std::uint64_t h = 1469598103934665603ULL;
+  char buf[1 << 16];
+  while (in) {
+    in.read(buf, sizeof buf);
+    for (std::streamsize k = 0; k < in.gcount(); ++k) {
+      h ^= static_cast<unsigned char>(buf[k]);
+      h *= 1099511628211ULL;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError("cannot write " + tmp);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError("cannot write " + tmp);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError("cannot write " + path + ": " + ec.message());
+  }
+}
+
+nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
+  const DemOptions& d = o.dem;
+  return {{"input_digest", digest},
+          {"p0", p0},
+          {"pmax", o.max_pressure},
+          {"factor", o.factor},
+          {"imax_up", o.inertia_up},
+          {"imax_down", o.inertia_down},
+          {"mu", o.friction},
+          {"solver", to_string(o.solver)},
+          {"tol_force", d.criteria.tol_force},
+          {"tol_energy", d.criteria.tol_energy},
+          {"dt_fraction", d.time_step_fraction},
+          {"skin", d.skin},
+          {"cell_mass", d.cell_mass_factor},
+          {"cell_damping", d.cell_damping},
+          {"check_interval", d.check_interval},
+          {"quench_free_grains", d.quench_free_grains}};
+}
+
+std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  if (!in) throw InputError("cannot open " + csv_path);
+  std::string line;
+  std::vector<std::vector<std::string>> rows;
+  if (!std::getline(in, line)) return rows;  // empty file: no rows
+  if (line != header_line())
+    throw FileError(csv_path, 1, "header is not the cycle table's (" + header_line() + ")");
+  long lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    auto f = split_csv(line);
+    if (f.size() != cycle_columns().size())
+      throw FileError(csv_path, lineno,
+                      std::to_string(f.size()) + " fields, expected " +
+                          std::to_string(cycle_columns().size()));
+    rows.push_back(std::move(f));
+  }
+  return rows;
+}
+
+CycleRunResult run_cycle(const CycleRunOptions& ro) {
+  const CycleOptions& o = ro.cycle;
+  o.validate();
+  if (ro.out_dir.empty()) throw InputError("out: the cycle needs an output directory");
+  Packing input = read_state(ro.input);
+  const double p0 = o.initial_pressure > 0.0 ? o.initial_pressure : input.pressure;
+  if (!(p0 > 0.0))
+    throw InputError(ro.input + " records no pressure: give P0 (--pmin)");
+  const std::vector<CycleLevel> levels = cycle_levels(p0, o.max_pressure, o.factor);
+  const int n_levels = static_cast<int>(levels.size());
+  const nlohmann::json params = cycle_parameters(o, p0, file_digest(ro.input));
+
+  const fs::path dir(ro.out_dir), states = dir / "states";
+  const fs::path csv = dir / "cycle.csv", summary_path = dir / "summary.json";
+  std::error_code ec;
+  fs::create_directories(states, ec);
+  if (ec) throw InputError("cannot create " + states.string() + ": " + ec.message());
+
+  // A directory started before: the same parameters, or refuse.
+  if (fs::exists(summary_path)) {
+    nlohmann::json old;
+    try {
+      std::ifstream in(summary_path);
+      in >> old;
+    } catch (const std::exception& e) {
+      throw InputError(summary_path.string() + ": not a cycle summary (" + e.what() + ")");
+    }
+    const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
+    std::string diff;
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const bool same = was.contains(it.key()) && was[it.key()] == it.value();
+      if (!same)
+        diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
+                (was.contains(it.key()) ? was[it.key()].dump() : std::string("(none)")) +
+                " in " + dir.string() + ", " + it.value().dump() + " now";
+    }
+    if (!diff.empty())
+      throw InputError(dir.string() + " holds a cycle run with other parameters (" + diff +
+                       "): run with the same input and options to resume, or use another "
+                       "--out");
+  }
+
+  // Finished levels: consecutive rows from level 0 whose state file exists.
+  std::vector<std::string> lines;
+  std::vector<nlohmann::json> row_objects;
+  if (fs::exists(csv)) {
+    const auto rows = read_cycle_table(csv.string());
+    for (const auto& f : rows) {
+      const int k = static_cast<int>(lines.size());
+      if (k >= n_levels || std::atoi(f[0].c_str()) != k || f[1] != to_string(levels[k].branch) ||
+          std::fabs(std::strtod(f[2].c_str(), nullptr) - levels[k].pressure) >
+              1e-9 * levels[k].pressure ||
+          !fs::exists(states / state_name(k)))
+        break;
+      std::string line;
+      for (const auto& s : f) line += (line.empty() ? "" : ",") + s;
+      lines.push_back(line);
+      row_objects.push_back(fields_json(f));
+    }
+  }
+
+  CycleRunResult result;
+  result.levels_total = n_levels;
+  result.levels_resumed = static_cast<int>(lines.size());
+  result.levels_done = result.levels_resumed;
+
+  auto write_table = [&] {
+    std::string text = header_line() + "\n";
+    for (const auto& l : lines) text += l + "\n";
+    write_text_atomic(csv.string(), text);
+  };
+  auto write_summary = [&](const std::string& status, const std::string& message) {
+    nlohmann::json s;
+    s["format"] = "granpack-cycle 1";
+    s["input"] = ro.input;
+    s["parameters"] = params;
+    s["levels_total"] = n_levels;
+    s["levels_done"] = static_cast<int>(lines.size());
+    s["complete"] = static_cast<int>(lines.size()) == n_levels;
+    s["status"] = status;
+    s["message"] = message;
+    nlohmann::json pressures = nlohmann::json::array(), branches = nlohmann::json::array();
+    for (const auto& l : levels) {
+      pressures.push_back(l.pressure);
+      branches.push_back(to_string(l.branch));
+    }
+    s["pressures"] = pressures;
+    s["branches"] = branches;
+    long steps = 0;
+    double wall = 0.0;
+    for (const auto& r : row_objects) {
+      steps += r["steps"].get<long>();
+      wall += r["wall_seconds"].get<double>();
+    }
+    s["total_steps"] = steps;
+    s["total_wall_seconds"] = wall;
+    s["initial"] = row_objects.empty() ? nlohmann::json() : row_objects.front();
+    const int top = n_levels / 2;  // index of the Pmax level
+    s["top"] = static_cast<int>(row_objects.size()) > top ? row_objects[top] : nlohmann::json();
+    const bool complete = static_cast<int>(row_objects.size()) == n_levels;
+    s["final"] = complete ? row_objects.back() : nlohmann::json();
+    s["delta_phi_cycle"] =
+        complete ? nlohmann::json(row_objects.back()["phi"].get<double>() -
+                                  row_objects.front()["phi"].get<double>())
+                 : nlohmann::json();
+    write_text_atomic(summary_path.string(), s.dump(2) + "\n");
+  };
+
+  write_table();  // drops rows of levels no longer finished (state file deleted)
+  write_summary(lines.size() == levels.size() ? "complete" : "running", "");
+
+  Packing packing =
+      lines.empty() ? std::move(input) : read_state((states / state_name(lines.size() - 1)).string());
+  for (int k = static_cast<int>(lines.size()); k < n_levels; ++k) {
+    const CycleLevel& level = levels[k];
+    if (o.dem.interrupted && o.dem.interrupted()) {
+      result.termination = Termination::Interrupted;
+      result.message = "interrupted before level " + std::to_string(k);
+      write_summary(to_string(result.termination), result.message);
+      return result;
+    }
+    if (ro.on_level_start) ro.on_level_start(level, n_levels);
+    LevelOutcome out = run_level(packing, level, o);
+    if (!out.summary.equilibrium()) {
+      write_state(packing, (states / state_name(k, "-unfinished")).string());
+      result.termination = out.summary.termination;
+      result.message = "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
+                       " Pa): " + out.summary.message;
+      write_summary(to_string(out.summary.termination), result.message);
+      return result;
+    }
+    const fs::path state = states / state_name(k);
+    write_state(packing, state.string());
+    fs::remove(states / state_name(k, "-unfinished"), ec);
+    lines.push_back(format_cycle_row(out.row));
+    row_objects.push_back(fields_json(split_csv(lines.back())));
+    write_table();
+    write_summary(k + 1 == n_levels ? "complete" : "running", "");
+    result.rows_run.push_back(out.row);
+    result.levels_done = k + 1;
+    if (ro.on_level_done) ro.on_level_done(out.row, n_levels);
+    // The next level starts from the file, as a resumed run would.
+    packing = read_state(state.string());
+  }
+  result.termination = Termination::Converged;
+  result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";
+  return result;
+}
+
+}  // namespace granpack

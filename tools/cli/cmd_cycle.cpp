@@ -1,0 +1,105 @@
+// granpack cycle: the pressure cycle P0 -> Pmax -> P0 of paper section III, resumable.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "protocol/cycle_run.hpp"
+#include "shared_options.hpp"
+
+namespace granpack::cli {
+
+namespace {
+struct CycleArgs {
+  std::string solver = "dem";
+  bool json = false, quiet = false;
+  CycleRunOptions run;
+};
+}  // namespace
+
+Command add_cycle(CLI::App& app) {
+  auto args = std::make_shared<CycleArgs>();
+  CycleOptions& c = args->run.cycle;
+  CLI::App* sub = app.add_subcommand(
+      "cycle",
+      "Pressure cycle P0 -> Pmax -> P0 in steps of a factor (paper: sqrt(10)); every level an "
+      "equilibrium by the paper's four criteria. Writes DIR/cycle.csv (one row per level), "
+      "DIR/states/level-NNN.gps and DIR/summary.json. Run again with the same command, it "
+      "resumes after the last finished level. Exits 3 if a level does not reach "
+      "equilibrium, 130 if interrupted (finished levels are kept).");
+  sub->add_option("input", args->run.input, "Initial state file (.gps native, .xyz)")
+      ->required()->check(CLI::ExistingFile);
+  sub->add_option("--pmax", c.max_pressure, "Highest pressure Pmax, Pa (paper: 1e8)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--pmin", c.initial_pressure,
+                  "P0, Pa: first and last level (default: the input state's pressure)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--factor", c.factor,
+                  "Ratio of successive pressure levels (paper: sqrt(10) = 3.16228)")
+      ->capture_default_str()->check(CLI::Range(1.000001, 1e6));
+  sub->add_option("--imax-up", c.inertia_up,
+                  "Bound on I = eps_dot sqrt(m/(aP)) on the way up (paper: 1e-3)")
+      ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
+  sub->add_option("--imax-down", c.inertia_down,
+                  "Bound on I on the way down (paper: 1e-4; 1e-5 for D)")
+      ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
+  sub->add_option("--mu", c.friction,
+                  "Friction coefficient of every level, level 0 included (paper: 0.3; 0 for "
+                  "the A0 series)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--solver", args->solver,
+                  "Back-end of each level's relaxation: dem (newton, auto, lbfgs, fire when "
+                  "available)")
+      ->capture_default_str();
+  sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
+  sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
+  add_dem_options(sub, c.dem, 1e-3);
+  sub->remove_option(sub->get_option("--imax"));  // --imax-up / --imax-down instead
+
+  return [args]() {
+    CycleRunOptions run = args->run;
+    run.cycle.solver = solver_kind_from_string(args->solver);
+    auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
+    const bool quiet = args->quiet;
+    run.on_level_start = [printer, quiet](const CycleLevel& l, int n) {
+      char label[96];
+      std::snprintf(label, sizeof label, "level %d/%d %s P %.4g Pa:", l.index, n - 1,
+                    to_string(l.branch).c_str(), l.pressure);
+      printer->reset();
+      if (!quiet) std::fprintf(stderr, "cycle %s relaxing\n", label);
+      *printer = std::make_unique<ProgressPrinter>(quiet, label);
+    };
+    run.on_level_done = [printer, quiet](const CycleRow& r, int n) {
+      printer->reset();
+      if (quiet) return;
+      std::fprintf(stderr,
+                   "cycle level %d/%d %s P %.4g Pa: phi %.6f  z* %.3f  x0 %.2f %%  |F| %.2e  "
+                   "%ld steps  %.1f s\n",
+                   r.level.index, n - 1, to_string(r.level.branch).c_str(), r.level.pressure,
+                   r.phi, r.z_star, 100.0 * r.x0, r.max_force_residual, r.steps, r.wall_seconds);
+    };
+    run.cycle.dem.progress = [printer](const DemProgress& p) {
+      if (*printer) (**printer)(p);
+    };
+    run.cycle.dem.progress_seconds = ProgressPrinter(true, "").interval_seconds();
+    run.cycle.dem.interrupted = interrupted;
+    const CycleRunResult r = run_cycle(run);
+    printer->reset();
+    if (args->json) {
+      std::ifstream in(run.out_dir + "/summary.json");
+      std::cout << in.rdbuf();
+    } else {
+      std::printf("cycle: %s (%s); %d of %d levels done (%d resumed), table %s/cycle.csv\n",
+                  to_string(r.termination).c_str(), r.message.c_str(), r.levels_done,
+                  r.levels_total, r.levels_resumed, run.out_dir.c_str());
+    }
+    if (r.termination == Termination::Converged) return kExitOk;
+    if (r.termination == Termination::Interrupted || interrupted()) return kExitInterrupted;
+    return kExitNotConverged;
+  };
+}
+
+}  // namespace granpack::cli
