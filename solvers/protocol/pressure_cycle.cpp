@@ -5,7 +5,7 @@
 
 #include "analysis/state_report.hpp"
 #include "model/errors.hpp"
-#include "protocol/cycle_energy.hpp"
+#include "analysis/elastic_energy.hpp"
 
 namespace granpack {
 
@@ -54,7 +54,7 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   const ContactForces forces = compute_static_forces(packing);
   const StateReport rep = analyze_state(packing, forces, level.pressure, {}, &summary.residual);
   const Backbone backbone = find_backbone(packing, forces);
-  const ContactEnergy energy = contact_energy(packing, forces, backbone);
+  const ElasticEnergy energy = elastic_energy(packing, forces, backbone);
   CycleRow r;
   r.level = level;
   r.kappa = reduced_stiffness(packing.material, level.pressure);  // eq. (6)

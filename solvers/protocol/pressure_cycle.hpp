@@ -63,7 +63,7 @@ struct CycleOptions {
 struct CycleRow {
   CycleLevel level;
   double kappa = 0, phi = 0, z = 0, z_star = 0, x0 = 0, Z2 = 0, M1 = 0, M2 = 0;
-  double w_tilde = 0, Z53_tilde = 0;  // eqs. (12)-(13), protocol/cycle_energy.hpp
+  double w_tilde = 0, Z53_tilde = 0;  // eqs. (12)-(13), analysis/elastic_energy.hpp
   double max_force_residual = 0;      // max force component, in P a^2
   long steps = 0;                     // DEM steps + quasistatic iterations of the level
   double wall_seconds = 0;

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "dem/dem_options.hpp"
+#include "minimize/minimize_options.hpp"
 #include "model/packing.hpp"
+#include "newton/newton_solver.hpp"
 
 namespace granpack {
 
@@ -17,12 +19,41 @@ enum class SolverKind { Dem, Newton, Auto, Lbfgs, Fire };
 SolverKind solver_kind_from_string(const std::string& s);  // throws InputError
 std::string to_string(SolverKind k);
 
+// --solver auto: DEM until the network is settled, then Newton.
+// Switch criterion: the DEM run stops when its force, moment and stress residuals are
+// below switch_tol_force (P a^2, P a^3, relative) and its kinetic energy per grain below
+// switch_tol_energy P a^3: the contact network then changes little, and Newton's
+// contact-set updates take care of the rest. If Newton fails (no convergence, lost
+// rigidity), the state before Newton is restored, DEM continues with both switch
+// tolerances divided by retry_factor, and Newton tries again, at most max_attempts
+// times; after that DEM alone finishes with the user's criteria.
+struct AutoOptions {
+  double switch_tol_force = 1e-2;   // range (0, 1)
+  double switch_tol_energy = 1e-5;  // range (0, 1)
+  double retry_factor = 10.0;       // range (1, 1e6]
+  int max_attempts = 3;             // range [1, 100]
+  void validate() const;
+};
+
 struct RelaxOptions {
   SolverKind solver = SolverKind::Dem;
   // pressure, criteria, inertia bound, step budget, progress and interrupt hooks; the
-  // quasistatic back-ends read pressure, criteria, progress and interrupted from here.
+  // quasistatic back-ends read pressure, criteria and interrupted from here.
   DemOptions dem;
+  // Newton back-end (pressure and interrupted are taken from `dem`). Its tol_force
+  // (default 1e-10) is how far Newton goes; the result is Converged when the user's
+  // criteria (dem.criteria) hold too.
+  NewtonOptions newton = default_newton();
+  AutoOptions automatic;
+  // Minimisers, mu = 0 only (pressure and interrupted taken from `dem`).
+  MinimizeOptions minimize;
   void validate() const;
+
+  static NewtonOptions default_newton() {
+    NewtonOptions n;
+    n.pressure = 1.0;  // placeholder: relax() uses dem.pressure
+    return n;
+  }
 };
 
 struct RelaxSummary {
@@ -33,6 +64,7 @@ struct RelaxSummary {
   long dem_steps = 0;
   long iterations = 0;       // Newton / minimiser iterations
   long factorizations = 0;   // sparse factorizations
+  int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;
   bool equilibrium() const { return termination == Termination::Converged; }
 };

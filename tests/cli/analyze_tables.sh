@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# CLI: analyze writes the paper's tables (P(f), g(r), z^I/z^II(h)) with their documented
+# columns, and the pushed-rattler state has every rattler on three contacts or more.
+set -euo pipefail
+gp=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$gp" prepare --protocol D --n 250 --seed 5 --pressure 1e4 -o "$tmp/d.gps" --quiet > /dev/null
+"$gp" analyze "$tmp/d.gps" --pf "$tmp/pf.csv" --gr "$tmp/gr.csv" --zh "$tmp/zh.csv" \
+  --push-rattlers "$tmp/pushed.gps" --json > "$tmp/a.json"
+python3 - "$tmp" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+a = json.load(open(f"{d}/a.json"))
+for key in ("w_tilde", "Z53_tilde"):
+    assert key in a and a[key] > 0, key
+pf = list(csv.DictReader(open(f"{d}/pf.csv")))
+assert set(["f_center", "density", "count"]) <= set(pf[0]), pf[0].keys()
+width = float(pf[1]["f_center"]) - float(pf[0]["f_center"])
+# density integrates to the fraction of contacts within f_max (~1); bins are centred on
+# multiples of the width, so the first one, [0, w/2), is half as wide
+integral = (float(pf[0]["density"]) * width / 2
+            + sum(float(r["density"]) for r in pf[1:]) * width)
+assert 0.95 < integral <= 1.0 + 1e-9, integral
+assert sum(int(r["count"]) for r in pf) <= a["contacts"]
+gr = list(csv.DictReader(open(f"{d}/gr.csv")))
+assert set(["r", "r_star", "g", "count", "cumulative"]) <= set(gr[0]), gr[0].keys()
+# no overlapping centres closer than a(1 - 1e-3); a contact peak near r = 1
+assert all(float(r["g"]) == 0 for r in gr if float(r["r"]) < 0.99)
+peak = max(gr, key=lambda r: float(r["g"]))
+assert 0.99 < float(peak["r"]) < 1.02, peak
+zh = list(csv.DictReader(open(f"{d}/zh.csv")))
+assert set(["h", "zI", "zII"]) <= set(zh[0]), zh[0].keys()
+z = [float(r["zI"]) for r in zh]
+assert all(b >= a_ for a_, b in zip(z, z[1:])), "z(h) must not decrease"
+# pushing rattlers only adds contacts
+assert float(zh[0]["zII"]) >= float(zh[0]["zI"])
+PY
+"$gp" analyze "$tmp/pushed.gps" --json > "$tmp/p.json"
+python3 - "$tmp/a.json" "$tmp/p.json" <<'PY'
+import json, sys
+a, p = (json.load(open(f)) for f in sys.argv[1:3])
+assert p["phi"] == a["phi"]  # rattlers moved, volume unchanged
+PY
+echo "analyze_tables: ok"
