@@ -166,6 +166,8 @@ TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations 
     m.evaluate(p, false);
     m.apply_step(p, random_step(m.dofs(), 1e-3 * overlap_of(p), 8), 1.0);
     m.apply_affine(p, Vec3::Constant(-sign * 0.02 * overlap_of(p) / kDiameter));
+    m.evaluate(p, false);
+    m.update_statuses();  // expansion: the K_T scaling branch (unloading) for every contact
     m.evaluate(p, true);
     REQUIRE(m.sliding() == 0);
     const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());

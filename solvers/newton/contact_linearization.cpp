@@ -51,7 +51,7 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
     f.pt0p = f.t0p - n * n.dot(f.t0p);
     f.s = 1.0;
     f.ds = 0.0;
-    if (st.h0 > 0.0 && f.h < st.h0) {
+    if (st.h0 > 0.0 && st.unloading) {
       f.s = std::sqrt(f.h / st.h0);
       f.ds = f.s / (2.0 * f.h);
     }

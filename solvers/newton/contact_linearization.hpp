@@ -9,7 +9,10 @@
 //   arms a_i = R_i - h/2, a_j = R_j - h/2                                (as in the DEM)
 // With mu > 0, the tangential force T (force on j by i, N) is
 //   T0'   = T0 + w_t (n0 x T0),   w_t = (Theta_i + Theta_j) . n0 / 2   (twist, 1st order)
-//   T_rot = s(h) P_n T0',         P_n = I - n n^T,  s = min(1, sqrt(h/h0))  (K_T scaling)
+//   T_rot = s(h) P_n T0',         P_n = I - n n^T,  s = sqrt(h/h0) when unloading, else 1
+//                                 (K_T scaling; DEM: s = min(1, sqrt(h/h0)), whose kink at
+//                                 h = h0 is made a status, like stick/slip, so that the
+//                                 residual is smooth while statuses are fixed)
 //   du_T  = -P_n r0 - (a_i Theta_i + a_j Theta_j) x n      (displacement of j's contact
 //                                                           point relative to i's, m)
 //   T_tr  = T_rot - K_T du_T                                (elastic trial)
@@ -42,6 +45,7 @@ struct IncrementStart {
   double h0 = 0.0;         // overlap, m (0: the contact is new, T0 = 0)
   Vec3 r0 = Vec3::Zero();  // branch vector, m
   SlipStatus status = SlipStatus::Stick;
+  bool unloading = false;  // scale T0 by sqrt(h/h0) (consistent when h < h0)
 };
 
 // Jacobian columns: d/d[r (3), Theta_i (3), Theta_j (3)]; rows: [F (3), M_i (3), M_j (3)].

@@ -64,11 +64,13 @@ IncrementStart& NetworkModel::start_of(int i, int j, const Vec3& r, const Vec3& 
   s.r0 = r;
   start_index_.emplace(key, static_cast<int>(starts_.size()));
   starts_.push_back(s);
+  start_keys_.push_back(key);
   return starts_.back();
 }
 
 void NetworkModel::begin_increment(const Packing& p) {
   starts_.clear();
+  start_keys_.clear();
   start_index_.clear();
   std::fill(rotation_.begin(), rotation_.end(), Vec3::Zero());
   build_position_.clear();
@@ -103,6 +105,7 @@ void NetworkModel::begin_increment(const Packing& p) {
     }
     start_index_.emplace(ContactStore::key(a, b), static_cast<int>(starts_.size()));
     starts_.push_back(s);
+    start_keys_.push_back(ContactStore::key(a, b));
   }
 }
 
@@ -135,7 +138,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
   Mat3 s = Mat3::Zero();
   touching_ = sliding_ = 0;
-  double hsum = 0.0;
+  double hsum = 0.0, energy = 0.0;
   triplets_.clear();
   const Vec3 inv_len = p.cell.length.cwiseInverse();
 
@@ -174,6 +177,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     ++touching_;
     if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
     hsum += cs.overlap;
+    energy += 0.4 * cs.normal_force * cs.overlap;
     force_[j] += cs.force;
     force_[i] -= cs.force;
     moment_[i] += cs.moment_i;
@@ -221,6 +225,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   const double vol = p.cell.volume();
   stress_ = 0.5 * (s + s.transpose()) / vol;
   mean_overlap_ = touching_ ? hsum / touching_ : 0.0;
+  elastic_energy_ = energy;
 
   residual_.setZero(n_dofs_);
   for (int k = 0; k < n; ++k) {
@@ -293,12 +298,18 @@ void NetworkModel::save(const Packing& p, Snapshot& s) const {
   s.position = p.position;
   s.rotation = rotation_;
   s.length = p.cell.length;
+  s.starts = starts_.size();
 }
 
 void NetworkModel::restore(Packing& p, const Snapshot& s) {
   p.position = s.position;
   rotation_ = s.rotation;
   p.cell.length = s.length;
+  for (std::size_t q = s.starts; q < starts_.size(); ++q) start_index_.erase(start_keys_[q]);
+  if (starts_.size() > s.starts) {
+    starts_.resize(s.starts);
+    start_keys_.resize(s.starts);
+  }
 }
 
 bool NetworkModel::free_grain(Packing& p, int k, double margin) {
@@ -329,6 +340,17 @@ int NetworkModel::update_statuses() {
   for (std::size_t c = 0; c < list_.size(); ++c) {
     if (pair_start_[c] < 0) continue;
     IncrementStart& st = starts_[pair_start_[c]];
+    // K_T scaling branch: unloading when h < h0 (dead band relative to h0).
+    if (st.h0 > 0.0) {
+      const double h = state_[c].overlap;
+      if (!st.unloading && h < (1.0 - eta) * st.h0) {
+        st.unloading = true;
+        ++changed;
+      } else if (st.unloading && h > (1.0 + eta) * st.h0) {
+        st.unloading = false;
+        ++changed;
+      }
+    }
     const double trial = state_[c].trial.norm();
     const double limit = law_.friction * state_[c].normal_force;
     if (st.status == SlipStatus::Stick && trial > (1.0 + eta) * limit) {
@@ -340,6 +362,19 @@ int NetworkModel::update_statuses() {
     }
   }
   return changed;
+}
+
+void NetworkModel::status_margins(double& slip_min, double& stick_max) const {
+  slip_min = INFINITY;
+  stick_max = 0.0;
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    if (pair_start_[c] < 0) continue;
+    const double ratio = state_[c].trial.norm() / (law_.friction * state_[c].normal_force);
+    if (starts_[pair_start_[c]].status == SlipStatus::Slip)
+      slip_min = std::min(slip_min, ratio);
+    else
+      stick_max = std::max(stick_max, ratio);
+  }
 }
 
 void NetworkModel::commit(Packing& p) {

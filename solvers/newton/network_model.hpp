@@ -72,6 +72,8 @@ class NetworkModel {
   const EquilibriumReport& report() const { return report_; }
   double mean_stress() const { return stress_.trace() / 3.0; }
   double mean_overlap() const { return mean_overlap_; }
+  // Elastic energy W_el = sum_c (2/5) N_c h_c of the normal forces (Hertz), J.
+  double elastic_energy() const { return elastic_energy_; }
   int touching() const { return touching_; }
   int sliding() const { return sliding_; }
   // The current touching contacts as ContactForces rows (for find_backbone).
@@ -81,10 +83,12 @@ class NetworkModel {
   void apply_step(Packing& packing, const Eigen::VectorXd& dq, double scale);
   // Affine strain of every grain and of the cell: x -> (1 + e) o x, L -> (1 + e) o L.
   void apply_affine(Packing& packing, const Vec3& strain);
-  // Snapshot of what apply_step changes (line search).
+  // Snapshot of what apply_step changes (line search). Restoring also forgets contacts
+  // that closed after the snapshot: a rejected trial step must not fix their r0.
   struct Snapshot {
     std::vector<Vec3> position, rotation;
     Vec3 length;
+    std::size_t starts = 0;
   };
   void save(const Packing& packing, Snapshot& s) const;
   void restore(Packing& packing, const Snapshot& s);
@@ -96,6 +100,8 @@ class NetworkModel {
   // Return mapping between passes: stick -> slip where |T_tr| > mu N, slip -> stick where
   // |T_tr| < mu N. Uses the last evaluate(). Returns the number of changes.
   int update_statuses();
+  // Over the last evaluate(): min |T_tr| / (mu N) of slip contacts, max of stick ones.
+  void status_margins(double& slip_min, double& stick_max) const;
 
   // Writes the history of the current state into packing.contacts (rows sorted by
   // (i, j)), zeroes velocities and the strain rate, folds positions into the cell.
@@ -119,6 +125,7 @@ class NetworkModel {
 
   std::unordered_map<std::uint64_t, int> start_index_;
   std::vector<IncrementStart> starts_;
+  std::vector<std::uint64_t> start_keys_;
   std::vector<Vec3> rotation_;  // Theta_k since the increment start, rad
 
   std::vector<char> active_;
@@ -136,6 +143,7 @@ class NetworkModel {
   std::vector<Eigen::Triplet<double>> triplets_;
   EquilibriumReport report_;
   double mean_overlap_ = 0.0;
+  double elastic_energy_ = 0.0;
   int touching_ = 0, sliding_ = 0;
 };
 

@@ -34,6 +34,37 @@ bool converged(const EquilibriumReport& r, double tol, bool frictional) {
          (!frictional || r.max_moment_residual < tol);
 }
 
+// Solves K dq = f with K = [A B; C D], D the 3 x 3 cell block, through the Schur
+// complement on the cell: A is the sparse contact-graph matrix (the dense cell rows and
+// columns would otherwise fill the factors). A gets the shift lambda I. Counts one
+// factorisation. Returns false if A is singular (or not positive definite for CHOLMOD).
+bool solve_bordered(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
+                    bool symmetric, SparseSolver& solver, SparseMatrix& A, Eigen::VectorXd& dq) {
+  const int m = static_cast<int>(K.rows()) - 3;
+  A = K.topLeftCorner(m, m);
+  if (lambda != 0.0)
+    for (int q = 0; q < m; ++q) A.coeffRef(q, q) += lambda;
+  Eigen::MatrixXd B = Eigen::MatrixXd(K.block(0, m, m, 3));
+  Eigen::MatrixXd C = Eigen::MatrixXd(K.block(m, 0, 3, m));
+  const Eigen::Matrix3d D = Eigen::MatrixXd(K.block(m, m, 3, 3));
+  if (!solver.factorize(A, symmetric)) return false;
+  Eigen::VectorXd z, col;
+  Eigen::MatrixXd X(m, 3);
+  for (int q = 0; q < 3; ++q) {
+    if (!solver.solve(B.col(q), col)) return false;
+    X.col(q) = col;
+  }
+  if (!solver.solve(f.head(m), z)) return false;
+  const Eigen::Matrix3d S = D - C * X;
+  const Eigen::Vector3d rhs = f.tail<3>() - C * z;
+  const Eigen::Vector3d de = S.fullPivLu().solve(rhs);
+  if (!de.allFinite()) return false;
+  dq.resize(m + 3);
+  dq.head(m) = z - X * de;
+  dq.tail<3>() = de;
+  return dq.allFinite();
+}
+
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", v);
@@ -75,7 +106,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   std::vector<int> degree;
   Eigen::VectorXd dq;
   NetworkModel::Snapshot snap;
-  SparseMatrix shifted, identity;
+  SparseMatrix block;
 
   // Backbone of the current contacts (every touching pair counts); rattlers are moved
   // out of contact. Returns true when grains moved or the unknowns changed.
@@ -130,6 +161,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
 
     int iterations = 0;
     long passes = 0;
+    double last_step = 1.0;  // accepted line-search step of the last iteration
     for (;;) {
       if (opt_.interrupted && opt_.interrupted()) {
         finish(Termination::Interrupted, "interrupted");
@@ -149,10 +181,13 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         break;
       }
       const bool done = converged(rep, opt_.tol_force, frictional);
-      // Return mapping once the iterate is close: fewer passes than waiting for full
-      // convergence, and always once more at convergence.
-      if (frictional && (done || rep.max_force_residual < 1e-6)) {
+      // Return mapping once the iterate is close (fewer passes than waiting for full
+      // convergence), when the line search makes poor progress (a slip contact whose
+      // trial force passes through zero makes the fixed-status residual discontinuous),
+      // and always once more at convergence.
+      if (frictional && (done || rep.max_force_residual < 1e-6 || last_step < 0.1)) {
         const int changed = model.update_statuses();
+        last_step = 1.0;
         if (changed > 0) {
           ++passes;
           ++sum.status_passes;
@@ -165,6 +200,19 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           }
           continue;
         }
+      }
+      if (opt_.log) {
+        char line[320];
+        double slip_min = 0.0, stick_max = 0.0;
+        if (frictional) model.status_margins(slip_min, stick_max);
+        std::snprintf(line, sizeof line,
+                      "newton inc %d/%d it %d: |F| %.3e P a^2, |M| %.3e, stress %.3e, "
+                      "contacts %d, sliding %d (|T_tr|/muN: slip min %.3g, stick max %.3g), "
+                      "rattlers %d, dofs %d",
+                      inc, n_inc, iterations, rep.max_force_residual, rep.max_moment_residual,
+                      rep.stress_error, model.touching(), model.sliding(), slip_min, stick_max,
+                      sum.rattlers, model.dofs());
+        opt_.log(line);
       }
       if (done) break;
       if (iterations >= opt_.max_iterations) {
@@ -191,17 +239,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       static const double kShifts[] = {0.0, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2};
       for (double shift : kShifts) {
         ++sum.factorizations;
-        bool ok;
-        if (shift == 0.0) {
-          ok = solver.factorize(K, symmetric);
-        } else {
-          identity.resize(nd, nd);
-          identity.setIdentity();
-          shifted = K + (shift * diag_scale) * identity;
-          ok = solver.factorize(shifted, symmetric);
-        }
+        const bool ok = solve_bordered(K, f, shift * diag_scale, symmetric, solver, block, dq);
         sum.linear_solver = solver.backend();
-        if (!ok || !solver.solve(f, dq)) continue;
+        if (!ok) continue;
         factorized = true;
         double step_max = 0.0;
         for (int q = 0; q < nd - 3; ++q) step_max = std::max(step_max, std::abs(dq[q]));
@@ -219,12 +259,37 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           const double phi = 0.5 * model.residual().squaredNorm();
           if (std::isfinite(phi) && phi <= (1.0 - 2.0 * opt_.armijo * t) * phi0) {
             accepted = true;
+            last_step = t;
+            if (opt_.log && (t != 1.0 || shift != 0.0)) {
+              char line[200];
+              const double lin = (K * dq - f).norm() / f.norm();
+              std::snprintf(line, sizeof line, "  step %.3g (cap %.3g), shift %.1e, linear residual %.2e",
+                            t, cap, shift, lin);
+              opt_.log(line);
+            }
             break;
           }
           model.restore(p, snap);
           t *= 0.5;
         }
         if (accepted) break;
+      }
+      if (opt_.log && last_step < 1e-3) {
+        // Directional check of the stiffness along the Newton step (diagnostics only).
+        model.save(p, snap);
+        const double eps = 1e-6 * hbar / std::max(dq.cwiseAbs().maxCoeff(), 1e-300);
+        model.apply_step(p, dq, eps);
+        model.evaluate(p, false);
+        Eigen::VectorXd fd = (model.residual() - f) / eps;
+        model.restore(p, snap);
+        model.evaluate(p, false);
+        const Eigen::VectorXd kd = -(K * dq);
+        Eigen::Index worst;
+        (fd - kd).cwiseAbs().maxCoeff(&worst);
+        char line[200];
+        std::snprintf(line, sizeof line, "  check: |fd - (-K d)| / |K d| = %.2e, worst dof %ld (%.3e vs %.3e), cell dof %d",
+                      (fd - kd).norm() / kd.norm(), (long)worst, fd[worst], kd[worst], model.cell_dof());
+        opt_.log(line);
       }
       if (!accepted) {
         model.evaluate(p, false);

@@ -53,6 +53,8 @@ struct NewtonOptions {
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;
+  // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
+  std::function<void(const std::string&)> log;
   // Stops when this returns true (checked once per iteration).
   std::function<bool()> interrupted;
 

@@ -1,5 +1,9 @@
 #include "protocol/preparation.hpp"
 
+#include <cmath>
+#include <random>
+
+#include "contact/hertz_mindlin.hpp"
 #include "dem/dem_solver.hpp"
 #include "model/errors.hpp"
 
@@ -23,25 +27,109 @@ std::string to_string(Protocol p) {
   return "?";
 }
 
+void VibrationOptions::validate() const {
+  require_range("taps", taps, 1.0, 1e6, true);
+  require_range("dilation", dilation, 0.0, 0.2, false);
+  require_range("agitation", agitation, 0.0, 10.0, true);
+  require_range("agitation_time", agitation_time, 0.0, 1e6, true);
+  require_range("vibration friction", friction, 0.0, 10.0, true);
+}
+
 void PreparationOptions::validate() const {
   gas.validate();
   require_range("pressure", pressure, 0.0, INFINITY, false);
   require_range("inertia_max", inertia_max, 0.0, 1.0, false);
-  if (protocol == Protocol::B || protocol == Protocol::C)
-    throw InputError("protocol " + to_string(protocol) +
-                     " is not implemented yet; use A or D (B and C come with the cycle study)");
+  require_range("friction_b", friction_b, 0.0, 10.0, true);
+  if (protocol == Protocol::C) vibration.validate();
 }
+
+void dilate_and_agitate(Packing& p, double dilation, double agitation, double pressure,
+                        std::uint64_t seed) {
+  const double g = 1.0 + dilation;
+  p.cell.length *= g;
+  p.cell.strain_rate.setZero();
+  for (auto& x : p.position) x *= g;
+  p.contacts.clear();  // every contact opens: deflections ~ a/kappa << dilation a
+  const int n = p.size();
+  // rms speed v = agitation sqrt(a P / m): each Cartesian component has variance v^2/3.
+  const double v = agitation * std::sqrt(p.mean_diameter() * pressure / p.mean_mass());
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, v / std::sqrt(3.0));
+  Vec3 momentum = Vec3::Zero();
+  double mass = 0.0;
+  for (int k = 0; k < n; ++k) {
+    p.velocity[k] = Vec3(normal(rng), normal(rng), normal(rng));
+    p.angular_velocity[k].setZero();
+    momentum += p.mass(k) * p.velocity[k];
+    mass += p.mass(k);
+  }
+  for (int k = 0; k < n; ++k) p.velocity[k] -= momentum / mass;  // no drift of the whole
+}
+
+namespace {
+
+void accumulate(DemSummary& total, const DemSummary& s) {
+  const long steps = total.steps + s.steps, rebuilds = total.rebuilds + s.rebuilds;
+  const long quenched = total.quenched + s.quenched;
+  const double wall = total.wall_seconds + s.wall_seconds;
+  const double time = total.simulated_time + s.simulated_time;
+  total = s;
+  total.steps = steps;
+  total.rebuilds = rebuilds;
+  total.quenched = quenched;
+  total.wall_seconds = wall;
+  total.simulated_time = time;
+}
+
+}  // namespace
 
 PreparationResult prepare(const PreparationOptions& o) {
   o.validate();
   GasOptions gas = o.gas;
-  if (o.protocol == Protocol::A) gas.material.friction = 0.0;  // D keeps the material mu (0.3)
-  PreparationResult r{make_granular_gas(gas), {}};
+  switch (o.protocol) {
+    case Protocol::A:
+    case Protocol::C: gas.material.friction = 0.0; break;  // C taps an A state
+    case Protocol::B: gas.material.friction = o.friction_b; break;
+    case Protocol::D: break;  // the material's mu (0.3)
+  }
+  PreparationResult r{make_granular_gas(gas), {}, 1};
   DemOptions dem = o.dem;
   dem.pressure = o.pressure;
   dem.inertia_max = o.inertia_max;
-  DemSolver solver(dem);
-  r.summary = solver.run(r.packing);
+  dem.cell_control = CellControl::Stress;
+  r.summary = DemSolver(dem).run(r.packing);
+  if (o.protocol != Protocol::C || !r.summary.equilibrium()) return r;
+
+  const VibrationOptions& v = o.vibration;
+  Packing& p = r.packing;
+  const double a = p.mean_diameter(), m = p.mean_mass();
+  const double time_unit = std::sqrt(m / (a * o.pressure));  // sqrt(m/(aP)), s
+  // Step count of the free agitation: DEM's time step with no contact stiffer than the
+  // stiffness floor K_N(h = a/kappa) (dem/dem_options.hpp); collisions are soft at these
+  // speeds, so the simulated time is agitation_time to within the time step's changes.
+  const double kappa = reduced_stiffness(p.material, o.pressure);
+  double m_min = INFINITY;
+  for (int k = 0; k < p.size(); ++k) m_min = std::min(m_min, p.mass(k));
+  const double dt = dem.time_step_fraction *
+                    std::sqrt(m_min / hertz_normal_stiffness(p.material.effective_modulus(),
+                                                             a / 4.0, a / kappa));
+  for (int tap = 0; tap < v.taps; ++tap) {
+    p.material.friction = v.friction;
+    dilate_and_agitate(p, v.dilation, v.agitation, o.pressure,
+                       o.gas.seed * 0x9E3779B97F4A7C15ULL + 1000003ULL * (tap + 1));
+    if (v.agitation_time > 0.0) {
+      DemOptions free = dem;
+      free.cell_control = CellControl::Fixed;
+      free.max_steps = static_cast<long>(std::ceil(v.agitation_time * time_unit / dt));
+      accumulate(r.summary, DemSolver(free).run(p));
+      if (r.summary.termination == Termination::Interrupted ||
+          r.summary.termination == Termination::NumericalFailure)
+        return r;
+    }
+    accumulate(r.summary, DemSolver(dem).run(p));
+    ++r.stages;
+    if (!r.summary.equilibrium()) return r;
+  }
   return r;
 }
 

@@ -1,6 +1,11 @@
 #include "relax/relaxer.hpp"
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
 #include "dem/dem_solver.hpp"
+#include "minimize/minimizer.hpp"
 #include "model/errors.hpp"
 
 namespace granpack {
@@ -25,26 +30,155 @@ std::string to_string(SolverKind k) {
   return "?";
 }
 
-void RelaxOptions::validate() const { dem.validate(); }
+void AutoOptions::validate() const {
+  require_range("switch_tol_force", switch_tol_force, 0.0, 1.0, false);
+  require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
+  require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
+  require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
+}
+
+namespace {
+
+NewtonOptions newton_options(const RelaxOptions& o) {
+  NewtonOptions n = o.newton;
+  n.pressure = o.dem.pressure;
+  if (!n.interrupted) n.interrupted = o.dem.interrupted;
+  return n;
+}
+
+MinimizeOptions minimize_options(const RelaxOptions& o) {
+  MinimizeOptions m = o.minimize;
+  m.pressure = o.dem.pressure;
+  if (!m.interrupted) m.interrupted = o.dem.interrupted;
+  return m;
+}
+
+// The user's criteria on a quasistatic result (no velocities: kinetic energy 0).
+void judge(RelaxSummary& r, const EquilibriumCriteria& c) {
+  const EquilibriumReport& e = r.residual;
+  r.residual.equilibrium = e.max_force_residual < c.tol_force &&
+                           e.max_moment_residual < c.tol_force && e.stress_error < c.tol_force &&
+                           e.kinetic_energy < c.tol_energy;
+  if (r.termination == Termination::Converged && !r.residual.equilibrium)
+    r.termination = Termination::NoConvergence;
+}
+
+void add(RelaxSummary& r, const DemSummary& s) {
+  r.dem_steps += s.steps;
+  r.residual = s.residual;
+  r.termination = s.termination;
+}
+
+void add(RelaxSummary& r, const NewtonSummary& s) {
+  r.iterations += s.iterations;
+  r.factorizations += s.factorizations;
+  r.residual = s.residual;
+  r.termination = s.termination;
+}
+
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2g", v);
+  return b;
+}
+
+}  // namespace
+
+void RelaxOptions::validate() const {
+  dem.validate();
+  newton_options(*this).validate();
+  automatic.validate();
+  if (solver == SolverKind::Lbfgs || solver == SolverKind::Fire) minimize_options(*this).validate();
+}
 
 RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   o.validate();
   RelaxSummary r;
   r.solver = o.solver;
+  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   switch (o.solver) {
     case SolverKind::Dem: {
       DemSolver dem(o.dem);
       const DemSummary s = dem.run(packing);
-      r.termination = s.termination;
+      add(r, s);
       r.message = s.message;
-      r.residual = s.residual;
-      r.dem_steps = s.steps;
-      r.wall_seconds = s.wall_seconds;
-      return r;
+      break;
     }
-    default:
-      throw InputError("solver '" + to_string(o.solver) + "' is not available yet; use dem");
+    case SolverKind::Newton: {
+      NewtonSolver newton(newton_options(o));
+      const NewtonSummary s = newton.run(packing);
+      add(r, s);
+      r.newton_attempts = 1;
+      r.message = "newton: " + s.message;
+      judge(r, o.dem.criteria);
+      break;
+    }
+    case SolverKind::Lbfgs:
+    case SolverKind::Fire: {
+      const MinimizeSummary s = minimize_enthalpy(
+          packing, minimize_options(o),
+          o.solver == SolverKind::Lbfgs ? MinimizerKind::Lbfgs : MinimizerKind::Fire);
+      r.iterations = s.iterations;
+      r.residual = s.residual;
+      r.termination = s.termination;
+      r.message = to_string(o.solver) + ": " + s.message;
+      judge(r, o.dem.criteria);
+      break;
+    }
+    case SolverKind::Auto: {
+      const AutoOptions& a = o.automatic;
+      double tol_f = a.switch_tol_force, tol_e = a.switch_tol_energy;
+      std::string log;
+      bool done = false;
+      for (int attempt = 1; attempt <= a.max_attempts && !done; ++attempt) {
+        DemOptions d = o.dem;
+        d.criteria.tol_force = std::max(tol_f, o.dem.criteria.tol_force);
+        d.criteria.tol_energy = std::max(tol_e, o.dem.criteria.tol_energy);
+        DemSolver dem(d);
+        const DemSummary ds = dem.run(packing);
+        add(r, ds);
+        log += "DEM " + std::to_string(ds.steps) + " steps to eps_F = " + sci(d.criteria.tol_force) +
+               " (" + to_string(ds.termination) + "); ";
+        if (ds.termination == Termination::Interrupted ||
+            ds.termination == Termination::NumericalFailure) {
+          r.message = log + ds.message;
+          done = true;
+          break;
+        }
+        const Packing before = packing;
+        NewtonSolver newton(newton_options(o));
+        const NewtonSummary ns = newton.run(packing);
+        add(r, ns);
+        ++r.newton_attempts;
+        if (ns.termination == Termination::Converged ||
+            ns.termination == Termination::Interrupted) {
+          log += "Newton: " + ns.message;
+          r.message = log;
+          done = true;
+          break;
+        }
+        packing = before;
+        log += "Newton failed (" + ns.message + "), back to DEM; ";
+        tol_f /= a.retry_factor;
+        tol_e /= a.retry_factor;
+      }
+      if (!done) {
+        DemSolver dem(o.dem);
+        const DemSummary ds = dem.run(packing);
+        add(r, ds);
+        log += "DEM " + std::to_string(ds.steps) + " steps to the final criteria: " + ds.message;
+        r.message = log;
+      } else if (r.termination == Termination::Converged) {
+        judge(r, o.dem.criteria);
+      }
+      r.message = "auto: " + r.message;
+      break;
+    }
   }
+  r.wall_seconds = seconds();
+  return r;
 }
 
 }  // namespace granpack

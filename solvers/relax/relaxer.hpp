@@ -43,17 +43,11 @@ struct RelaxOptions {
   // Newton back-end (pressure and interrupted are taken from `dem`). Its tol_force
   // (default 1e-10) is how far Newton goes; the result is Converged when the user's
   // criteria (dem.criteria) hold too.
-  NewtonOptions newton = default_newton();
+  NewtonOptions newton;
   AutoOptions automatic;
   // Minimisers, mu = 0 only (pressure and interrupted taken from `dem`).
   MinimizeOptions minimize;
   void validate() const;
-
-  static NewtonOptions default_newton() {
-    NewtonOptions n;
-    n.pressure = 1.0;  // placeholder: relax() uses dem.pressure
-    return n;
-  }
 };
 
 struct RelaxSummary {

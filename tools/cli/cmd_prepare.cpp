@@ -22,11 +22,13 @@ Command add_prepare(CLI::App& app) {
   auto args = std::make_shared<PrepareArgs>();
   CLI::App* sub = app.add_subcommand(
       "prepare",
-      "Assemble an isotropic equilibrium state: A = granular gas compressed with mu = 0, "
-      "D = the same with mu = 0.3 (paper I). Writes OUT in every case; exits 3 if "
-      "equilibrium was not reached.");
-  sub->add_option("--protocol", args->protocol, "Preparation procedure: A or D")
-      ->capture_default_str()->check(CLI::IsMember({"A", "D", "a", "d"}));
+      "Assemble an isotropic equilibrium state (paper I, Table I): A = granular gas "
+      "compressed with mu = 0; B = the same with mu0 = 0.02; C = 'vibration': an A state "
+      "tapped (homogeneous dilation, random agitation, recompression with mu = 0.3); "
+      "D = gas compressed with mu = 0.3. The state keeps its assembling mu (cycle --mu sets "
+      "0.3). Writes OUT in every case; exits 3 if equilibrium was not reached.");
+  sub->add_option("--protocol", args->protocol, "Preparation procedure: A, B, C or D")
+      ->capture_default_str()->check(CLI::IsMember({"A", "B", "C", "D", "a", "b", "c", "d"}));
   sub->add_option("--n", args->prep.gas.n, "Number of grains")
       ->capture_default_str()->check(CLI::Range(2, 100000000));
   sub->add_option("--seed", args->prep.gas.seed, "Random seed of the gas")->capture_default_str();
@@ -44,6 +46,29 @@ Command add_prepare(CLI::App& app) {
   sub->add_option("--young", m.young, "Young modulus E, Pa")->capture_default_str();
   sub->add_option("--poisson", m.poisson, "Poisson ratio nu")->capture_default_str();
   sub->add_option("--mu", m.friction, "Friction coefficient of protocol D")->capture_default_str();
+  sub->add_option("--mu0", args->prep.friction_b,
+                  "Assembling friction coefficient of protocol B (paper: 0.02)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  VibrationOptions& v = args->prep.vibration;
+  sub->add_option("--taps", v.taps,
+                  "Protocol C: number of taps (dilation, agitation, recompression)")
+      ->capture_default_str()->check(CLI::Range(1, 1000000));
+  sub->add_option("--dilation", v.dilation,
+                  "Protocol C: homogeneous dilation of each tap, relative increase of the "
+                  "cell lengths and positions")
+      ->capture_default_str()->check(CLI::Range(1e-9, 0.2));
+  sub->add_option("--agitation", v.agitation,
+                  "Protocol C: rms speed of the random velocities given after the dilation, "
+                  "in sqrt(aP/m)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--agitation-time", v.agitation_time,
+                  "Protocol C: free agitation in the fixed dilated cell before the "
+                  "recompression, in sqrt(m/(aP))")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--tap-mu", v.friction,
+                  "Protocol C: friction coefficient during agitation and recompression "
+                  "(the state's mu)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str();
   sub->add_option("--damping", m.damping, "zeta, fraction of critical normal damping")
       ->capture_default_str();

@@ -1,12 +1,16 @@
-// granpack relax: bring a state to equilibrium at pressure P with DEM.
+// granpack relax: bring a state to equilibrium at pressure P with the chosen back-end
+// (solvers/relax): DEM, Newton, DEM then Newton (auto), or an enthalpy minimiser (mu = 0).
 #include <chrono>
+#include <cstdio>
+#include <iostream>
 #include <memory>
 
 #include "commands.hpp"
-#include "dem/dem_solver.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "newton/sparse_solver.hpp"
 #include "progress.hpp"
+#include "relax/relaxer.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -16,8 +20,10 @@ struct RelaxArgs {
   std::string input, output;
   double pressure = 0.0;
   double mu = -1.0;  // < 0: keep the state's
-  bool json = false, quiet = false;
-  DemOptions dem;
+  bool json = false, quiet = false, newton_log = false;
+  std::string solver = "dem";
+  std::string linear_solver = "auto";
+  RelaxOptions relax;
 };
 }  // namespace
 
@@ -25,9 +31,11 @@ Command add_relax(CLI::App& app) {
   auto args = std::make_shared<RelaxArgs>();
   CLI::App* sub = app.add_subcommand(
       "relax",
-      "Relax a state to mechanical equilibrium at pressure P with damped dynamics of the "
-      "grains and the stress-controlled cell. Writes OUT in every case; exits 3 if "
-      "equilibrium was not reached within the step budget, 130 if interrupted.");
+      "Relax a state to mechanical equilibrium at pressure P: damped dynamics of the grains "
+      "and the stress-controlled cell (dem), sparse Newton on the contact network (newton), "
+      "DEM until the network is settled then Newton (auto), or, for mu = 0, enthalpy "
+      "minimisation (lbfgs, fire). Writes OUT in every case; exits 3 if equilibrium was not "
+      "reached, 130 if interrupted.");
   sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--pressure,-p", args->pressure, "Target pressure P, Pa")
@@ -35,26 +43,83 @@ Command add_relax(CLI::App& app) {
   sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", args->output, "Output state file (.gps or .xyz)")->required();
+  sub->add_option("--solver", args->solver,
+                  "Back-end: dem, newton, auto (DEM to --switch-tol, then Newton; back to DEM "
+                  "if Newton fails), lbfgs or fire (mu = 0 only)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
+  sub->add_option("--newton-tol", args->relax.newton.tol_force,
+                  "Newton/minimiser target: force < tol P a^2, moment < tol P a^3, "
+                  "|sigma_aa - P|/P < tol")
+      ->capture_default_str()->check(CLI::Range(1e-300, 1.0));
+  sub->add_option("--linear-solver", args->linear_solver,
+                  "Newton's sparse solver: auto (CHOLMOD if symmetric, else UMFPACK), cholmod, "
+                  "umfpack, eigen-ldlt, eigen-lu")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "cholmod", "umfpack", "eigen-ldlt", "eigen-lu"}));
+  sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
+                  "Newton: pressure increments per decade of P change (friction is incremental)")
+      ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
+  sub->add_option("--switch-tol", args->relax.automatic.switch_tol_force,
+                  "auto: DEM runs until force, moment and stress residuals are below this, "
+                  "then Newton takes over")
+      ->capture_default_str()->check(CLI::Range(1e-300, 0.999));
+  sub->add_option("--switch-tol-energy", args->relax.automatic.switch_tol_energy,
+                  "auto: and the kinetic energy per grain is below this, in P a^3")
+      ->capture_default_str()->check(CLI::Range(1e-300, 0.999));
+  sub->add_option("--max-seconds", args->relax.minimize.max_seconds,
+                  "lbfgs/fire: wall-time budget, s (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_flag("--newton-log", args->newton_log, "Trace every Newton iteration on stderr");
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
-  add_dem_options(sub, args->dem, 1e-3);
+  add_dem_options(sub, args->relax.dem, 1e-3);
 
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     Packing p = read_state(args->input);
     if (args->mu >= 0.0) p.material.friction = args->mu;
-    DemOptions dem = args->dem;
-    dem.pressure = args->pressure;
+    RelaxOptions o = args->relax;
+    o.solver = solver_kind_from_string(args->solver);
+    o.newton.linear_solver = linear_solver_from_string(args->linear_solver);
+    o.minimize.tol_force = o.newton.tol_force;
+    o.dem.pressure = args->pressure;
     ProgressPrinter printer(args->quiet, "relax");
-    dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
-    dem.progress_seconds = printer.interval_seconds();
-    dem.interrupted = interrupted;
-    DemSolver solver(dem);
-    const DemSummary s = solver.run(p);
+    o.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
+    o.dem.progress_seconds = printer.interval_seconds();
+    o.dem.interrupted = interrupted;
+    const bool quiet = args->quiet;
+    o.minimize.progress = [quiet](long it, double res) {
+      if (!quiet) std::fprintf(stderr, "relax: %ld evaluations, force residual %.3g P a^2\n", it, res);
+    };
+    o.minimize.progress_seconds = printer.interval_seconds();
+    if (args->newton_log)
+      o.newton.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    const RelaxSummary s = relax(p, o);
     write_state(p, args->output);
-    const StateReport r = analyze_state(p, dem.pressure, {}, &s.residual);
+    const StateReport r = analyze_state(p, o.dem.pressure, {}, &s.residual);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    print_result(r, &s, args->json, wall);
+    if (args->json) {
+      nlohmann::json j = to_json(r);
+      j["solver"] = to_string(s.solver);
+      j["iterations"] = s.iterations;
+      j["factorizations"] = s.factorizations;
+      j["dem_steps"] = s.dem_steps;
+      j["steps"] = s.dem_steps;
+      j["newton_attempts"] = s.newton_attempts;
+      j["solver_seconds"] = s.wall_seconds;
+      j["wall_seconds"] = wall;
+      j["termination"] = to_string(s.termination);
+      j["message"] = s.message;
+      std::cout << j.dump(2) << std::endl;
+    } else {
+      std::cout << format_report(r);
+      std::printf("solver: %s, %s (%s)\n", to_string(s.solver).c_str(),
+                  to_string(s.termination).c_str(), s.message.c_str());
+      std::printf("cost: %ld DEM steps, %ld iterations, %ld factorizations, %.3f s\n",
+                  s.dem_steps, s.iterations, s.factorizations, s.wall_seconds);
+      std::printf("wall time: %.3f s\n", wall);
+    }
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
     return s.equilibrium() ? kExitOk : kExitNotConverged;
   };

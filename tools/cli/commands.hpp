@@ -15,5 +15,7 @@ Command add_relax(CLI::App& app);
 Command add_analyze(CLI::App& app);
 Command add_prepare(CLI::App& app);
 Command add_cycle(CLI::App& app);
+Command add_ensemble(CLI::App& app);
+Command add_aggregate(CLI::App& app);
 
 }  // namespace granpack::cli

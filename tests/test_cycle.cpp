@@ -1,0 +1,226 @@
+// The pressure cycle (solvers/protocol/pressure_cycle, cycle_run): levels, the table and
+// summary as documented in docs/cycle.md, resume, and the reversibility of an elastic
+// lattice.
+#include <doctest/doctest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/cycle_irreversibility.hpp"
+#include "approx.hpp"
+#include "io/state_io.hpp"
+#include "lattice.hpp"
+#include "model/errors.hpp"
+#include "protocol/cycle_run.hpp"
+
+using namespace granpack;
+using granpack::test::rel;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A frictionless FCC lattice with a small overlap: under isotropic pressure every grain
+// stays balanced by symmetry, the motion is purely affine, nothing rearranges.
+Packing lattice_state() {
+  const double a = 1e-3;
+  Packing p = test::fcc_lattice(2, a, a * (1.0 - 1e-5));
+  p.material.friction = 0.0;
+  p.pressure = 1e4;
+  return p;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("granpack-test-cycle-" + name + "-" +
+                                                  std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The table without its last column (wall_seconds differs from run to run).
+std::vector<std::string> table_without_wall(const fs::path& csv) {
+  std::vector<std::string> out;
+  std::ifstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line.substr(0, line.rfind(',')));
+  return out;
+}
+
+CycleOptions lattice_cycle_options() {
+  CycleOptions o;
+  o.max_pressure = 1e6;
+  o.friction = 0.0;
+  o.dem.criteria.tol_force = 1e-9;  // tight: see the Delta Phi bound below
+  o.dem.criteria.tol_energy = 1e-14;
+  o.dem.max_steps = 2'000'000;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("cycle: levels go up by the factor to Pmax and back down at the same pressures") {
+  const auto levels = cycle_levels(1e4, 1e8, std::sqrt(10.0));
+  REQUIRE(levels.size() == 17);
+  CHECK(levels[0].pressure == 1e4);
+  CHECK(levels[8].pressure == 1e8);  // snapped exactly
+  CHECK(levels[16].pressure == 1e4);
+  for (int k = 0; k < 17; ++k) {
+    CHECK(levels[k].index == k);
+    CHECK(levels[k].branch == (k <= 8 ? Branch::Up : Branch::Down));
+  }
+  for (int k = 0; k < 8; ++k) {
+    CHECK(levels[16 - k].pressure == levels[k].pressure);
+    CHECK(levels[k + 1].pressure == rel(levels[k].pressure * std::sqrt(10.0), 1e-12));
+  }
+  // A factor that misses Pmax: Pmax is added as a shorter last step.
+  const auto off = cycle_levels(1e4, 1e8, 3.1623);
+  REQUIRE(off.size() == 17);
+  CHECK(off[8].pressure == 1e8);
+  CHECK(off[7].pressure == rel(1e4 * std::pow(3.1623, 7), 1e-12));
+  // P0 = Pmax: one level.
+  CHECK(cycle_levels(1e4, 1e4, 3.0).size() == 1);
+  CHECK_THROWS_AS(cycle_levels(1e5, 1e4, 3.0), InputError);
+  CHECK_THROWS_AS(cycle_levels(1e4, 1e5, 1.0), InputError);
+  CHECK_THROWS_AS(cycle_levels(0.0, 1e5, 3.0), InputError);
+}
+
+TEST_CASE("cycle: options are validated") {
+  CycleOptions o;
+  CHECK_NOTHROW(o.validate());
+  o.inertia_down = 0.0;
+  CHECK_THROWS_AS(o.validate(), InputError);
+  o = CycleOptions{};
+  o.friction = -0.1;
+  CHECK_THROWS_AS(o.validate(), InputError);
+  o = CycleOptions{};
+  o.factor = 0.5;
+  CHECK_THROWS_AS(o.validate(), InputError);
+}
+
+TEST_CASE("cycle: table columns are exactly the documented ones") {
+  const std::vector<std::string> expected = {
+      "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
+      "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
+      "wall_seconds"};
+  CHECK(cycle_columns() == expected);
+  CycleRow r;
+  r.level = {3, Branch::Down, 31622.77};
+  r.steps = 42;
+  r.wall_seconds = 1.5;
+  const std::string line = format_cycle_row(r);
+  CHECK(line.rfind("3,down,31622.77,", 0) == 0);
+  CHECK(std::count(line.begin(), line.end(), ',') == 15);
+  CHECK(line.substr(line.size() - 9) == ",42,1.500");
+}
+
+TEST_CASE("cycle: an elastic frictionless lattice cycle is reversible, Delta Phi_irr = 0") {
+  const fs::path dir = fresh_dir("lattice");
+  write_state(lattice_state(), (dir / "init.gps").string());
+  CycleRunOptions ro;
+  ro.input = (dir / "init.gps").string();
+  ro.out_dir = (dir / "out").string();
+  ro.cycle = lattice_cycle_options();
+  const CycleRunResult r = run_cycle(ro);
+  REQUIRE(r.termination == Termination::Converged);
+  REQUIRE(r.rows_run.size() == 9);  // 1e4 ... 1e6 ... 1e4 in steps of sqrt(10)
+  std::vector<BranchPoint> up, down;
+  for (const CycleRow& row : r.rows_run) {
+    CHECK(row.max_force_residual < 1e-9);
+    CHECK(row.z == rel(12.0, 1e-12));  // every FCC contact carries force at every level
+    (row.level.branch == Branch::Up ? up : down).push_back({row.level.pressure, row.phi});
+  }
+  down.push_back(up.back());  // the top state belongs to both branches
+  const CycleIrreversibility irr =
+      cycle_irreversibility(up, down, lattice_state().material.effective_modulus());
+  REQUIRE(irr.points.size() == 5);
+  for (const PhiDifference& d : irr.points) {
+    CHECK(!d.interpolated);
+    // Phi at pressure P is fixed by the stress criterion |sigma - P|/P < eps_F: with
+    // P ~ (h/a)^(3/2) and Phi ~ (1 - h/a)^(-3), |dPhi| <= 2 (h/a) eps_F Phi ~ 1e-12 at
+    // 1e6 Pa (h/a ~ 1e-3) for eps_F = 1e-9: Delta Phi_irr is zero to that resolution.
+    CHECK(std::fabs(d.delta_phi) < 2e-12);
+  }
+  // Delta w~_ext against the energy scale of the cycle, (pi/6) Pmax / (E~ Phi^2) ~ 1e-5.
+  const double scale = (M_PI / 6.0) * 1e6 / (lattice_state().material.effective_modulus() *
+                                             up.back().phi * up.back().phi);
+  CHECK(std::fabs(irr.delta_w_ext) < 1e-11 * scale);
+  for (const PhiDifference& d : irr.points) MESSAGE("P ", d.pressure, " dphi ", d.delta_phi);
+  // Phi grows with P on the way up (the lattice is compressed).
+  for (std::size_t k = 1; k < up.size(); ++k) CHECK(up[k].phi > up[k - 1].phi);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cycle: directory output, summary keys, resume and refusal of other parameters") {
+  const fs::path dir = fresh_dir("resume");
+  write_state(lattice_state(), (dir / "init.gps").string());
+  CycleRunOptions ro;
+  ro.input = (dir / "init.gps").string();
+  ro.out_dir = (dir / "full").string();
+  ro.cycle = lattice_cycle_options();
+  ro.cycle.max_pressure = 1e5;
+  REQUIRE(run_cycle(ro).termination == Termination::Converged);
+
+  const fs::path full = dir / "full";
+  for (int k = 0; k < 5; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "level-%03d.gps", k);
+    CHECK(fs::exists(full / "states" / name));
+  }
+  const auto table = table_without_wall(full / "cycle.csv");
+  REQUIRE(table.size() == 6);  // header + 5 levels
+  const nlohmann::json s = nlohmann::json::parse(slurp(full / "summary.json"));
+  for (const char* key :
+       {"format", "input", "parameters", "levels_total", "levels_done", "complete", "status",
+        "message", "pressures", "branches", "total_steps", "total_wall_seconds", "initial",
+        "top", "final", "delta_phi_cycle"})
+    CHECK_MESSAGE(s.contains(key), key);
+  CHECK(s["levels_total"] == 5);
+  CHECK(s["levels_done"] == 5);
+  CHECK(s["complete"] == true);
+  CHECK(s["status"] == "complete");
+  CHECK(s["top"]["pressure"] == 1e5);
+  for (const char* key : {"input_digest", "p0", "pmax", "factor", "imax_up", "imax_down", "mu",
+                          "solver", "tol_force", "tol_energy"})
+    CHECK_MESSAGE(s["parameters"].contains(key), key);
+  CHECK(s["parameters"]["p0"] == 1e4);  // from the input state
+
+  // Run again: nothing to do, same table.
+  CycleRunResult again = run_cycle(ro);
+  CHECK(again.levels_resumed == 5);
+  CHECK(again.rows_run.empty());
+  CHECK(table_without_wall(full / "cycle.csv") == table);
+
+  // Last two levels lost (one row gone, one state file gone): they are redone.
+  {
+    std::ifstream in(full / "cycle.csv");
+    std::string text, line;
+    for (int k = 0; k < 5 && std::getline(in, line); ++k) text += line + "\n";  // header + 4
+    in.close();
+    std::ofstream(full / "cycle.csv") << text;
+    fs::remove(full / "states" / "level-003.gps");
+  }
+  again = run_cycle(ro);
+  CHECK(again.levels_resumed == 3);
+  CHECK(again.rows_run.size() == 2);
+  CHECK(table_without_wall(full / "cycle.csv") == table);
+
+  // Other parameters: refused, the directory is untouched.
+  CycleRunOptions other = ro;
+  other.cycle.inertia_down = 1e-5;
+  CHECK_THROWS_WITH_AS(run_cycle(other), doctest::Contains("imax_down"), InputError);
+  CHECK(table_without_wall(full / "cycle.csv") == table);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,127 @@
+// Preparation procedures A, B, C, D (solvers/protocol/preparation) at small n: each reaches
+// equilibrium and lands in a plausible range of Table I (n = 200 fluctuates far more than
+// the paper's 4000 beads, so the bounds are wide; the orderings are the real checks).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "analysis/state_report.hpp"
+#include "approx.hpp"
+#include "lattice.hpp"
+#include "model/errors.hpp"
+#include "protocol/preparation.hpp"
+
+using namespace granpack;
+using granpack::test::rel;
+
+namespace {
+
+struct Prepared {
+  StateReport report;
+  double friction = 0;
+  bool equilibrium = false;
+};
+
+Prepared prepare_small(Protocol protocol, double pressure) {
+  PreparationOptions o;
+  o.protocol = protocol;
+  o.gas.n = 200;
+  o.gas.seed = 7;
+  o.pressure = pressure;
+  const PreparationResult r = prepare(o);
+  Prepared p;
+  p.equilibrium = r.summary.equilibrium();
+  p.friction = r.packing.material.friction;
+  p.report = analyze_state(r.packing, pressure, {}, &r.summary.residual);
+  MESSAGE(to_string(protocol), ": phi ", p.report.phi, " z* ", p.report.z_star, " x0 ",
+          p.report.x0, " steps ", r.summary.steps, " stages ", r.stages);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("protocol: A, C, D at n = 200: C nearly as dense as A, as poorly coordinated as D") {
+  const Prepared A = prepare_small(Protocol::A, 1e4);
+  const Prepared C = prepare_small(Protocol::C, 1e4);
+  const Prepared D = prepare_small(Protocol::D, 1e4);
+  REQUIRE(A.equilibrium);
+  REQUIRE(C.equilibrium);
+  REQUIRE(D.equilibrium);
+  // The assembling friction stays with the state (cycle --mu sets 0.3 afterwards).
+  CHECK(A.friction == 0.0);
+  CHECK(C.friction == 0.3);
+  CHECK(D.friction == 0.3);
+  // Table I: A 0.637 / 6.07, C 0.635 / 4.56, D 0.592 / 4.55.
+  CHECK(A.report.phi > 0.62);
+  CHECK(A.report.phi < 0.65);
+  CHECK(A.report.z_star > 5.8);
+  CHECK(A.report.z_star < 6.3);
+  CHECK(D.report.phi > 0.56);
+  CHECK(D.report.phi < 0.61);
+  CHECK(D.report.z_star > 4.2);
+  CHECK(D.report.z_star < 4.9);
+  CHECK(C.report.phi > D.report.phi + 0.02);  // C denser than D
+  CHECK(C.report.phi < A.report.phi + 1e-3);  // taps do not compact beyond RCP
+  CHECK(C.report.phi > A.report.phi - 0.01);  // ... and nearly keep its density
+  CHECK(A.report.z_star > C.report.z_star + 0.8);  // A more coordinated than C
+  CHECK(C.report.z_star < 5.0);
+  CHECK(C.report.x0 > 0.03);  // many rattlers, like D
+}
+
+TEST_CASE("protocol: B at n = 200 (mu0 = 0.02) lies between A and D") {
+  const Prepared B = prepare_small(Protocol::B, 1e3);
+  REQUIRE(B.equilibrium);
+  CHECK(B.friction == 0.02);
+  // Table I: Phi 0.627, z* 5.80; friction is barely mobilised (M1, M2 ~ 0.02 at most).
+  CHECK(B.report.phi > 0.60);
+  CHECK(B.report.phi < 0.645);
+  CHECK(B.report.z_star > 5.2);
+  CHECK(B.report.z_star < 6.2);
+  CHECK(B.report.forces.M1 <= 0.02 + 1e-9);
+  CHECK(B.report.forces.M2 <= 0.02 + 1e-9);
+  CHECK(B.report.forces.M2 > 0.0);
+}
+
+TEST_CASE("protocol: a tap dilates homogeneously and agitates with zero momentum") {
+  Packing p = test::fcc_lattice(3, 1e-3, 0.999e-3);
+  p.contacts.push_back(0, 1, Vec3(1, 0, 0), Vec3(0, 1, 0), 1e-6);
+  const double phi0 = p.solid_fraction();
+  const Vec3 x5 = p.position[5];
+  const double P = 1e4, agitation = 0.02;
+  dilate_and_agitate(p, 1e-3, agitation, P, 42);
+  CHECK(p.solid_fraction() == rel(phi0 / std::pow(1.001, 3), 1e-12));
+  CHECK((p.position[5] - 1.001 * x5).norm() < 1e-15);
+  CHECK(p.contacts.size() == 0);
+  Vec3 momentum = Vec3::Zero();
+  double v2 = 0.0;
+  for (int k = 0; k < p.size(); ++k) {
+    momentum += p.mass(k) * p.velocity[k];
+    v2 += p.velocity[k].squaredNorm();
+    CHECK(p.angular_velocity[k].norm() == 0.0);
+  }
+  const double v_unit = std::sqrt(p.mean_diameter() * P / p.mean_mass());
+  CHECK(momentum.norm() < 1e-12 * p.mean_mass() * v_unit);
+  // rms speed agitation * sqrt(aP/m), to sampling error (108 grains: ~10 %).
+  CHECK(std::sqrt(v2 / p.size()) == rel(agitation * v_unit, 0.2));
+  // Same seed, same velocities.
+  Packing q = test::fcc_lattice(3, 1e-3, 0.999e-3);
+  dilate_and_agitate(q, 1e-3, agitation, P, 42);
+  CHECK(q.velocity[7].x() == p.velocity[7].x() + 0.0);
+}
+
+TEST_CASE("protocol: options are validated") {
+  CHECK(protocol_from_string("c") == Protocol::C);
+  CHECK(to_string(Protocol::B) == "B");
+  CHECK_THROWS_AS(protocol_from_string("E"), InputError);
+  PreparationOptions o;
+  o.protocol = Protocol::C;
+  CHECK_NOTHROW(o.validate());
+  o.vibration.dilation = 0.0;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("dilation"), InputError);
+  o.vibration = VibrationOptions{};
+  o.vibration.taps = 0;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("taps"), InputError);
+  o = PreparationOptions{};
+  o.friction_b = -1.0;
+  CHECK_THROWS_AS(o.validate(), InputError);
+}
