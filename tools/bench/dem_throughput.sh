@@ -6,11 +6,14 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state=$1
 steps=${2:-20000}
-build/granpack relax "$state" --pressure 1e4 --tol-force 1e-30 --tol-energy 1e-30 \
+/usr/bin/time -f "%U %S" -o /tmp/granpack-throughput.time \
+  build/granpack relax "$state" --pressure 1e4 --tol-force 1e-30 --tol-energy 1e-30 \
   --max-steps "$steps" -o /tmp/granpack-throughput.gps --json --quiet > /tmp/granpack-throughput.json || true
-python3 - /tmp/granpack-throughput.json <<'PY'
+python3 - /tmp/granpack-throughput.json /tmp/granpack-throughput.time <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-print(f"n={j['n']} steps={j['steps']} wall={j['wall_seconds']:.2f} s "
-      f"throughput={j['n'] * j['steps'] / j['wall_seconds']:.3e} particle-steps/s")
+cpu = sum(float(x) for x in open(sys.argv[2]).read().splitlines()[-1].split())
+ps = j["n"] * j["steps"]
+print(f"n={j['n']} steps={j['steps']} wall={j['wall_seconds']:.2f} s cpu={cpu:.2f} s "
+      f"throughput={ps / j['wall_seconds']:.3e} particle-steps/s (wall), {ps / cpu:.3e} (cpu)")
 PY
