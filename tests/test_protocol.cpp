@@ -22,13 +22,16 @@ struct Prepared {
   bool equilibrium = false;
 };
 
-Prepared prepare_small(Protocol protocol, double pressure) {
+PreparationOptions small(Protocol protocol, double pressure) {
   PreparationOptions o;
   o.protocol = protocol;
   o.gas.n = 200;
   o.gas.seed = 7;
   o.pressure = pressure;
-  const PreparationResult r = prepare(o);
+  return o;
+}
+
+Prepared summarise(const PreparationResult& r, Protocol protocol, double pressure) {
   Prepared p;
   p.equilibrium = r.summary.equilibrium();
   p.friction = r.packing.material.friction;
@@ -38,11 +41,19 @@ Prepared prepare_small(Protocol protocol, double pressure) {
   return p;
 }
 
+Prepared prepare_small(Protocol protocol, double pressure) {
+  return summarise(prepare(small(protocol, pressure)), protocol, pressure);
+}
+
 }  // namespace
 
 TEST_CASE("protocol: A, C, D at n = 200: C nearly as dense as A, as poorly coordinated as D") {
-  const Prepared A = prepare_small(Protocol::A, 1e4);
-  const Prepared C = prepare_small(Protocol::C, 1e4);
+  // C taps the A state itself, as prepare() does for protocol C (saves one assembly).
+  PreparationResult a = prepare(small(Protocol::A, 1e4));
+  const Prepared A = summarise(a, Protocol::A, 1e4);
+  REQUIRE(A.equilibrium);
+  a.stages += vibrate(a.packing, small(Protocol::C, 1e4), a.summary);
+  const Prepared C = summarise(a, Protocol::C, 1e4);
   const Prepared D = prepare_small(Protocol::D, 1e4);
   REQUIRE(A.equilibrium);
   REQUIRE(C.equilibrium);

@@ -44,6 +44,7 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
   f.arm_j = Rj - 0.5 * f.h;
   const bool frictional = law.friction > 0.0;
   const Vec3& n = f.n;
+  bool slip = st.status == SlipStatus::Slip, unloading = st.unloading;
   f.t.setZero();
   if (frictional) {
     const double wt = 0.5 * (theta_i + theta_j).dot(st.n0);
@@ -51,7 +52,8 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
     f.pt0p = f.t0p - n * n.dot(f.t0p);
     f.s = 1.0;
     f.ds = 0.0;
-    if (st.h0 > 0.0 && st.unloading) {
+    if (law.return_mapping) unloading = f.h < st.h0;
+    if (st.h0 > 0.0 && unloading) {
       f.s = std::sqrt(f.h / st.h0);
       f.ds = f.s / (2.0 * f.h);
     }
@@ -60,7 +62,8 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
     f.KT = law.tangential_ratio * f.KN;
     f.trial = f.s * f.pt0p - f.KT * f.du;
     f.trial_norm = f.trial.norm();
-    if (st.status == SlipStatus::Slip) {
+    if (law.return_mapping) slip = f.trial_norm > law.friction * f.N;
+    if (slip) {
       f.t = f.trial_norm > 0.0 ? Vec3(law.friction * f.N / f.trial_norm * f.trial)
                                : Vec3(Vec3::Zero());
     } else {
@@ -74,6 +77,8 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
   out.k_normal = f.KN;
   out.tangential = f.t;
   out.trial = frictional ? f.trial : Vec3(Vec3::Zero());
+  out.sliding = frictional && slip;
+  out.unloading = frictional && unloading && st.h0 > 0.0;
   out.force = f.N * n + f.t;
   const Vec3 nxt = n.cross(f.t);
   out.moment_i = -f.arm_i * nxt;
@@ -101,7 +106,7 @@ ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const
       const Vec3 ddu = dn * n.dot(st.r0) + n * dn.dot(st.r0) - dphi.cross(n) - f.phi.cross(dn);
       const double dKT = law.tangential_ratio * f.dKN * dh;
       const Vec3 dtrial = ds * f.pt0p + f.s * dpt0p - dKT * f.du - f.KT * ddu;
-      if (st.status == SlipStatus::Slip) {
+      if (slip) {
         if (f.trial_norm > 0.0) {
           const Vec3 that = f.trial / f.trial_norm;
           dt = law.friction * dN * that +

@@ -36,6 +36,10 @@ struct ContactLaw {
   double eff_radius = 0.0;        // R* = R_i R_j / (R_i + R_j), m
   double tangential_ratio = 0.0;  // alpha_T
   double friction = 0.0;          // mu; 0 skips the tangential part entirely
+  // false: the statuses in IncrementStart are used as given (fixed in a pass).
+  // true: return mapping at every evaluation: slip iff |T_tr| > mu N, unloading iff
+  // h < h0 (the residual is then continuous, also when a loaded contact opens).
+  bool return_mapping = false;
 };
 
 // History of a contact at the start of the current increment.
@@ -59,6 +63,8 @@ struct ContactState {
   double k_normal = 0.0;       // K_N, N/m
   Vec3 tangential = Vec3::Zero();  // T, N
   Vec3 trial = Vec3::Zero();       // T_tr, N (return-mapping test: |T_tr| vs mu N)
+  bool sliding = false;            // the slip branch was used
+  bool unloading = false;          // the K_T scaling branch was used
   Vec3 force = Vec3::Zero();       // F = N n + T
   Vec3 moment_i = Vec3::Zero(), moment_j = Vec3::Zero();  // N m
 };

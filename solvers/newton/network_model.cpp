@@ -175,6 +175,10 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       continue;
     }
     ++touching_;
+    if (law_.return_mapping) {
+      st.status = cs.sliding ? SlipStatus::Slip : SlipStatus::Stick;
+      st.unloading = cs.unloading;
+    }
     if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
     hsum += cs.overlap;
     energy += 0.4 * cs.normal_force * cs.overlap;
@@ -334,7 +338,7 @@ bool NetworkModel::free_grain(Packing& p, int k, double margin) {
 }
 
 int NetworkModel::update_statuses() {
-  if (!frictional_) return 0;
+  if (!frictional_ || law_.return_mapping) return 0;
   constexpr double eta = 1e-9;  // dead band: a contact exactly on the cone keeps its status
   int changed = 0;
   for (std::size_t c = 0; c < list_.size(); ++c) {

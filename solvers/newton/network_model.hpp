@@ -45,6 +45,9 @@ class NetworkModel {
   NetworkModel(const Packing& packing, double pressure, double skin);
 
   void set_pressure(double pressure) { pressure_ = pressure; }
+  // Return mapping at every evaluation (ContactLaw::return_mapping) instead of fixed
+  // statuses; the statuses found are stored, so update_statuses() then reports 0.
+  void set_return_mapping(bool on) { law_.return_mapping = on; }
   double pressure() const { return pressure_; }
   bool frictional() const { return frictional_; }
 

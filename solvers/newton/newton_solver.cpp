@@ -92,6 +92,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   const bool frictional = model.frictional();
   const double mu = p.material.friction;
   const bool symmetric = !frictional;  // mu = 0: enthalpy Hessian
+  model.set_return_mapping(frictional && !opt_.fixed_statuses);
 
   model.begin_increment(p);
   model.evaluate(p, false);
@@ -296,6 +297,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         ++sum.residual_evaluations;
         const EquilibriumReport r = model.report();
         if (factorized && r.max_force_residual < 1e-7 && r.stress_error < 1e-7) {
+          sum.round_off_limited = true;
           finish(Termination::NoConvergence,
                  "line search stalled at force residual " + fmt(r.max_force_residual) +
                      " P a^2, stress error " + fmt(r.stress_error) + " (round-off level)");

@@ -39,7 +39,13 @@ struct NewtonOptions {
   double tol_force = 1e-10;
   // Newton iterations per increment (all status passes together). Range [1, 1e6].
   int max_iterations = 200;
-  // Return-mapping passes per increment (mu > 0). Range [1, 1e6].
+  // mu > 0: true keeps the stick/slip (and K_T scaling) statuses fixed while Newton
+  // iterates and updates them by return mapping between passes (smooth residual per pass,
+  // the scheme of the design card); false does the return mapping at every evaluation
+  // (semi-smooth Newton: the residual stays continuous when loaded contacts open, which
+  // the fixed-status residual is not). Default false: more robust on real packings.
+  bool fixed_statuses = false;
+  // Return-mapping passes per increment (mu > 0, fixed_statuses). Range [1, 1e6].
   int max_status_passes = 50;
   // Pressure increments per decade of |log10(P/P0)|. Range (0, 1000].
   double increments_per_decade = 4.0;
@@ -65,6 +71,10 @@ struct NewtonSummary {
   Termination termination = Termination::NoConvergence;
   std::string message;
   bool lost_rigidity = false;  // singular / indefinite stiffness with no descent
+  // The line search could not reduce residuals already below 1e-7: the floor set by
+  // round-off in the positions (~ kappa/2 * ulp(L)/a P a^2 per contact). Termination is
+  // NoConvergence; relax() accepts the state if the user's criteria hold.
+  bool round_off_limited = false;
   long iterations = 0;         // Newton iterations (linear solves accepted or not)
   long factorizations = 0;
   long residual_evaluations = 0;

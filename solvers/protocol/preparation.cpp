@@ -100,8 +100,18 @@ PreparationResult prepare(const PreparationOptions& o) {
   r.summary = DemSolver(dem).run(r.packing);
   if (o.protocol != Protocol::C || !r.summary.equilibrium()) return r;
 
+  r.stages += vibrate(r.packing, o, r.summary);
+  return r;
+}
+
+int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary) {
+  o.validate();
+  DemOptions dem = o.dem;
+  dem.pressure = o.pressure;
+  dem.inertia_max = o.inertia_max;
+  dem.cell_control = CellControl::Stress;
   const VibrationOptions& v = o.vibration;
-  Packing& p = r.packing;
+  int stages = 0;
   const double a = p.mean_diameter(), m = p.mean_mass();
   const double time_unit = std::sqrt(m / (a * o.pressure));  // sqrt(m/(aP)), s
   // Step count of the free agitation: DEM's time step with no contact stiffer than the
@@ -121,16 +131,16 @@ PreparationResult prepare(const PreparationOptions& o) {
       DemOptions free = dem;
       free.cell_control = CellControl::Fixed;
       free.max_steps = static_cast<long>(std::ceil(v.agitation_time * time_unit / dt));
-      accumulate(r.summary, DemSolver(free).run(p));
-      if (r.summary.termination == Termination::Interrupted ||
-          r.summary.termination == Termination::NumericalFailure)
-        return r;
+      accumulate(summary, DemSolver(free).run(p));
+      if (summary.termination == Termination::Interrupted ||
+          summary.termination == Termination::NumericalFailure)
+        return stages;
     }
-    accumulate(r.summary, DemSolver(dem).run(p));
-    ++r.stages;
-    if (!r.summary.equilibrium()) return r;
+    accumulate(summary, DemSolver(dem).run(p));
+    ++stages;
+    if (!summary.equilibrium()) return stages;
   }
-  return r;
+  return stages;
 }
 
 }  // namespace granpack

@@ -71,6 +71,12 @@ struct PreparationResult {
 
 PreparationResult prepare(const PreparationOptions& options);
 
+// The taps of protocol C (VibrationOptions) applied to `packing`, an equilibrium state at
+// options.pressure (prepare() runs them on its A state). Adds the cost of each stage to
+// `summary` (which ends as the last relaxation's) and returns the number of relaxations
+// run; stops early if one fails or is interrupted.
+int vibrate(Packing& packing, const PreparationOptions& options, DemSummary& summary);
+
 // Step 1-2 of a tap (VibrationOptions): dilates `packing` by (1 + dilation), clears the
 // contact history (every contact opens) and gives random velocities of rms speed
 // agitation * sqrt(a P / m) with zero total momentum, drawn from `seed`.

@@ -73,7 +73,8 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
   r.iterations += s.iterations;
   r.factorizations += s.factorizations;
   r.residual = s.residual;
-  r.termination = s.termination;
+  // Stalled at round-off: as good as this state can be represented; judge() decides.
+  r.termination = s.round_off_limited ? Termination::Converged : s.termination;
 }
 
 std::string sci(double v) {
@@ -152,7 +153,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
         const NewtonSummary ns = newton.run(packing);
         add(r, ns);
         ++r.newton_attempts;
-        if (ns.termination == Termination::Converged ||
+        if (ns.termination == Termination::Converged || ns.round_off_limited ||
             ns.termination == Termination::Interrupted) {
           log += "Newton: " + ns.message;
           r.message = log;
