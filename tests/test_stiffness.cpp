@@ -111,15 +111,11 @@ TEST_CASE("stiffness: frictionless normal, geometric and cell blocks match finit
   CHECK(block_error(K, Kfd, b.e, b.y) < 1e-5);
   CHECK(block_error(K, Kfd, b.e, b.e, &s) < 1e-5);
   CHECK(s > 0.0);
-  // The geometric term is what makes the y-y block differ from sum K_N n n: check it is
-  // resolved, i.e. the FD agreement is better than its size.
   // mu = 0: the stiffness is the enthalpy Hessian, symmetric.
   CHECK((K - K.transpose()).cwiseAbs().maxCoeff() < 1e-9 * K.cwiseAbs().maxCoeff());
 }
 
 TEST_CASE("stiffness: the geometric term -N/d (I - n n) is resolved by the finite differences") {
-  // One axis stretched: normal forces stay large while the check isolates the transverse
-  // response of a single pair row.
   Packing p = jittered_lattice(0.0, 2);
   NetworkModel m(p, kPressure, 0.1);
   m.begin_increment(p);

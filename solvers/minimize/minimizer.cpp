@@ -147,6 +147,7 @@ struct LbfgsContext {
   nlopt_opt opt;
   std::chrono::steady_clock::time_point t0, last_progress;
   bool converged = false, interrupted = false, timed_out = false;
+  std::vector<double> converged_point;  // NLopt returns its lowest H, not this point
 };
 
 double lbfgs_objective(unsigned, const double* u, double* grad, void* data) {
@@ -155,6 +156,7 @@ double lbfgs_objective(unsigned, const double* u, double* grad, void* data) {
   const double tol = c->o->tol_force;
   if (c->h->converged(tol)) {
     c->converged = true;
+    c->converged_point.assign(u, u + c->h->size());
     nlopt_force_stop(c->opt);
   }
   const auto now = std::chrono::steady_clock::now();
@@ -197,7 +199,9 @@ void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
   double fmin = 0.0;
   const nlopt_result res = nlopt_optimize(c.opt, u.data(), &fmin);
   nlopt_destroy(c.opt);
-  // NLopt returns the best point it saw: evaluate there so the packing is in that state.
+  // NLopt returns the point of lowest H it saw; the converged one is wanted if any. Then
+  // evaluate there so that the packing is in that state.
+  if (c.converged) u = c.converged_point;
   h(u.data(), nullptr);
   if (h.converged(o.tol_force)) {
     s.termination = Termination::Converged;

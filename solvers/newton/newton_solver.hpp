@@ -37,8 +37,9 @@ struct NewtonOptions {
   // Convergence: every force component < tol_force P a^2, every moment component
   // < tol_force P a^3, |sigma_aa - P|/P < tol_force. Range (0, 1).
   double tol_force = 1e-10;
-  // Newton iterations per increment (all status passes together). Range [1, 1e6].
-  int max_iterations = 200;
+  // Newton iterations per increment (all status passes together): a Newton run that has
+  // not converged after this many will not (auto then hands back to DEM). Range [1, 1e6].
+  int max_iterations = 60;
   // mu > 0: true keeps the stick/slip (and K_T scaling) statuses fixed while Newton
   // iterates and updates them by return mapping between passes (smooth residual per pass,
   // the scheme of the design card); false does the return mapping at every evaluation

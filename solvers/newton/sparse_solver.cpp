@@ -58,6 +58,9 @@ struct SparseSolver::Impl {
 };
 
 SparseSolver::SparseSolver(LinearSolverKind kind) : kind_(kind), impl_(new Impl) {
+#ifdef GRANPACK_HAVE_SUITESPARSE
+  impl_->cholmod.cholmod().print = 0;  // "not positive definite" is a status here, not news
+#endif
   if (!have_suitesparse() &&
       (kind == LinearSolverKind::Cholmod || kind == LinearSolverKind::Umfpack))
     throw InputError("linear_solver = '" + to_string(kind) +

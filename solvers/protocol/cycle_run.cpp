@@ -182,6 +182,9 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   if (ec) throw InputError("cannot create " + states.string() + ": " + ec.message());
 
   // A directory started before: the same parameters, or refuse.
+  if (fs::exists(csv) && !fs::exists(summary_path))
+    throw InputError(dir.string() + " has a cycle.csv but no summary.json: its parameters "
+                     "cannot be checked; use another --out");
   if (fs::exists(summary_path)) {
     nlohmann::json old;
     try {

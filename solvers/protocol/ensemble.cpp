@@ -19,11 +19,12 @@ std::string sample_dir_name(int sample) { return "sample-" + std::to_string(samp
 
 namespace {
 
-// Columns of the cycle table averaged over the samples (all but level and branch).
+// Columns of the cycle table averaged over the samples: every numeric one (pressure too,
+// whose sd is 0 within one series, so that every quantity has its _mean and _sd).
 std::vector<std::string> averaged_columns() {
   std::vector<std::string> c;
   for (const auto& name : cycle_columns())
-    if (name != "level" && name != "branch" && name != "pressure") c.push_back(name);
+    if (name != "level" && name != "branch") c.push_back(name);
   return c;
 }
 

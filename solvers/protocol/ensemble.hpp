@@ -27,8 +27,9 @@ struct EnsembleAggregate {
 };
 
 // Writes DIR/mean.csv and DIR/prepare-mean.csv (docs/cycle.md) from the sample folders
-// present. Per level, over the samples that have finished it: for each numeric column X
-// of the cycle table, X_mean and X_sd (sample standard deviation, n - 1 in the
+// present. Per level, over the samples that have finished it: level, branch, pressure (the
+// level's P), samples, then for each numeric column X of the cycle table (pressure
+// included) X_mean and X_sd (sample standard deviation, n - 1 in the
 // denominator; nan with one sample), and `samples`. Throws InputError when DIR holds no
 // sample, or when samples disagree on a level's branch or pressure (different series).
 EnsembleAggregate aggregate_ensemble(const std::string& dir);

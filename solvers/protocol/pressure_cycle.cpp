@@ -15,10 +15,10 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
   require_range("p0", p0, 0.0, INFINITY, false);
   require_range("pmax", pmax, 0.0, INFINITY, false);
   require_range("factor", factor, 1.0, INFINITY, false);
-  if (pmax < p0)
+  constexpr double kSnap = 1e-9;  // relative
+  if (pmax < p0 * (1.0 - kSnap))
     throw InputError("pmax = " + std::to_string(pmax) + " Pa: must be >= P0 = " +
                      std::to_string(p0) + " Pa");
-  constexpr double kSnap = 1e-9;  // relative
   std::vector<double> up{p0};
   if (std::fabs(pmax - p0) > kSnap * pmax) {
     for (int k = 1;; ++k) {

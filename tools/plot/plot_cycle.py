@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's cycle figures from granpack's CSV tables (docs/validation.md).
 
 Usage:

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """P(f), g(r) and z(h) figures from the CSV tables of `granpack analyze --pf/--gr/--zh`.
 
 Usage:

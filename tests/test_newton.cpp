@@ -1,0 +1,224 @@
+// The Newton solver (solvers/newton) on small packings: convergence to 1e-10, agreement
+// with DEM, and the hard cases of the design card (STYLE.md 9; DESIGN.md "Solvers").
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "analysis/backbone.hpp"
+#include "analysis/state_report.hpp"
+#include "approx.hpp"
+#include "contact/static_forces.hpp"
+#include "dem/dem_solver.hpp"
+#include "lattice.hpp"
+#include "newton/newton_solver.hpp"
+#include "protocol/preparation.hpp"
+#include "relax/relaxer.hpp"
+
+using namespace granpack;
+
+namespace {
+
+// Prepared states are shared by the cases (each preparation costs seconds).
+const Packing& prepared(Protocol protocol, int n, double pressure, unsigned seed = 1) {
+  static std::map<std::tuple<int, int, double, unsigned>, Packing> cache;
+  const auto key = std::make_tuple(static_cast<int>(protocol), n, pressure, seed);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  PreparationOptions o;
+  o.protocol = protocol;
+  o.gas.n = n;
+  o.gas.seed = seed;
+  o.pressure = pressure;
+  return cache.emplace(key, prepare(o).packing).first->second;
+}
+
+NewtonSummary newton(Packing& p, double pressure, double tol = 1e-10) {
+  NewtonOptions o;
+  o.pressure = pressure;
+  o.tol_force = tol;
+  NewtonSolver s(o);
+  return s.run(p);
+}
+
+bool tight(const NewtonSummary& s, double tol = 1e-10) {
+  return (s.equilibrium() || s.round_off_limited) && s.residual.max_force_residual < tol &&
+         s.residual.stress_error < tol && s.residual.max_moment_residual < tol;
+}
+
+std::set<std::pair<int, int>> backbone_contacts(const Packing& p) {
+  const ContactForces f = compute_static_forces(p);
+  const Backbone b = find_backbone(p, f);
+  std::set<std::pair<int, int>> s;
+  for (std::size_t c = 0; c < f.size(); ++c)
+    if (b.contact_active[c]) s.insert({f.i[c], f.j[c]});
+  return s;
+}
+
+// Static residuals of a state as `analyze` computes them.
+EquilibriumReport static_residual(const Packing& p, double pressure) {
+  const ContactForces f = compute_static_forces(p);
+  std::vector<Vec3> force, moment;
+  accumulate_grain_loads(p, f, force, moment);
+  return check_equilibrium(p, force, moment, stress_tensor(p, f), pressure, {});
+}
+
+}  // namespace
+
+RelaxSummary relax_auto(Packing& p, double pressure) {
+  RelaxOptions o;
+  o.solver = SolverKind::Auto;
+  o.dem.pressure = pressure;
+  return relax(p, o);
+}
+
+double mean_stress(const Packing& p) {
+  return stress_tensor(p, compute_static_forces(p)).trace() / 3.0;
+}
+
+TEST_CASE("newton: a jittered FCC lattice converges quadratically to 1e-11 (mu = 0 and 0.3)") {
+  for (double mu : {0.0, 0.3}) {
+    CAPTURE(mu);
+    Packing p = test::fcc_lattice(3, 1e-3, 0.9995e-3);
+    p.material.friction = mu;
+    for (int k = 0; k < p.size(); ++k)
+      p.position[k] += 1e-7 * Vec3(std::sin(7.0 * k), std::cos(3.0 * k), std::sin(5.0 * k + 1));
+    const double P = 1.2 * mean_stress(p);
+    const NewtonSummary s = newton(p, P, 1e-11);
+    INFO(s.message);
+    CHECK(tight(s, 1e-11));
+    CHECK(s.iterations <= 12);
+    CHECK(s.rattlers == 0);
+    const EquilibriumReport r = static_residual(p, P);  // what analyze sees
+    CHECK(r.max_force_residual < 1e-10);
+    CHECK(r.max_moment_residual < 1e-10);
+    CHECK(r.stress_error < 1e-10);
+  }
+}
+
+TEST_CASE("newton: a perfect lattice (degenerate symmetric contacts) follows pressure steps") {
+  // Every contact equivalent, forces balanced by symmetry: the stiffness has the exact
+  // degeneracies of the lattice. mu = 0.3; P x 3, then / sqrt(10).
+  Packing p = test::fcc_lattice(2, 1e-3, 0.9995e-3);
+  p.material.friction = 0.3;
+  const double P0 = mean_stress(p);
+  for (double P : {P0, 3.0 * P0, 3.0 * P0 / std::sqrt(10.0)}) {
+    CAPTURE(P);
+    const NewtonSummary s = newton(p, P);
+    INFO(s.message);
+    CHECK(tight(s));
+    CHECK(static_cast<int>(p.contacts.size()) == 6 * p.size());
+  }
+}
+
+TEST_CASE("newton: Newton and DEM reach the same state on a small frictionless packing") {
+  const Packing& start = prepared(Protocol::A, 150, 1e4);
+  Packing pn = start, pd = start;
+  pn.material.friction = pd.material.friction = 0.0;
+  const NewtonSummary s = newton(pn, 1e4);
+  INFO(s.message);
+  CHECK(tight(s));
+  DemOptions o;
+  o.pressure = 1e4;
+  o.criteria.tol_force = 1e-5;  // DEM's tight equilibria are slow: that is Newton's point
+  o.criteria.tol_energy = 1e-10;
+  o.max_steps = 400000;
+  DemSolver dem(o);
+  const DemSummary ds = dem.run(pd);
+  REQUIRE(ds.equilibrium());
+  CHECK(pn.solid_fraction() == test::rel(pd.solid_fraction(), 1e-5));
+  const auto cn = backbone_contacts(pn), cd = backbone_contacts(pd);
+  std::size_t common = 0;
+  for (const auto& c : cn) common += cd.count(c);
+  CHECK(common >= cn.size() - 2);  // the same network, up to contacts at the threshold
+  CHECK(cd.size() <= cn.size() + 2);
+}
+
+TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history for DEM") {
+  Packing p = prepared(Protocol::D, 200, 1e4, 2);
+  const StateReport before = analyze_state(p, 1e4);
+  CHECK(before.x0 > 0.10);
+  const NewtonSummary s = newton(p, 1e4);
+  INFO(s.message);
+  CHECK(tight(s));
+  CHECK(s.rattlers >= before.rattlers);
+  // The written history gives analyze the same residuals...
+  const EquilibriumReport r = static_residual(p, 1e4);
+  CHECK(r.max_force_residual < 1e-9);
+  CHECK(r.max_moment_residual < 1e-9);
+  CHECK(r.stress_error < 1e-9);
+  // ...and a DEM run starting there finds it in equilibrium at once.
+  DemOptions o;
+  o.pressure = 1e4;
+  o.criteria.tol_force = 1e-8;
+  DemSolver dem(o);
+  const DemSummary ds = dem.run(p);
+  CHECK(ds.equilibrium());
+  CHECK(ds.steps <= 20);
+  const StateReport after = analyze_state(p, 1e4);
+  CHECK(after.x0 == doctest::Approx(before.x0).epsilon(0.2));
+  CHECK(after.phi == test::rel(before.phi, 1e-3));
+}
+
+TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens contacts") {
+  Packing p = prepared(Protocol::A, 150, 1e4);
+  p.material.friction = 0.3;
+  const RelaxSummary up = relax_auto(p, 1e6);
+  INFO(up.message);
+  REQUIRE(up.equilibrium());
+  const auto high = backbone_contacts(p);
+  const RelaxSummary s = relax_auto(p, 1e6 / std::sqrt(10.0));
+  INFO(s.message);
+  CHECK(s.equilibrium());
+  CHECK(s.residual.max_force_residual < 1e-10);
+  const auto low = backbone_contacts(p);
+  std::size_t lost = 0;
+  for (const auto& c : high) lost += !low.count(c);
+  CHECK(lost > 0);
+}
+
+TEST_CASE("newton: a compression step closes new contacts") {
+  // Newton alone fails on this step (a contact at h -> 0 stalls the line search: see
+  // docs/solvers.md); auto hands back to DEM and Newton finishes.
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  const auto low = backbone_contacts(p);
+  const RelaxSummary s = relax_auto(p, 1e4 * std::sqrt(10.0));
+  INFO(s.message);
+  CHECK(s.equilibrium());
+  CHECK(s.residual.max_force_residual < 1e-10);
+  const auto high = backbone_contacts(p);
+  std::size_t gained = 0;
+  for (const auto& c : high) gained += !low.count(c);
+  CHECK(gained > 0);
+}
+
+TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {
+  // kappa = (E~/P)^(2/3) = 181000 at P ~ 1 kPa for glass; protocol A gives z* -> 6.
+  const Material glass;
+  const double P = glass.effective_modulus() / std::pow(181000.0, 1.5);
+  Packing p = prepared(Protocol::A, 150, 1e4);
+  p.material.friction = 0.0;
+  const RelaxSummary s = relax_auto(p, P);  // DEM down to 1 kPa, then Newton
+  INFO(s.message);
+  CHECK(s.equilibrium());
+  // Round-off floor ~ kappa/2 ulp(L)/a ~ 1e-10 P a^2 at this kappa.
+  CHECK(s.residual.max_force_residual < 1e-9);
+  CHECK(s.residual.stress_error < 1e-10);
+  const StateReport r = analyze_state(p, P);
+  CHECK(r.kappa == doctest::Approx(181000).epsilon(0.01));
+  CHECK(r.z_star == doctest::Approx(6.0).epsilon(0.02));  // isostatic: z* = 2d = 6
+}
+
+TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") {
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  const RelaxSummary s = relax_auto(p, 1e5);  // DEM does the step to 1e-2, Newton the rest
+  INFO(s.message);
+  CHECK(s.equilibrium());
+  CHECK(s.dem_steps > 0);
+  CHECK(s.newton_attempts >= 1);
+  CHECK(s.iterations > 0);
+  CHECK(s.residual.max_force_residual < 1e-10);
+  CHECK(s.residual.stress_error < 1e-10);
+}
