@@ -51,7 +51,7 @@ def kappa_axis(ax):
 def plot_quantity(series, name, label, path, logy=False):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for tag, (rows, kind) in series.items():
-        p = [r["pressure"] / 1e3 for r in rows] if kind == "single" else [r["pressure_mean"] / 1e3 for r in rows]
+        p = [r.get("pressure_mean", r.get("pressure")) / 1e3 for r in rows]
         y, sd = column(rows, kind, name)
         up = [i for i, r in enumerate(rows) if r.get("branch") == "up"]
         down = [i for i, r in enumerate(rows) if r.get("branch") == "down"]
@@ -76,10 +76,11 @@ def plot_quantity(series, name, label, path, logy=False):
 def plot_irreversibility(series, path):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for tag, (rows, kind) in series.items():
-        key = "pressure" if kind == "single" else "pressure_mean"
         phi_key = "phi" if kind == "single" else "phi_mean"
-        up = {round(math.log10(r[key]), 6): r[phi_key] for r in rows if r.get("branch") == "up"}
-        down = {round(math.log10(r[key]), 6): r[phi_key] for r in rows if r.get("branch") == "down"}
+        def level(r):
+            return round(math.log10(r.get("pressure_mean", r.get("pressure"))), 6)
+        up = {level(r): r[phi_key] for r in rows if r.get("branch") == "up"}
+        down = {level(r): r[phi_key] for r in rows if r.get("branch") == "down"}
         common = sorted(set(up) & set(down))
         if not common:
             continue
