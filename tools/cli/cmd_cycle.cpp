@@ -50,8 +50,8 @@ Command add_cycle(CLI::App& app) {
                   "the A0 series)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--solver", args->solver,
-                  "Back-end of each level's relaxation: dem (newton, auto, lbfgs, fire when "
-                  "available)")
+                  "Back-end of each level's relaxation: dem, newton, auto (DEM then Newton), "
+                  "lbfgs or fire (mu = 0 only); see docs/solvers.md")
       ->capture_default_str();
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
