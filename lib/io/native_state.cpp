@@ -59,11 +59,7 @@ class NativeParser {
     read_contacts(&p);
     read_end();
     if (reader_.bad()) throw FileError(name_, 0, "read error");
-    try {
-      p.validate();
-    } catch (const std::invalid_argument& e) {
-      throw FileError(name_, 0, e.what());
-    }
+    detail::validate_read_packing(p, name_);
     return p;
   }
 

@@ -1,5 +1,7 @@
 #include "io/text_fields.hpp"
 
+#include "model/errors.hpp"
+
 #include <cctype>
 #include <charconv>
 #include <system_error>
@@ -61,6 +63,14 @@ bool LineReader::next(std::string* line) {
   ++line_number_;
   if (!line->empty() && line->back() == '\r') line->pop_back();
   return true;
+}
+
+void validate_read_packing(const Packing& packing, const std::string& name) {
+  try {
+    packing.validate();
+  } catch (const std::invalid_argument& e) {
+    throw FileError(name, 0, e.what());
+  }
 }
 
 }  // namespace granpack::detail

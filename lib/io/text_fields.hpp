@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "model/packing.hpp"
+
 namespace granpack::detail {
 
 // Shortest decimal text that parses back to exactly `value` ("0.1", "-0", "7e+10", "inf").
@@ -40,5 +42,8 @@ class LineReader {
   std::istream& in_;
   long line_number_ = 0;
 };
+
+// Packing::validate(), its InputError rethrown as FileError "NAME: what".
+void validate_read_packing(const Packing& packing, const std::string& name);
 
 }  // namespace granpack::detail

@@ -45,11 +45,7 @@ class XyzParser {
     const long n = read_count();
     read_comment_line(&p);
     read_grains(n, &p);
-    try {
-      p.validate();
-    } catch (const std::invalid_argument& e) {
-      throw FileError(name_, 0, e.what());
-    }
+    detail::validate_read_packing(p, name_);
     return p;
   }
 
