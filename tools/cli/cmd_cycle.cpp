@@ -81,11 +81,7 @@ Command add_cycle(CLI::App& app) {
                    r.level.index, n - 1, to_string(r.level.branch).c_str(), r.level.pressure,
                    r.phi, r.z_star, 100.0 * r.x0, r.max_force_residual, r.steps, r.wall_seconds);
     };
-    run.cycle.dem.progress = [printer](const DemProgress& p) {
-      if (*printer) (**printer)(p);
-    };
-    run.cycle.dem.progress_seconds = ProgressPrinter(true, "").interval_seconds();
-    run.cycle.dem.interrupted = interrupted;
+    attach_progress(run.cycle.dem, printer);
     const CycleRunResult r = run_cycle(run);
     printer->reset();
     if (args->json) {

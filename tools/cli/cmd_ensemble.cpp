@@ -126,11 +126,7 @@ int run_sample(const EnsembleArgs& a, int k) {
     *printer = std::make_unique<ProgressPrinter>(quiet, label);
   };
   run.on_level_done = [printer](const CycleRow&, int) { printer->reset(); };
-  run.cycle.dem.progress = [printer](const DemProgress& p) {
-    if (*printer) (**printer)(p);
-  };
-  run.cycle.dem.progress_seconds = ProgressPrinter(true, "").interval_seconds();
-  run.cycle.dem.interrupted = interrupted;
+  attach_progress(run.cycle.dem, printer);
   const CycleRunResult r = run_cycle(run);
   printer->reset();
   std::printf("%s: %s (%s), %d of %d levels\n", dir.c_str(), to_string(r.termination).c_str(),

@@ -43,4 +43,12 @@ void ProgressPrinter::operator()(const DemProgress& p) {
   std::fflush(stderr);
 }
 
+void attach_progress(DemOptions& dem, std::shared_ptr<std::unique_ptr<ProgressPrinter>> slot) {
+  dem.progress = [slot](const DemProgress& p) {
+    if (*slot) (**slot)(p);
+  };
+  dem.progress_seconds = ProgressPrinter(true, "").interval_seconds();
+  dem.interrupted = interrupted;
+}
+
 }  // namespace granpack::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Progress of long runs on stderr: a live line on a terminal, a plain line every few
 // seconds otherwise (logs, CI), nothing with --quiet.
+#include <memory>
 #include <string>
 
 #include "dem/dem_options.hpp"
@@ -19,6 +20,10 @@ class ProgressPrinter {
   bool live_line_open_ = false;
   std::string label_;
 };
+
+// Points dem's progress and interrupt hooks at a printer slot that the caller swaps per
+// stage (cycle levels): progress goes to *slot when it holds a printer.
+void attach_progress(DemOptions& dem, std::shared_ptr<std::unique_ptr<ProgressPrinter>> slot);
 
 // SIGINT / SIGTERM set a flag the solvers poll, so an interrupted run still writes its
 // output. interrupted() reads it.
