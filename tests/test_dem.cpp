@@ -72,17 +72,26 @@ TEST_CASE("dem: an undamped head-on collision conserves kinetic energy") {
 TEST_CASE("dem: damped collisions lose energy with a speed-independent restitution") {
   // With alpha = zeta sqrt(2 m K_N(h)) the damping scales like the Hertz stiffness, so the
   // restitution coefficient cannot depend on the impact speed.
-  double e_rest[2];
+  // In discrete time the contact's start and end are resolved to O(dt): the difference
+  // between the two speeds is a discretisation error and must shrink with dt.
   const double speeds[2] = {0.01, 0.3};
-  for (int s = 0; s < 2; ++s) {
-    Packing p = head_on_pair(speeds[s] / 2, 0.3);
-    double emax = 0.0;
-    e_rest[s] = collide(p, &emax) / speeds[s];
-    CHECK(emax <= 1.0 + 1e-9);  // energy must not rise
-    CHECK(e_rest[s] > 0.0);
-    CHECK(e_rest[s] < 1.0);
+  double spread[2];
+  const double fractions[2] = {0.1, 0.02};
+  for (int f = 0; f < 2; ++f) {
+    double e_rest[2];
+    for (int s = 0; s < 2; ++s) {
+      Packing p = head_on_pair(speeds[s] / 2, 0.3);
+      double emax = 0.0;
+      e_rest[s] = collide(p, &emax, fractions[f]) / speeds[s];
+      CHECK(emax <= 1.0 + 1e-9);  // energy must not rise
+      CHECK(e_rest[s] > 0.0);
+      CHECK(e_rest[s] < 1.0);
+    }
+    spread[f] = std::abs(e_rest[0] / e_rest[1] - 1.0);
   }
-  CHECK(e_rest[0] == doctest::Approx(e_rest[1]).epsilon(2e-3));
+  MESSAGE("restitution spread over speeds at dt fractions 0.1, 0.02: ", spread[0], " ", spread[1]);
+  CHECK(spread[0] < 1e-2);
+  CHECK(spread[1] < 0.6 * spread[0]);
 }
 
 TEST_CASE("dem: an FCC lattice relaxes to its analytic density under pressure") {
@@ -105,7 +114,7 @@ TEST_CASE("dem: an FCC lattice relaxes to its analytic density under pressure") 
   const DemSummary s = dem.run(p);
   CHECK(s.equilibrium());
   CHECK(s.residual.stress_error < 1e-4);
-  CHECK(p.solid_fraction() == doctest::Approx(phi_expected).epsilon(1e-5));
+  CHECK(p.solid_fraction() == rel(phi_expected, 1e-5));
   CHECK(p.contacts.size() == 6 * p.size());
   for (double hc : p.contacts.overlap) CHECK(hc == rel(h, 2e-4));
   MESSAGE("steps ", s.steps, " overlap ", p.contacts.overlap[0], " analytic ", h, " stress error ", s.residual.stress_error, " ke ", s.residual.kinetic_energy, " edot ", p.cell.strain_rate.transpose());

@@ -158,7 +158,7 @@ TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history f
   CHECK(ds.equilibrium());
   CHECK(ds.steps <= 20);
   const StateReport after = analyze_state(p, 1e4);
-  CHECK(after.x0 == doctest::Approx(before.x0).epsilon(0.2));
+  CHECK(after.x0 == test::rel(before.x0, 0.2));
   CHECK(after.phi == test::rel(before.phi, 1e-3));
 }
 
