@@ -7,6 +7,7 @@
 
 #include "analysis/backbone.hpp"
 #include "model/errors.hpp"
+#include "newton/bordered_solver.hpp"
 #include "newton/network_model.hpp"
 
 namespace granpack {
@@ -34,37 +35,6 @@ bool converged(const EquilibriumReport& r, double tol, bool frictional) {
          (!frictional || r.max_moment_residual < tol);
 }
 
-// Solves K dq = f with K = [A B; C D], D the 3 x 3 cell block, through the Schur
-// complement on the cell: A is the sparse contact-graph matrix (the dense cell rows and
-// columns would otherwise fill the factors). A gets the shift lambda I. Counts one
-// factorisation. Returns false if A is singular (or not positive definite for CHOLMOD).
-bool solve_bordered(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
-                    bool symmetric, SparseSolver& solver, SparseMatrix& A, Eigen::VectorXd& dq) {
-  const int m = static_cast<int>(K.rows()) - 3;
-  A = K.topLeftCorner(m, m);
-  if (lambda != 0.0)
-    for (int q = 0; q < m; ++q) A.coeffRef(q, q) += lambda;
-  Eigen::MatrixXd B = Eigen::MatrixXd(K.block(0, m, m, 3));
-  Eigen::MatrixXd C = Eigen::MatrixXd(K.block(m, 0, 3, m));
-  const Eigen::Matrix3d D = Eigen::MatrixXd(K.block(m, m, 3, 3));
-  if (!solver.factorize(A, symmetric)) return false;
-  Eigen::VectorXd z, col;
-  Eigen::MatrixXd X(m, 3);
-  for (int q = 0; q < 3; ++q) {
-    if (!solver.solve(B.col(q), col)) return false;
-    X.col(q) = col;
-  }
-  if (!solver.solve(f.head(m), z)) return false;
-  const Eigen::Matrix3d S = D - C * X;
-  const Eigen::Vector3d rhs = f.tail<3>() - C * z;
-  const Eigen::Vector3d de = S.fullPivLu().solve(rhs);
-  if (!de.allFinite()) return false;
-  dq.resize(m + 3);
-  dq.head(m) = z - X * de;
-  dq.tail<3>() = de;
-  return dq.allFinite();
-}
-
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", v);
@@ -88,7 +58,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   p.cell.strain_rate.setZero();
 
   NetworkModel model(p, P, opt_.skin);
-  SparseSolver solver(opt_.linear_solver);
+  BorderedSolver solver(opt_.linear_solver);
   const bool frictional = model.frictional();
   const double mu = p.material.friction;
   const bool symmetric = !frictional;  // mu = 0: enthalpy Hessian
@@ -107,7 +77,6 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   std::vector<int> degree;
   Eigen::VectorXd dq;
   NetworkModel::Snapshot snap;
-  SparseMatrix block;
 
   // Backbone of the current contacts (every touching pair counts); rattlers are moved
   // out of contact. Returns true when grains moved or the unknowns changed.
@@ -239,8 +208,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       bool factorized = false;
       static const double kShifts[] = {0.0, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2};
       for (double shift : kShifts) {
-        ++sum.factorizations;
-        const bool ok = solve_bordered(K, f, shift * diag_scale, symmetric, solver, block, dq);
+        const bool ok = solver.solve(K, f, shift * diag_scale, symmetric, dq);
+        sum.factorizations = solver.factorizations();
+        sum.krylov_iterations = solver.krylov_iterations();
         sum.linear_solver = solver.backend();
         if (!ok) continue;
         factorized = true;

@@ -77,7 +77,8 @@ struct NewtonSummary {
   // NoConvergence; relax() accepts the state if the user's criteria hold.
   bool round_off_limited = false;
   long iterations = 0;         // Newton iterations (linear solves accepted or not)
-  long factorizations = 0;
+  long factorizations = 0;     // sparse Cholesky / LU factorisations (all attempts)
+  long krylov_iterations = 0;  // GMRES iterations (mu > 0, linear solver auto)
   long residual_evaluations = 0;
   int increments = 0;
   long status_passes = 0;      // return-mapping updates that changed some status

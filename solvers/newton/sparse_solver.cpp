@@ -46,9 +46,6 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 struct SparseSolver::Impl {
   LinearSolverKind active = LinearSolverKind::Auto;
-  bool preconditioned = false;  // Auto, unsymmetric: GMRES with the symmetric part's factor
-  bool lu_ready = false;        // UMFPACK factor of K computed (fallback)
-  SpMat K;                      // the unsymmetric matrix (preconditioned mode)
 #ifdef GRANPACK_HAVE_SUITESPARSE
   Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod;
   Eigen::UmfPackLU<SpMat> umfpack;
@@ -72,22 +69,6 @@ SparseSolver::~SparseSolver() = default;
 
 bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
   LinearSolverKind k = kind_;
-  impl_->preconditioned = false;
-  krylov_ = 0;
-#ifdef GRANPACK_HAVE_SUITESPARSE
-  if (k == LinearSolverKind::Auto && !symmetric) {
-    const SpMat S = 0.5 * (K + SpMat(K.transpose()));
-    impl_->cholmod.compute(S);
-    if (impl_->cholmod.info() == Eigen::Success) {
-      impl_->K = K;
-      impl_->preconditioned = true;
-      impl_->lu_ready = false;
-      impl_->active = LinearSolverKind::Cholmod;
-      backend_ = "gmres+cholmod";
-      return true;
-    }
-  }
-#endif
   if (k == LinearSolverKind::Auto) {
     if (have_suitesparse())
       k = symmetric ? LinearSolverKind::Cholmod : LinearSolverKind::Umfpack;
@@ -123,89 +104,7 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
   }
 }
 
-namespace {
-
-// Right-preconditioned restarted GMRES(m) for K x = b with M^-1 = prec: stops at
-// |b - K x| <= tol |b|. Returns false when it stalls (restarts without progress).
-template <class Prec>
-bool gmres(const SpMat& K, const Eigen::VectorXd& b, Prec prec, double tol, int restart,
-           int max_iter, Eigen::VectorXd& x, int& iterations) {
-  const int n = static_cast<int>(b.size());
-  x.setZero(n);
-  const double bnorm = b.norm();
-  iterations = 0;
-  if (bnorm == 0.0) return true;
-  Eigen::MatrixXd V(n, restart + 1), Z(n, restart), H = Eigen::MatrixXd::Zero(restart + 1, restart);
-  Eigen::VectorXd r = b, cs(restart), sn(restart), g(restart + 1), w;
-  double last = bnorm;
-  while (iterations < max_iter) {
-    r = b - K * x;
-    double beta = r.norm();
-    if (beta <= tol * bnorm) return true;
-    V.col(0) = r / beta;
-    g.setZero();
-    g[0] = beta;
-    H.setZero();
-    int j = 0;
-    for (; j < restart && iterations < max_iter; ++j, ++iterations) {
-      Z.col(j) = prec(V.col(j));
-      w = K * Z.col(j);
-      for (int i = 0; i <= j; ++i) {
-        H(i, j) = w.dot(V.col(i));
-        w -= H(i, j) * V.col(i);
-      }
-      H(j + 1, j) = w.norm();
-      if (H(j + 1, j) > 0.0) V.col(j + 1) = w / H(j + 1, j);
-      for (int i = 0; i < j; ++i) {  // apply the previous Givens rotations
-        const double t = cs[i] * H(i, j) + sn[i] * H(i + 1, j);
-        H(i + 1, j) = -sn[i] * H(i, j) + cs[i] * H(i + 1, j);
-        H(i, j) = t;
-      }
-      const double den = std::hypot(H(j, j), H(j + 1, j));
-      cs[j] = H(j, j) / den;
-      sn[j] = H(j + 1, j) / den;
-      H(j, j) = den;
-      H(j + 1, j) = 0.0;
-      g[j + 1] = -sn[j] * g[j];
-      g[j] = cs[j] * g[j];
-      if (std::abs(g[j + 1]) <= tol * bnorm || H(j + 1, j) == 0.0) {  // converged / breakdown
-        ++j;
-        ++iterations;
-        break;
-      }
-    }
-    const Eigen::VectorXd y =
-        H.topLeftCorner(j, j).triangularView<Eigen::Upper>().solve(g.head(j));
-    x += Z.leftCols(j) * y;
-    const double now = (b - K * x).norm();
-    if (now <= tol * bnorm) return true;
-    if (!(now < 0.5 * last)) return false;  // a restart without real progress
-    last = now;
-  }
-  return false;
-}
-
-}  // namespace
-
 bool SparseSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-#ifdef GRANPACK_HAVE_SUITESPARSE
-  if (impl_->preconditioned) {
-    auto prec = [this](const Eigen::VectorXd& v) -> Eigen::VectorXd {
-      return impl_->cholmod.solve(v);
-    };
-    if (!impl_->lu_ready &&
-        gmres(impl_->K, b, prec, 1e-13, 40, 200, x, krylov_) && x.allFinite())
-      return true;
-    if (!impl_->lu_ready) {  // GMRES stalled: LU of K, kept for the other solves
-      impl_->umfpack.compute(impl_->K);
-      if (impl_->umfpack.info() != Eigen::Success) return false;
-      impl_->lu_ready = true;
-      backend_ = "umfpack";
-    }
-    x = impl_->umfpack.solve(b);
-    return x.size() == b.size() && x.allFinite();
-  }
-#endif
   switch (impl_->active) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
     case LinearSolverKind::Cholmod: x = impl_->cholmod.solve(b); break;

@@ -8,12 +8,9 @@
 
 namespace granpack {
 
-// Auto: CHOLMOD for symmetric systems; for unsymmetric ones (friction), GMRES on K
-// preconditioned by the CHOLMOD factor of the symmetric part (K + K^T)/2 -- the
-// asymmetry of a frictional stiffness is a small part of it, and a supernodal Cholesky
-// is far cheaper than an LU -- falling back to UMFPACK when the symmetric part is not
-// positive definite or GMRES stalls. Without SuiteSparse: Eigen's SimplicialLDLT and
-// SparseLU.
+// Auto: CHOLMOD for symmetric systems, UMFPACK for unsymmetric ones (Eigen's
+// SimplicialLDLT and SparseLU without SuiteSparse). For the Newton systems of a frictional
+// network, bordered_solver.hpp puts GMRES in front of these.
 enum class LinearSolverKind { Auto, Cholmod, Umfpack, EigenLdlt, EigenLu };
 LinearSolverKind linear_solver_from_string(const std::string& s);  // throws InputError
 std::string to_string(LinearSolverKind k);
@@ -37,15 +34,12 @@ class SparseSolver {
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   // Back-end of the last factorisation ("cholmod", "umfpack", "eigen-ldlt", "eigen-lu").
   const std::string& backend() const { return backend_; }
-  // Krylov iterations of the last solve (Auto, unsymmetric; 0 otherwise).
-  int krylov_iterations() const { return krylov_; }
 
  private:
   struct Impl;
   LinearSolverKind kind_;
   std::unique_ptr<Impl> impl_;
   std::string backend_;
-  int krylov_ = 0;
 };
 
 }  // namespace granpack

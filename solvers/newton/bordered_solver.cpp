@@ -1,0 +1,122 @@
+#include "newton/bordered_solver.hpp"
+
+#include "model/errors.hpp"
+#include "newton/gmres.hpp"
+
+namespace granpack {
+
+BorderedSolver::BorderedSolver(LinearSolverKind kind, double krylov_tolerance)
+    : kind_(kind),
+      krylov_tolerance_(krylov_tolerance),
+      direct_(kind),
+      preconditioner_(LinearSolverKind::Auto) {
+  require_range("krylov_tolerance", krylov_tolerance, 0.0, 1.0, false);
+}
+
+namespace {
+
+// The blocks of K = [A B; C D] (D: the last three rows and columns).
+struct Border {
+  Eigen::MatrixXd B, C;
+  Eigen::Matrix3d D;
+  explicit Border(const SparseMatrix& K) {
+    const int m = static_cast<int>(K.rows()) - 3;
+    B = Eigen::MatrixXd(K.block(0, m, m, 3));
+    C = Eigen::MatrixXd(K.block(m, 0, 3, m));
+    D = Eigen::MatrixXd(K.block(m, m, 3, 3));
+  }
+};
+
+// Schur-complement solve of [A B; C D] x = b with `solver` holding a factor of A:
+// X = A^-1 B (precomputed), S = D - C X; x_cell = S^-1 (b_cell - C A^-1 b_A),
+// x_A = A^-1 b_A - X x_cell.
+struct SchurSolve {
+  Eigen::MatrixXd X;
+  Eigen::FullPivLU<Eigen::Matrix3d> S;
+  bool prepare(SparseSolver& solver, const Border& k) {
+    X.resize(k.B.rows(), 3);
+    Eigen::VectorXd col;
+    for (int q = 0; q < 3; ++q) {
+      if (!solver.solve(k.B.col(q), col)) return false;
+      X.col(q) = col;
+    }
+    S.compute(k.D - k.C * X);
+    return S.isInvertible();
+  }
+  bool apply(SparseSolver& solver, const Border& k, const Eigen::VectorXd& b,
+             Eigen::VectorXd& x) const {
+    const int m = static_cast<int>(X.rows());
+    Eigen::VectorXd z;
+    if (!solver.solve(b.head(m), z)) return false;
+    const Eigen::Vector3d de = S.solve(Eigen::Vector3d(b.tail<3>() - k.C * z));
+    x.resize(m + 3);
+    x.head(m) = z - X * de;
+    x.tail<3>() = de;
+    return x.allFinite();
+  }
+};
+
+}  // namespace
+
+bool BorderedSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
+                           bool symmetric, Eigen::VectorXd& dq) {
+  if (!symmetric && kind_ == LinearSolverKind::Auto && have_suitesparse() &&
+      solve_krylov(K, f, lambda, dq))
+    return true;
+  return solve_direct(K, f, lambda, symmetric, dq);
+}
+
+bool BorderedSolver::solve_direct(const SparseMatrix& K, const Eigen::VectorXd& f,
+                                  double lambda, bool symmetric, Eigen::VectorXd& dq) {
+  const int m = static_cast<int>(K.rows()) - 3;
+  A_ = K.topLeftCorner(m, m);
+  if (lambda != 0.0)
+    for (int q = 0; q < m; ++q) A_.coeffRef(q, q) += lambda;
+  ++factorizations_;
+  const bool ok = direct_.factorize(A_, symmetric);
+  backend_ = direct_.backend();
+  if (!ok) return false;
+  const Border k(K);
+  SchurSolve schur;
+  return schur.prepare(direct_, k) && schur.apply(direct_, k, f, dq);
+}
+
+bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f,
+                                  double lambda, Eigen::VectorXd& dq) {
+  const int m = static_cast<int>(K.rows()) - 3;
+  A_ = K.topLeftCorner(m, m);
+  SparseMatrix S = 0.5 * (A_ + SparseMatrix(A_.transpose()));
+  const double dmean = S.diagonal().cwiseAbs().mean();
+  // Shift the symmetric part until CHOLMOD accepts it: sliding contacts and the geometric
+  // terms can make it indefinite; any SPD approximation of A serves as preconditioner.
+  double shift = lambda;
+  for (int q = 0; q < m; ++q) S.coeffRef(q, q) += shift;
+  bool factored = false;
+  for (int attempt = 0; attempt < 8 && !factored; ++attempt) {
+    ++factorizations_;
+    factored = preconditioner_.factorize(S, true);
+    if (factored) break;
+    const double next = shift + dmean * (attempt == 0 ? 1e-8 : 100.0 * (shift - lambda) / dmean);
+    for (int q = 0; q < m; ++q) S.coeffRef(q, q) += next - shift;
+    shift = next;
+  }
+  if (!factored) return false;
+  const Border k(K);
+  SchurSolve schur;
+  if (!schur.prepare(preconditioner_, k)) return false;
+  auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    out.noalias() = K * v;
+    if (lambda != 0.0) out.head(m) += lambda * v.head(m);
+  };
+  auto prec = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    if (!schur.apply(preconditioner_, k, v, out)) out.setZero(v.size());
+  };
+  const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 600, dq);
+  krylov_ += r.iterations;
+  backend_ = "gmres+cholmod";
+  // Inexact Newton: a GMRES that stagnated (round-off in the preconditioned products)
+  // below 1e-6 relative still gives a good step; the line search guards it.
+  return (r.converged || r.relative_residual <= 1e-6) && dq.allFinite();
+}
+
+}  // namespace granpack

@@ -1,0 +1,54 @@
+#pragma once
+// Linear solves of Newton's systems K dq = f (network_model.hpp), K = [A B; C D]: A the
+// sparse contact-graph block of the grains' unknowns, B, C the dense coupling to the
+// three cell strains, D the 3 x 3 cell block. The cell rows and columns are dense, so A
+// is factorised alone and the cell solved through the Schur complement S = D - C A^-1 B.
+//
+//   symmetric K (mu = 0, the enthalpy Hessian): CHOLMOD LL^T of A, Schur complement.
+//   unsymmetric K (friction), linear solver `auto`: GMRES on the whole K, preconditioned
+//     by the same bordered matrix with A replaced by its symmetric part (A + A^T)/2,
+//     shifted until positive definite (CHOLMOD). The asymmetry (sliding contacts, the
+//     Mindlin stiffness's dependence on N) is a small part of K, so GMRES needs few
+//     iterations, and a supernodal Cholesky costs a fraction of an LU of A. When GMRES
+//     stagnates above 1e-6 relative (short of `krylov_tolerance`), the direct LU
+//     (UMFPACK) solve is used instead.
+//   an explicit linear solver kind: that factorisation of A, Schur complement.
+#include <string>
+
+#include "newton/network_model.hpp"
+#include "newton/sparse_solver.hpp"
+
+namespace granpack {
+
+class BorderedSolver {
+ public:
+  // krylov_tolerance: GMRES stops at |f - K dq| <= tol |f|. Range (0, 1).
+  BorderedSolver(LinearSolverKind kind, double krylov_tolerance = 1e-10);
+
+  // dq = (K + lambda diag(1_A, 0_cell))^-1 f. `symmetric`: K is symmetric (mu = 0).
+  // Returns false when A (shifted by lambda) is singular, or not positive definite in
+  // the symmetric case (CHOLMOD): the caller then raises lambda.
+  bool solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda, bool symmetric,
+             Eigen::VectorXd& dq);
+
+  long factorizations() const { return factorizations_; }  // all, since construction
+  long krylov_iterations() const { return krylov_; }       // all, since construction
+  const std::string& backend() const { return backend_; }  // of the last solve
+
+ private:
+  bool solve_direct(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
+                    bool symmetric, Eigen::VectorXd& dq);
+  bool solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
+                    Eigen::VectorXd& dq);
+
+  LinearSolverKind kind_;
+  double krylov_tolerance_;
+  SparseSolver direct_;
+  SparseSolver preconditioner_;
+  SparseMatrix A_;
+  long factorizations_ = 0;
+  long krylov_ = 0;
+  std::string backend_;
+};
+
+}  // namespace granpack

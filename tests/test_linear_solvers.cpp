@@ -1,0 +1,105 @@
+// The linear algebra behind Newton's method (solvers/newton): GMRES and the bordered
+// (grains + cell) solves, against dense LU on small systems.
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "newton/bordered_solver.hpp"
+#include "newton/gmres.hpp"
+
+using namespace granpack;
+
+namespace {
+
+// A diagonally dominant unsymmetric sparse system with a 3-row dense border, the shape
+// of network_model's stiffness: A tridiagonal-plus-random, B/C dense, D 3 x 3.
+SparseMatrix bordered_matrix(int m, double asymmetry, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int q = 0; q < m; ++q) {
+    t.emplace_back(q, q, 4.0 + u(rng) * 0.5);
+    if (q + 1 < m) {
+      const double s = u(rng);
+      t.emplace_back(q, q + 1, s + asymmetry * u(rng));
+      t.emplace_back(q + 1, q, s);
+    }
+    for (int c = 0; c < 3; ++c) {
+      t.emplace_back(q, m + c, 0.3 * u(rng));
+      t.emplace_back(m + c, q, 0.3 * u(rng));
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) t.emplace_back(m + r, m + c, (r == c ? 2.0 * m : 0.0) + u(rng));
+  SparseMatrix K(m + 3, m + 3);
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
+}  // namespace
+
+TEST_CASE("gmres: full restart cycles solve an unsymmetric system in at most n iterations") {
+  // With restart >= n and no preconditioner, GMRES is exact after n iterations; a
+  // Krylov cycle cut short after one iteration (a breakdown test reading a zeroed
+  // Hessenberg entry) would stagnate instead.
+  const int n = 30;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) * 3.0;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) M(r, c) += u(rng);
+  Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng); });
+  Eigen::VectorXd x;
+  auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) { out = M * v; };
+  auto ident = [](const Eigen::VectorXd& v, Eigen::VectorXd& out) { out = v; };
+  const GmresResult r = gmres(apply, ident, b, 1e-12, 40, 200, x);
+  CHECK(r.converged);
+  CHECK(r.iterations <= n);
+  CHECK((M * x - b).norm() <= 1e-11 * b.norm());
+  const Eigen::VectorXd exact = M.fullPivLu().solve(b);
+  CHECK((x - exact).norm() <= 1e-9 * exact.norm());
+}
+
+TEST_CASE("bordered solver: GMRES with the symmetric-part preconditioner and the direct path agree") {
+  const int m = 200;
+  const SparseMatrix K = bordered_matrix(m, 0.4, 7);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd f = Eigen::VectorXd::NullaryExpr(m + 3, [&](Eigen::Index) { return u(rng); });
+  Eigen::MatrixXd Kd(K);
+  for (double lambda : {0.0, 0.5}) {
+    CAPTURE(lambda);
+    Eigen::MatrixXd Ks = Kd;
+    for (int q = 0; q < m; ++q) Ks(q, q) += lambda;
+    const Eigen::VectorXd exact = Ks.fullPivLu().solve(f);
+    BorderedSolver krylov(LinearSolverKind::Auto, 1e-12);
+    Eigen::VectorXd dq;
+    REQUIRE(krylov.solve(K, f, lambda, false, dq));
+    CHECK((dq - exact).norm() <= 1e-9 * exact.norm());
+    if (have_suitesparse()) {
+      CHECK(krylov.backend() == "gmres+cholmod");
+      CHECK(krylov.krylov_iterations() > 0);
+    }
+    BorderedSolver lu(have_suitesparse() ? LinearSolverKind::Umfpack : LinearSolverKind::EigenLu);
+    REQUIRE(lu.solve(K, f, lambda, false, dq));
+    CHECK((dq - exact).norm() <= 1e-10 * exact.norm());
+  }
+}
+
+TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complement on the cell") {
+  const int m = 150;
+  SparseMatrix K = bordered_matrix(m, 0.0, 5);
+  K = 0.5 * (K + SparseMatrix(K.transpose()));
+  Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(m + 3, -1.0, 2.0);
+  const Eigen::VectorXd exact = Eigen::MatrixXd(K).fullPivLu().solve(f);
+  BorderedSolver chol(LinearSolverKind::Auto);
+  Eigen::VectorXd dq;
+  REQUIRE(chol.solve(K, f, 0.0, true, dq));
+  CHECK((dq - exact).norm() <= 1e-10 * exact.norm());
+  CHECK(chol.krylov_iterations() == 0);
+  // An indefinite A is refused by the Cholesky factorisation (the caller shifts it).
+  SparseMatrix bad = K;
+  bad.coeffRef(3, 3) = -50.0;
+  CHECK_FALSE(chol.solve(bad, f, 0.0, true, dq));
+}
