@@ -89,18 +89,23 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   const double dmean = S.diagonal().cwiseAbs().mean();
   // Shift the symmetric part until CHOLMOD accepts it: sliding contacts and the geometric
   // terms can make it indefinite; any SPD approximation of A serves as preconditioner.
-  double shift = lambda;
+  // Starts from the relative shift that worked last time (successive Newton matrices
+  // are alike), then multiplies it by 100.
+  double rel = preconditioner_shift_;
+  double shift = lambda + rel * dmean;
   for (int q = 0; q < m; ++q) S.coeffRef(q, q) += shift;
   bool factored = false;
   for (int attempt = 0; attempt < 8 && !factored; ++attempt) {
     ++factorizations_;
     factored = preconditioner_.factorize(S, true);
     if (factored) break;
-    const double next = shift + dmean * (attempt == 0 ? 1e-8 : 100.0 * (shift - lambda) / dmean);
+    rel = rel == 0.0 ? 1e-8 : 100.0 * rel;
+    const double next = lambda + rel * dmean;
     for (int q = 0; q < m; ++q) S.coeffRef(q, q) += next - shift;
     shift = next;
   }
   if (!factored) return false;
+  preconditioner_shift_ = rel;
   const Border k(K);
   SchurSolve schur;
   if (!schur.prepare(preconditioner_, k)) return false;

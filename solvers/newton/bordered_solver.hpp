@@ -46,6 +46,7 @@ class BorderedSolver {
   SparseSolver direct_;
   SparseSolver preconditioner_;
   SparseMatrix A_;
+  double preconditioner_shift_ = 0.0;  // last shift that made sym(A) SPD, / mean |diag|
   long factorizations_ = 0;
   long krylov_ = 0;
   std::string backend_;

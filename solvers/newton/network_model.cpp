@@ -141,6 +141,9 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   double hsum = 0.0, energy = 0.0;
   triplets_.clear();
   const Vec3 inv_len = p.cell.length.cwiseInverse();
+  const double lmax = p.cell.length.maxCoeff();
+  const double ulp = std::nextafter(lmax, INFINITY) - lmax;
+  floor_sq_.assign(n, 0.0);
 
   ContactJacobian J;
   Eigen::Matrix<double, 9, 15> G;
@@ -181,6 +184,9 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     }
     if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
     hsum += cs.overlap;
+    const double dn = 1.5 * cs.normal_force * ulp / cs.overlap;
+    floor_sq_[i] += dn * dn;
+    floor_sq_[j] += dn * dn;
     energy += 0.4 * cs.normal_force * cs.overlap;
     force_[j] += cs.force;
     force_[i] -= cs.force;
@@ -230,6 +236,8 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   stress_ = 0.5 * (s + s.transpose()) / vol;
   mean_overlap_ = touching_ ? hsum / touching_ : 0.0;
   elastic_energy_ = energy;
+  round_off_floor_ =
+      n ? std::sqrt(*std::max_element(floor_sq_.begin(), floor_sq_.end())) / (pressure_ * a * a) : 0.0;
 
   residual_.setZero(n_dofs_);
   for (int k = 0; k < n; ++k) {

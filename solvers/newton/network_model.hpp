@@ -77,6 +77,12 @@ class NetworkModel {
   double mean_overlap() const { return mean_overlap_; }
   // Elastic energy W_el = sum_c (2/5) N_c h_c of the normal forces (Hertz), J.
   double elastic_energy() const { return elastic_energy_; }
+  // Round-off floor of the force residual, P a^2: the positions are doubles of
+  // magnitude up to L, so each overlap carries an error ~ ulp(L_max) and each normal force
+  // dN = (3/2) N ulp / h; the floor is the largest grain's sqrt(sum dN^2) / (P a^2).
+  // No solver can bring the residual of the stored state below it (~1e-10 at 10 kPa,
+  // n = 4000; docs/solvers.md).
+  double round_off_floor() const { return round_off_floor_; }
   int touching() const { return touching_; }
   int sliding() const { return sliding_; }
   // The current touching contacts as ContactForces rows (for find_backbone).
@@ -147,6 +153,8 @@ class NetworkModel {
   EquilibriumReport report_;
   double mean_overlap_ = 0.0;
   double elastic_energy_ = 0.0;
+  double round_off_floor_ = 0.0;
+  std::vector<double> floor_sq_;  // per grain, sum of dN^2
   int touching_ = 0, sliding_ = 0;
 };
 

@@ -16,6 +16,8 @@ void NewtonOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
   require_range("tol_force", tol_force, 0.0, 1.0, false);
   require_range("max_iterations", max_iterations, 1.0, 1e6 + 1, true);
+  require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
+  require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
   require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
   require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
   require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
@@ -131,6 +133,11 @@ NewtonSummary NewtonSolver::run(Packing& p) {
 
     int iterations = 0;
     long passes = 0;
+    double start_residual = -1.0;  // force residual at the increment's first iterate
+    bool frozen = false;           // statuses frozen after a semi-smooth stall
+    double best = INFINITY;        // lowest force residual of the increment so far
+    int since_best = 0;            // iterations since it was halved
+    model.set_return_mapping(frictional && !opt_.fixed_statuses);
     double last_step = 1.0;  // accepted line-search step of the last iteration
     for (;;) {
       if (opt_.interrupted && opt_.interrupted()) {
@@ -151,6 +158,17 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         break;
       }
       const bool done = converged(rep, opt_.tol_force, frictional);
+      // Semi-smooth stall: contacts that slid to equilibrium sit exactly on the Coulomb
+      // cone, where the return-mapped residual has a kink and Newton's steps shrink
+      // (line search < 1e-2) short of the tolerance. The statuses the return mapping
+      // found here are then frozen for the rest of the increment: a smooth residual,
+      // quadratic convergence, and the consistency check below flips any contact that
+      // ends beyond its status's dead band.
+      if (frictional && !opt_.fixed_statuses && !frozen && last_step < 1e-2 &&
+          rep.max_force_residual < 1e-6) {
+        model.set_return_mapping(false);
+        frozen = true;
+      }
       // Return mapping once the iterate is close (fewer passes than waiting for full
       // convergence), when the line search makes poor progress (a slip contact whose
       // trial force passes through zero makes the fixed-status residual discontinuous),
@@ -185,6 +203,31 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         opt_.log(line);
       }
       if (done) break;
+      if (start_residual < 0.0) start_residual = rep.max_force_residual;
+      if (rep.max_force_residual < 0.5 * best) {
+        best = rep.max_force_residual;
+        since_best = 0;
+      } else if (++since_best >= 5 && rep.max_force_residual < 20.0 * model.round_off_floor() &&
+                 rep.stress_error < 1e-7) {
+        // Five iterations without halving the residual, within 20x the round-off floor
+        // of the positions: as good as double precision allows.
+        sum.round_off_limited = true;
+        finish(Termination::NoConvergence,
+               "stopped at the round-off floor: force residual " + fmt(rep.max_force_residual) +
+                   " P a^2, floor " + fmt(model.round_off_floor()) + " P a^2 (ulp of the positions)");
+        failed = true;
+        break;
+      }
+      if (iterations >= opt_.settle_iterations &&
+          !(rep.max_force_residual < opt_.settle_ratio * start_residual)) {
+        sum.not_settled = true;
+        finish(Termination::NoConvergence,
+               "the network is not settled: force residual " + fmt(rep.max_force_residual) +
+                   " P a^2 after " + std::to_string(iterations) + " iterations, from " +
+                   fmt(start_residual) + " (increment " + std::to_string(inc) + ")");
+        failed = true;
+        break;
+      }
       if (iterations >= opt_.max_iterations) {
         finish(Termination::NoConvergence,
                "no convergence in " + std::to_string(opt_.max_iterations) +
@@ -198,7 +241,17 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       model.evaluate(p, true);
       ++sum.residual_evaluations;
       const Eigen::VectorXd f = model.residual();
-      const double phi0 = 0.5 * f.squaredNorm();
+      // Merit of the line search. mu = 0: the enthalpy H = W_el + P Omega itself (f =
+      // -dH/dq, and the shift below makes K + lambda I positive definite, so every step is
+      // a descent direction of H: saddles and contacts at h -> 0, where |f|^2 has
+      // stationary points that are no equilibria, do not stall it); H's round-off,
+      // eps (W_el + P Omega), is tolerated. Close to equilibrium (force residual < 1e-6
+      // P a^2) H's changes sink into its round-off while the Newton step still divides
+      // |f| by orders of magnitude: |f~|^2 / 2 then, as for mu > 0 (no potential).
+      const bool enthalpy_merit = !frictional && rep.max_force_residual > 1e-6;
+      const double H0 = model.elastic_energy() + model.pressure() * p.cell.volume();
+      const double H_tol = 64.0 * 1e-16 * (std::abs(model.elastic_energy()) + model.pressure() * p.cell.volume());
+      const double phi0 = enthalpy_merit ? H0 : 0.5 * f.squaredNorm();
       const SparseMatrix& K = model.stiffness();
       const double diag_scale = K.diagonal().cwiseAbs().mean();
       // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
@@ -212,7 +265,14 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         sum.factorizations = solver.factorizations();
         sum.krylov_iterations = solver.krylov_iterations();
         sum.linear_solver = solver.backend();
-        if (!ok) continue;
+        if (!ok) {
+          // mu = 0 from a state that has not settled at this pressure (first iteration of
+          // the first increment): negative curvature means a rearrangement is under way,
+          // which damped dynamics or FIRE do far more cheaply than shifted Newton steps.
+          if (!frictional && shift == 0.0 && sum.iterations == 1 && inc == 1 && !opt_.allow_unsettled_start)
+            break;
+          continue;
+        }
         factorized = true;
         double step_max = 0.0;
         for (int q = 0; q < nd - 3; ++q) step_max = std::max(step_max, std::abs(dq[q]));
@@ -227,8 +287,16 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           model.apply_step(p, dq, t);
           model.evaluate(p, false);
           ++sum.residual_evaluations;
-          const double phi = 0.5 * model.residual().squaredNorm();
-          if (std::isfinite(phi) && phi <= (1.0 - 2.0 * opt_.armijo * t) * phi0) {
+          bool decrease;
+          if (!enthalpy_merit) {
+            const double phi = 0.5 * model.residual().squaredNorm();
+            decrease = std::isfinite(phi) && phi <= (1.0 - 2.0 * opt_.armijo * t) * phi0;
+          } else {
+            const double H = model.elastic_energy() + model.pressure() * p.cell.volume();
+            decrease = std::isfinite(H) && f.dot(dq) > 0.0 &&
+                       H <= phi0 - opt_.armijo * t * f.dot(dq) + H_tol;
+          }
+          if (decrease) {
             accepted = true;
             last_step = t;
             if (opt_.log && (t != 1.0 || shift != 0.0)) {
@@ -262,6 +330,15 @@ NewtonSummary NewtonSolver::run(Packing& p) {
                       (fd - kd).norm() / kd.norm(), (long)worst, fd[worst], kd[worst], model.cell_dof());
         opt_.log(line);
       }
+      if (!accepted && !factorized && !frictional && sum.iterations == 1 && inc == 1 &&
+          !opt_.allow_unsettled_start) {
+        sum.not_settled = true;
+        finish(Termination::NoConvergence,
+               "the network is not settled: its stiffness has negative curvature at the start "
+               "(a rearrangement is under way; relax further with dem or fire first)");
+        failed = true;
+        break;
+      }
       if (!accepted) {
         model.evaluate(p, false);
         ++sum.residual_evaluations;
@@ -290,6 +367,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   }
   p.pressure = P;
   sum.residual = model.report();
+  sum.round_off_floor = model.round_off_floor();
   sum.sliding = model.sliding();
   if (!failed) {
     finish(Termination::Converged,

@@ -40,6 +40,15 @@ struct NewtonOptions {
   // Newton iterations per increment (all status passes together): a Newton run that has
   // not converged after this many will not (auto then hands back to DEM). Range [1, 1e6].
   int max_iterations = 60;
+  // "Not settled": gives up after this many iterations of an increment if the force
+  // residual has not fallen below `settle_ratio` times its value at the increment's
+  // start (the network is still rearranging: a job for DEM or FIRE, and `auto` hands back
+  // at once instead of paying for max_iterations). Ranges [1, 1e6], (0, 1].
+  int settle_iterations = 15;
+  double settle_ratio = 1.0;
+  // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
+  // start has negative curvature, instead of declining at once (not_settled).
+  bool allow_unsettled_start = false;
   // mu > 0: true keeps the stick/slip (and K_T scaling) statuses fixed while Newton
   // iterates and updates them by return mapping between passes (smooth residual per pass,
   // the scheme of the design card); false does the return mapping at every evaluation
@@ -72,10 +81,14 @@ struct NewtonSummary {
   Termination termination = Termination::NoConvergence;
   std::string message;
   bool lost_rigidity = false;  // singular / indefinite stiffness with no descent
+  // Not in the basin of an equilibrium: mu = 0 and the stiffness has negative curvature
+  // at the start, or the settle rule above fired. Termination is NoConvergence.
+  bool not_settled = false;
   // The line search could not reduce residuals already below 1e-7: the floor set by
   // round-off in the positions (~ kappa/2 * ulp(L)/a P a^2 per contact). Termination is
   // NoConvergence; relax() accepts the state if the user's criteria hold.
   bool round_off_limited = false;
+  double round_off_floor = 0.0;  // NetworkModel::round_off_floor() of the final state, P a^2
   long iterations = 0;         // Newton iterations (linear solves accepted or not)
   long factorizations = 0;     // sparse Cholesky / LU factorisations (all attempts)
   long krylov_iterations = 0;  // GMRES iterations (mu > 0, linear solver auto)
