@@ -112,9 +112,10 @@ TEST_CASE("protocol: a tap dilates homogeneously and agitates with zero momentum
     v2 += p.velocity[k].squaredNorm();
     CHECK(p.angular_velocity[k].norm() == 0.0);
   }
-  const double v_unit = std::sqrt(p.mean_diameter() * P / p.mean_mass());
+  const double a = p.mean_diameter();
+  const double v_unit = std::sqrt(a * a * a * P / p.mean_mass());  // m/s: ~ sqrt(P / rho)
   CHECK(momentum.norm() < 1e-12 * p.mean_mass() * v_unit);
-  // rms speed agitation * sqrt(aP/m), to sampling error (108 grains: ~10 %).
+  // rms speed agitation * sqrt(a^3 P/m), to sampling error (108 grains: ~10 %).
   CHECK(std::sqrt(v2 / p.size()) == rel(agitation * v_unit, 0.2));
   // Same seed, same velocities.
   Packing q = test::fcc_lattice(3, 1e-3, 0.999e-3);

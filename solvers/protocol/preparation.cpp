@@ -30,7 +30,7 @@ std::string to_string(Protocol p) {
 void VibrationOptions::validate() const {
   require_range("taps", taps, 1.0, 1e6, true);
   require_range("dilation", dilation, 0.0, 0.2, false);
-  require_range("agitation", agitation, 0.0, 10.0, true);
+  require_range("agitation", agitation, 0.0, 1e4, true);
   require_range("agitation_time", agitation_time, 0.0, 1e6, true);
   require_range("vibration friction", friction, 0.0, 10.0, true);
 }
@@ -40,6 +40,7 @@ void PreparationOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
   require_range("inertia_max", inertia_max, 0.0, 1.0, false);
   require_range("friction_b", friction_b, 0.0, 10.0, true);
+  require_range("gas_agitation", gas_agitation, 0.0, 1e4, true);
   if (protocol == Protocol::C) vibration.validate();
 }
 
@@ -51,8 +52,10 @@ void dilate_and_agitate(Packing& p, double dilation, double agitation, double pr
   for (auto& x : p.position) x *= g;
   p.contacts.clear();  // every contact opens: deflections ~ a/kappa << dilation a
   const int n = p.size();
-  // rms speed v = agitation sqrt(a P / m): each Cartesian component has variance v^2/3.
-  const double v = agitation * std::sqrt(p.mean_diameter() * pressure / p.mean_mass());
+  // rms speed v = agitation sqrt(a^3 P / m) (= a / sqrt(m/(aP)), the pressure's velocity
+  // scale ~ sqrt(P / rho)): each Cartesian component has variance v^2/3.
+  const double a = p.mean_diameter();
+  const double v = agitation * std::sqrt(a * a * a * pressure / p.mean_mass());
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, v / std::sqrt(3.0));
   Vec3 momentum = Vec3::Zero();
@@ -93,6 +96,8 @@ PreparationResult prepare(const PreparationOptions& o) {
     case Protocol::D: break;  // the material's mu (0.3)
   }
   PreparationResult r{make_granular_gas(gas), {}, 1};
+  if (o.gas_agitation > 0.0)  // an agitated gas: velocities only (no dilation)
+    dilate_and_agitate(r.packing, 0.0, o.gas_agitation, o.pressure, gas.seed * 0x2545F4914F6CDD1DULL + 7);
   DemOptions dem = o.dem;
   dem.pressure = o.pressure;
   dem.inertia_max = o.inertia_max;

@@ -29,7 +29,7 @@ std::string to_string(Protocol p);
 //      opens every contact (typical deflection a / kappa ~ 3e-5 a at 10 kPa) while every
 //      grain stays in its cage (gaps ~ dilation a);
 //   2. agitation: random velocities (Gaussian, zero total momentum) of rms speed
-//      agitation * sqrt(a P / m), no spin; a grain then travels ~ agitation a in the
+//      agitation * sqrt(a^3 P / m), no spin; a grain then travels ~ agitation a in the
 //      time sqrt(m/(aP));
 //   3. free agitation for agitation_time * sqrt(m/(aP)) in the fixed cell, with mu =
 //      friction (the collisions are strongly damped, zeta = 0.98);
@@ -42,7 +42,10 @@ std::string to_string(Protocol p);
 struct VibrationOptions {
   int taps = 1;                // number of dilation/agitation/recompression cycles, >= 1
   double dilation = 1e-3;      // relative length increase per tap, (0, 0.2)
-  double agitation = 1e-2;     // rms speed, in sqrt(aP/m), [0, 10)
+  // rms speed, in sqrt(a^3 P/m) = a / sqrt(m/(aP)), [0, 1e4). The default is the
+  // calibration of docs/protocols.md (a violent shake: kinetic energy 50 a^3 P per grain,
+  // dissipated within a few damped collisions in the cage).
+  double agitation = 10.0;
   double agitation_time = 0;   // free agitation before recompression, in sqrt(m/(aP)), >= 0
   double friction = 0.3;       // mu during agitation and recompression (the state's mu)
   void validate() const;
@@ -55,6 +58,9 @@ struct PreparationOptions {
   // Bound on I while the gas is compressed; the final approach to equilibrium is under
   // the same bound. Fast enough for mu = 0 to reach RCP (paper I).
   double inertia_max = 1e-2;
+  // rms speed of the initial gas (A, B, D), in sqrt(a^3 P/m), Gaussian, zero total
+  // momentum, no spin; 0: the gas starts at rest. [0, 1e4).
+  double gas_agitation = 0.0;
   // Assembling friction of protocol B, mu0 (paper: 0.02). Protocol D uses
   // gas.material.friction (0.3), A uses 0, C uses vibration.friction after the taps.
   double friction_b = 0.02;
@@ -79,7 +85,7 @@ int vibrate(Packing& packing, const PreparationOptions& options, DemSummary& sum
 
 // Step 1-2 of a tap (VibrationOptions): dilates `packing` by (1 + dilation), clears the
 // contact history (every contact opens) and gives random velocities of rms speed
-// agitation * sqrt(a P / m) with zero total momentum, drawn from `seed`.
+// agitation * sqrt(a^3 P / m) with zero total momentum, drawn from `seed`.
 void dilate_and_agitate(Packing& packing, double dilation, double agitation, double pressure,
                         std::uint64_t seed);
 

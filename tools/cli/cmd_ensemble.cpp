@@ -278,8 +278,8 @@ Command add_ensemble(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1, 1000000));
   sub->add_option("--dilation", v.dilation, "Protocol C: homogeneous dilation of each tap")
       ->capture_default_str()->check(CLI::Range(1e-9, 0.2));
-  sub->add_option("--agitation", v.agitation, "Protocol C: rms agitation speed, in sqrt(aP/m)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--agitation", v.agitation, "Protocol C: rms agitation speed, in sqrt(a^3 P/m) (~ sqrt(P/rho))")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
   sub->add_option("--agitation-time", v.agitation_time,
                   "Protocol C: free agitation time before recompression, in sqrt(m/(aP))")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));

@@ -37,6 +37,9 @@ Command add_prepare(CLI::App& app) {
   sub->add_option("--phi0", args->prep.gas.solid_fraction,
                   "Solid fraction of the initial gas (random sequential addition, < 0.38)")
       ->capture_default_str()->check(CLI::Range(0.01, 0.379));
+  sub->add_option("--gas-agitation", args->prep.gas_agitation,
+                  "rms speed of the initial gas, in sqrt(a^3 P/m) (~ sqrt(P/rho)); 0: at rest")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
   sub->add_option("--diameter", args->prep.gas.diameter, "Grain diameter a, m")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--polydispersity", args->prep.gas.polydispersity,
@@ -59,8 +62,8 @@ Command add_prepare(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1e-9, 0.2));
   sub->add_option("--agitation", v.agitation,
                   "Protocol C: rms speed of the random velocities given after the dilation, "
-                  "in sqrt(aP/m)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+                  "in sqrt(a^3 P/m) (~ sqrt(P/rho))")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
   sub->add_option("--agitation-time", v.agitation_time,
                   "Protocol C: free agitation in the fixed dilated cell before the "
                   "recompression, in sqrt(m/(aP))")
