@@ -6,6 +6,8 @@
 #include <random>
 
 #include "newton/bordered_solver.hpp"
+#include "approx.hpp"
+#include "lattice.hpp"
 #include "newton/gmres.hpp"
 
 using namespace granpack;
@@ -102,4 +104,29 @@ TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complem
   SparseMatrix bad = K;
   bad.coeffRef(3, 3) = -50.0;
   CHECK_FALSE(chol.solve(bad, f, 0.0, true, dq));
+}
+
+TEST_CASE("network model: the round-off floor of an FCC lattice follows (3/2) N ulp(L) / h per contact") {
+  // Every contact of the lattice carries the same N and h, and each grain has 12, so the
+  // floor is sqrt(12) (3/2) N ulp(L) / h / (P a^2) exactly. (With P consistent with h,
+  // P ~ h^(3/2), it grows as 1/h ~ kappa; here P is a fixed reference.)
+  const double a = 1e-3;
+  double floor_of[2], expect[2];
+  const double spacing[2] = {0.999e-3, 0.9999e-3};
+  for (int s = 0; s < 2; ++s) {
+    Packing p = test::fcc_lattice(2, a, spacing[s]);
+    NetworkModel m(p, 1e4, 0.1);
+    m.evaluate(p, false);
+    const double h = a - spacing[s];
+    const double N = m.elastic_energy() / (0.4 * h * m.touching());  // W = sum (2/5) N h
+    const double L = p.cell.length.maxCoeff();
+    const double ulp = std::nextafter(L, INFINITY) - L;
+    REQUIRE(m.touching() == 6 * p.size());
+    expect[s] = std::sqrt(12.0) * 1.5 * N * ulp / h / (1e4 * a * a);
+    floor_of[s] = m.round_off_floor();
+    CHECK(floor_of[s] == test::rel(expect[s], 1e-6));
+  }
+  // h 10x smaller (same cell binade): N ~ h^(3/2), N/h ~ h^(1/2): at fixed P the floor
+  // drops by sqrt(10).
+  CHECK(floor_of[0] / floor_of[1] == test::rel(std::sqrt(10.0), 1e-3));
 }
