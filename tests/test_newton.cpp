@@ -200,9 +200,10 @@ TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {
   const double P = glass.effective_modulus() / std::pow(181000.0, 1.5);
   Packing p = prepared(Protocol::A, 150, 1e4);
   p.material.friction = 0.0;
-  const RelaxSummary s = relax_auto(p, P);  // DEM down to 1 kPa, then Newton
+  const RelaxSummary s = relax_auto(p, P);  // DEM down to 1 kPa, FIRE (mu = 0), then Newton
   INFO(s.message);
   CHECK(s.equilibrium());
+  CHECK(s.fire_steps > 0);  // mu = 0: FIRE finishes the rearrangement before Newton
   // Round-off floor ~ kappa/2 ulp(L)/a ~ 1e-10 P a^2 at this kappa.
   CHECK(s.residual.max_force_residual < 1e-9);
   CHECK(s.residual.stress_error < 1e-10);

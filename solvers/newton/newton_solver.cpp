@@ -32,6 +32,9 @@ NewtonSolver::NewtonSolver(NewtonOptions options) : opt_(std::move(options)) {
 
 namespace {
 
+// Halvings of the line search per Levenberg-Marquardt shift below the largest (t >= 1/32).
+constexpr int kShortBacktracks = 5;
+
 bool converged(const EquilibriumReport& r, double tol, bool frictional) {
   return r.max_force_residual < tol && r.stress_error < tol &&
          (!frictional || r.max_moment_residual < tol);
@@ -75,6 +78,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   const int n_inc =
       decades < 1e-6 ? 1 : std::max(1, static_cast<int>(std::ceil(decades * opt_.increments_per_decade - 1e-9)));
 
+  double lm = 0.0;  // Levenberg-Marquardt shift carried from one iteration to the next
   std::vector<char> active;
   std::vector<int> degree;
   Eigen::VectorXd dq;
@@ -259,8 +263,16 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       const int nd = model.dofs();
       bool accepted = false;
       bool factorized = false;
-      static const double kShifts[] = {0.0, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2};
-      for (double shift : kShifts) {
+      // Levenberg-Marquardt shift lambda = rel mean|diag K~|, adapted across iterations
+      // (`lm`): a step that needs backtracking below 1/2 raises it tenfold for the next
+      // iteration, a full step lowers it tenfold (to 0 below 1e-11). Within an iteration a
+      // shift gets `short_backtracks` halvings before the next (x100) is tried, up to 1e-2,
+      // which gets max_backtracks. Soft modes (eigenvalues << lambda) are damped instead of
+      // producing huge Newton steps along which the line search crawls.
+      double shift = lm;
+      double accepted_t = 0.0;
+      for (int attempt = 0; attempt < 8 && shift <= 1e-2 * (1 + 1e-12); ++attempt,
+               shift = shift == 0.0 ? 1e-10 : 100.0 * shift) {
         const bool ok = solver.solve(K, f, shift * diag_scale, symmetric, dq);
         sum.factorizations = solver.factorizations();
         sum.krylov_iterations = solver.krylov_iterations();
@@ -283,7 +295,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         }
         model.save(p, snap);
         double t = cap;
-        for (int b = 0; b <= opt_.max_backtracks; ++b) {
+        const int backtracks = shift >= 1e-2 * (1 - 1e-12) ? opt_.max_backtracks : kShortBacktracks;
+        for (int b = 0; b <= backtracks; ++b) {
           model.apply_step(p, dq, t);
           model.evaluate(p, false);
           ++sum.residual_evaluations;
@@ -298,6 +311,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           }
           if (decrease) {
             accepted = true;
+            accepted_t = t / cap;
             last_step = t;
             if (opt_.log && (t != 1.0 || shift != 0.0)) {
               char line[200];
@@ -313,6 +327,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         }
         if (accepted) break;
       }
+      if (accepted)
+        lm = accepted_t >= 0.5 ? (shift * 0.1 < 1e-11 ? 0.0 : shift * 0.1)
+                               : std::min(1e-2, 10.0 * std::max(shift, 1e-10));
       if (opt_.log && last_step < 1e-3) {
         // Directional check of the stiffness along the Newton step (diagnostics only).
         model.save(p, snap);

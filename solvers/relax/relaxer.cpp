@@ -35,6 +35,8 @@ void AutoOptions::validate() const {
   require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
   require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
   require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
+  require_range("fire_tol", fire_tol, 0.0, 1.0, true);
+  require_range("fire_seconds", fire_seconds, 0.0, INFINITY, true);
 }
 
 namespace {
@@ -147,6 +149,22 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
           r.message = log + ds.message;
           done = true;
           break;
+        }
+        if (packing.material.friction == 0.0 && a.fire_tol > 0.0) {
+          MinimizeOptions m = minimize_options(o);
+          m.tol_force = std::min(a.fire_tol, d.criteria.tol_force);
+          m.max_seconds = a.fire_seconds;
+          const MinimizeSummary fs = minimize_enthalpy(packing, m, MinimizerKind::Fire);
+          r.fire_steps += fs.iterations;
+          log += "FIRE " + std::to_string(fs.iterations) + " steps to " + sci(m.tol_force) + " (" +
+                 to_string(fs.termination) + "); ";
+          if (fs.termination == Termination::Interrupted) {
+            r.termination = fs.termination;
+            r.residual = fs.residual;
+            r.message = log + fs.message;
+            done = true;
+            break;
+          }
         }
         const Packing before = packing;
         NewtonSolver newton(newton_options(o));

@@ -27,11 +27,17 @@ std::string to_string(SolverKind k);
 // rigidity), the state before Newton is restored, DEM continues with both switch
 // tolerances divided by retry_factor, and Newton tries again, at most max_attempts
 // times; after that DEM alone finishes with the user's criteria.
+// mu = 0: between DEM and Newton, FIRE (solvers/minimize) finishes the rearrangement to
+// fire_tol: after a pressure step a frictionless network keeps negative curvature (Newton
+// declines: "not settled") long after DEM's residual is below 1e-2, and FIRE crosses
+// that stretch 3-4x faster than DEM (docs/performance.md). fire_tol = 0 skips it.
 struct AutoOptions {
   double switch_tol_force = 1e-2;   // range (0, 1)
   double switch_tol_energy = 1e-5;  // range (0, 1)
   double retry_factor = 10.0;       // range (1, 1e6]
   int max_attempts = 3;             // range [1, 100]
+  double fire_tol = 1e-6;           // mu = 0: FIRE to this force residual; [0, 1)
+  double fire_seconds = 0.0;        // its wall-time budget, s (0: none)
   void validate() const;
 };
 
@@ -57,6 +63,7 @@ struct RelaxSummary {
   EquilibriumReport residual;  // of the final state
   long dem_steps = 0;
   long iterations = 0;       // Newton / minimiser iterations
+  long fire_steps = 0;       // auto, mu = 0: FIRE steps before Newton
   long factorizations = 0;   // sparse factorizations
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;
