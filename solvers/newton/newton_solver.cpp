@@ -34,6 +34,8 @@ namespace {
 
 // Halvings of the line search per Levenberg-Marquardt shift below the largest (t >= 1/32).
 constexpr int kShortBacktracks = 5;
+// Largest Levenberg-Marquardt shift, relative to mean |diag K~|.
+constexpr double kMaxShift = 1e-2;
 
 bool converged(const EquilibriumReport& r, double tol, bool frictional) {
   return r.max_force_residual < tol && r.stress_error < tol &&
@@ -266,13 +268,12 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       // Levenberg-Marquardt shift lambda = rel mean|diag K~|, adapted across iterations
       // (`lm`): a step that needs backtracking below 1/2 raises it tenfold for the next
       // iteration, a full step lowers it tenfold (to 0 below 1e-11). Within an iteration a
-      // shift gets `short_backtracks` halvings before the next (x100) is tried, up to 1e-2,
-      // which gets max_backtracks. Soft modes (eigenvalues << lambda) are damped instead of
-      // producing huge Newton steps along which the line search crawls.
-      double shift = lm;
-      double accepted_t = 0.0;
-      for (int attempt = 0; attempt < 8 && shift <= 1e-2 * (1 + 1e-12); ++attempt,
-               shift = shift == 0.0 ? 1e-10 : 100.0 * shift) {
+      // shift gets kShortBacktracks halvings before the next (x100, at most kMaxShift) is
+      // tried; kMaxShift gets max_backtracks. Soft modes (eigenvalues << lambda) are damped
+      // instead of producing huge Newton steps along which the line search crawls.
+      double accepted_t = 0.0, accepted_shift = 0.0;
+      for (double shift = lm, last = -1.0; last < kMaxShift;
+           last = shift, shift = shift == 0.0 ? 1e-10 : std::min(kMaxShift, 100.0 * shift)) {
         const bool ok = solver.solve(K, f, shift * diag_scale, symmetric, dq);
         sum.factorizations = solver.factorizations();
         sum.krylov_iterations = solver.krylov_iterations();
@@ -295,7 +296,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         }
         model.save(p, snap);
         double t = cap;
-        const int backtracks = shift >= 1e-2 * (1 - 1e-12) ? opt_.max_backtracks : kShortBacktracks;
+        const int backtracks = shift >= kMaxShift ? opt_.max_backtracks : kShortBacktracks;
         for (int b = 0; b <= backtracks; ++b) {
           model.apply_step(p, dq, t);
           model.evaluate(p, false);
@@ -312,6 +313,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           if (decrease) {
             accepted = true;
             accepted_t = t / cap;
+            accepted_shift = shift;
             last_step = t;
             if (opt_.log && (t != 1.0 || shift != 0.0)) {
               char line[200];
@@ -328,8 +330,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         if (accepted) break;
       }
       if (accepted)
-        lm = accepted_t >= 0.5 ? (shift * 0.1 < 1e-11 ? 0.0 : shift * 0.1)
-                               : std::min(1e-2, 10.0 * std::max(shift, 1e-10));
+        lm = accepted_t >= 0.5 ? (accepted_shift * 0.1 < 1e-11 ? 0.0 : accepted_shift * 0.1)
+                               : std::min(kMaxShift, 10.0 * std::max(accepted_shift, 1e-10));
       if (opt_.log && last_step < 1e-3) {
         // Directional check of the stiffness along the Newton step (diagnostics only).
         model.save(p, snap);
