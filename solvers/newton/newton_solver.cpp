@@ -266,7 +266,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       bool accepted = false;
       bool factorized = false;
       // Levenberg-Marquardt shift lambda = rel mean|diag K~|, adapted across iterations
-      // (`lm`): a step that needs backtracking below 1/2 raises it tenfold for the next
+      // (`lm`): a step shorter than 1/2 of the Newton step (backtracked, or cut by the step
+      // bound: a soft mode) raises it tenfold for the next
       // iteration, a full step lowers it tenfold (to 0 below 1e-11). Within an iteration a
       // shift gets kShortBacktracks halvings before the next (x100, at most kMaxShift) is
       // tried; kMaxShift gets max_backtracks. Soft modes (eigenvalues << lambda) are damped
@@ -312,7 +313,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           }
           if (decrease) {
             accepted = true;
-            accepted_t = t / cap;
+            accepted_t = t;  // capped steps count as short: the shift damps the soft mode
             accepted_shift = shift;
             last_step = t;
             if (opt_.log && (t != 1.0 || shift != 0.0)) {
