@@ -90,6 +90,11 @@ TEST_CASE("cycle: levels go up by the factor to Pmax and back down at the same p
   REQUIRE(off.size() == 17);
   CHECK(off[8].pressure == 1e8);
   CHECK(off[7].pressure == rel(1e4 * std::pow(3.1623, 7), 1e-12));
+  // A pmax typed to 6 digits is the grid level it rounds (no near-duplicate level).
+  const auto short_cycle = cycle_levels(1e4, 3.16228e5, std::sqrt(10.0));
+  REQUIRE(short_cycle.size() == 7);
+  CHECK(short_cycle[3].pressure == 3.16228e5);
+  CHECK(short_cycle[4].pressure == rel(1e5, 1e-12));
   // P0 = Pmax: one level.
   CHECK(cycle_levels(1e4, 1e4, 3.0).size() == 1);
   CHECK_THROWS_AS(cycle_levels(1e5, 1e4, 3.0), InputError);

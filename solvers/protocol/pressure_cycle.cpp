@@ -16,6 +16,9 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
   require_range("pmax", pmax, 0.0, INFINITY, false);
   require_range("factor", factor, 1.0, INFINITY, false);
   constexpr double kSnap = 1e-9;  // relative
+  // A grid level within 0.1 % of pmax is pmax: a user's "3.16228e5" means the grid level
+  // 1e4 10^1.5 = 316227.766..., not two levels 7e-7 apart.
+  constexpr double kGridSnap = 1e-3;
   if (pmax < p0 * (1.0 - kSnap))
     throw InputError("pmax = " + std::to_string(pmax) + " Pa: must be >= P0 = " +
                      std::to_string(p0) + " Pa");
@@ -23,7 +26,7 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
   if (std::fabs(pmax - p0) > kSnap * pmax) {
     for (int k = 1;; ++k) {
       const double p = p0 * std::pow(factor, k);
-      if (std::fabs(p - pmax) <= kSnap * pmax || p > pmax) {
+      if (std::fabs(p - pmax) <= kGridSnap * pmax || p > pmax) {
         up.push_back(pmax);
         break;
       }
