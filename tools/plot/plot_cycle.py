@@ -42,9 +42,9 @@ def column(rows, kind, name):
 
 
 def kappa_axis(ax):
-    """Top axis in kappa^-1 = (P/E~)^(2/3)."""
-    top = ax.secondary_xaxis("top", functions=(lambda p: (abs(p) / E_TILDE) ** (2 / 3),
-                                               lambda k: E_TILDE * abs(k) ** 1.5))
+    """Top axis in kappa^-1 = (P/E~)^(2/3); the bottom axis is P in kPa."""
+    top = ax.secondary_xaxis("top", functions=(lambda p: (1e3 * abs(p) / E_TILDE) ** (2 / 3),
+                                               lambda k: E_TILDE * abs(k) ** 1.5 / 1e3))
     top.set_xlabel(r"$\kappa^{-1}$")
 
 
