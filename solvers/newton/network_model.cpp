@@ -306,6 +306,14 @@ void NetworkModel::apply_affine(Packing& p, const Vec3& strain) {
   p.cell.length = p.cell.length.cwiseProduct(g);
 }
 
+void NetworkModel::predict_pressure(Packing& p, double pressure) {
+  evaluate(p, false);
+  const double pc = mean_stress();
+  if (!(pc > 0.0) || !(mean_overlap_ > 0.0)) return;
+  const double dh = mean_overlap_ * (std::pow(pressure / pc, 2.0 / 3.0) - 1.0);
+  apply_affine(p, Vec3::Constant(-dh / diameter_));
+}
+
 void NetworkModel::save(const Packing& p, Snapshot& s) const {
   s.position = p.position;
   s.rotation = rotation_;

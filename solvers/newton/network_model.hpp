@@ -92,6 +92,10 @@ class NetworkModel {
   void apply_step(Packing& packing, const Eigen::VectorXd& dq, double scale);
   // Affine strain of every grain and of the cell: x -> (1 + e) o x, L -> (1 + e) o L.
   void apply_affine(Packing& packing, const Vec3& strain);
+  // Affine predictor of a pressure change: evaluates the current mean stress P_c and
+  // mean overlap h, then strains isotropically by -dh/a with dh = h ((P/P_c)^(2/3) - 1)
+  // (Hertz: the mean overlap scales as P^(2/3)). Nothing when no contact carries load.
+  void predict_pressure(Packing& packing, double pressure);
   // Snapshot of what apply_step changes (line search). Restoring also forgets contacts
   // that closed after the snapshot: a rejected trial step must not fix their r0.
   struct Snapshot {

@@ -128,14 +128,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     ++sum.increments;
     if (inc > 1) model.begin_increment(p);
     model.set_pressure(Pk);
-    // Affine predictor: the mean overlap scales as P^(2/3) (Hertz), h -> h - e d, d ~ a.
-    model.evaluate(p, false);
+    // Affine predictor: the mean overlap scales as P^(2/3) (Hertz).
+    model.predict_pressure(p, Pk);
     ++sum.residual_evaluations;
-    const double Pc = model.mean_stress();
-    if (Pc > 0.0 && model.mean_overlap() > 0.0) {
-      const double dh = model.mean_overlap() * (std::pow(Pk / Pc, 2.0 / 3.0) - 1.0);
-      model.apply_affine(p, Vec3::Constant(-dh / a));
-    }
 
     int iterations = 0;
     long passes = 0;
