@@ -17,6 +17,7 @@ void NewtonOptions::validate() const {
   require_range("tol_force", tol_force, 0.0, 1.0, false);
   require_range("max_iterations", max_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
+  require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
   require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
   require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
@@ -216,6 +217,13 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         finish(Termination::NoConvergence,
                "stopped at the round-off floor: force residual " + fmt(rep.max_force_residual) +
                    " P a^2, floor " + fmt(model.round_off_floor()) + " P a^2 (ulp of the positions)");
+        failed = true;
+        break;
+      }
+      if (since_best >= opt_.stall_iterations) {
+        finish(Termination::NoConvergence,
+               "stalled: the force residual (" + fmt(rep.max_force_residual) + " P a^2) was not halved in " +
+                   std::to_string(opt_.stall_iterations) + " iterations (increment " + std::to_string(inc) + ")");
         failed = true;
         break;
       }

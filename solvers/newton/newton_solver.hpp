@@ -44,7 +44,10 @@ struct NewtonOptions {
   // residual has not fallen below `settle_ratio` times its value at the increment's
   // start (the network is still rearranging: a job for DEM or FIRE, and `auto` hands back
   // at once instead of paying for max_iterations). Ranges [1, 1e6], (0, 1].
-  int settle_iterations = 15;
+  int settle_iterations = 8;
+  // Gives up when the force residual has not been halved for this many iterations in a
+  // row (a stall far from the round-off floor: `auto` then relaxes further by DEM).
+  int stall_iterations = 12;
   double settle_ratio = 1.0;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
