@@ -190,13 +190,18 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   for (const char* key :
        {"format", "input", "parameters", "levels_total", "levels_done", "complete", "status",
         "message", "pressures", "branches", "total_steps", "total_wall_seconds", "initial",
-        "top", "final", "delta_phi_cycle"})
+        "top", "final", "delta_phi_cycle", "delta_phi_irr", "delta_w_ext"})
     CHECK_MESSAGE(s.contains(key), key);
   CHECK(s["levels_total"] == 5);
   CHECK(s["levels_done"] == 5);
   CHECK(s["complete"] == true);
   CHECK(s["status"] == "complete");
   CHECK(s["top"]["pressure"] == 1e5);
+  // Delta Phi_irr at the three up-branch pressures (zero at Pmax, where both branches meet).
+  REQUIRE(s["delta_phi_irr"].size() == 3);
+  CHECK(s["delta_phi_irr"][2]["pressure"] == 1e5);
+  CHECK(s["delta_phi_irr"][2]["delta_phi"] == 0.0);
+  CHECK(s["delta_w_ext"].is_number());
   for (const char* key : {"input_digest", "p0", "pmax", "factor", "imax_up", "imax_down", "mu",
                           "solver", "tol_force", "tol_energy"})
     CHECK_MESSAGE(s["parameters"].contains(key), key);

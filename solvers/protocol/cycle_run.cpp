@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/cycle_irreversibility.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 
@@ -237,6 +238,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     for (const auto& l : lines) text += l + "\n";
     write_text_atomic(csv.string(), text);
   };
+  const double modulus = input.material.effective_modulus();  // E~ of eq. (14), Pa
   auto write_summary = [&](const std::string& status, const std::string& message) {
     nlohmann::json s;
     s["format"] = "granpack-cycle 1";
@@ -271,6 +273,24 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
         complete ? nlohmann::json(row_objects.back()["phi"].get<double>() -
                                   row_objects.front()["phi"].get<double>())
                  : nlohmann::json();
+    // Delta Phi_irr(P) and Delta w~_ext (eq. 14) of a complete cycle: the up branch, and the
+    // down branch with the Pmax level it starts from.
+    s["delta_phi_irr"] = nlohmann::json();
+    s["delta_w_ext"] = nlohmann::json();
+    if (complete && n_levels >= 3) {
+      std::vector<BranchPoint> up, down;
+      for (const auto& r : row_objects) {
+        const BranchPoint b{r["pressure"].get<double>(), r["phi"].get<double>()};
+        (r["branch"].get<std::string>() == "up" ? up : down).push_back(b);
+      }
+      down.push_back(up.back());
+      const CycleIrreversibility irr = cycle_irreversibility(up, down, modulus);
+      nlohmann::json pts = nlohmann::json::array();
+      for (const auto& q : irr.points)
+        pts.push_back({{"pressure", q.pressure}, {"delta_phi", q.delta_phi}});
+      s["delta_phi_irr"] = pts;
+      s["delta_w_ext"] = irr.delta_w_ext;  // E~ a^3 per grain
+    }
     write_text_atomic(summary_path.string(), s.dump(2) + "\n");
   };
 
