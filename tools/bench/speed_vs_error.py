@@ -76,9 +76,19 @@ def main():
     ap.add_argument("--tols", default="1e-2,1e-4,1e-6,1e-8,1e-10")
     ap.add_argument("--budget", type=float, default=600.0,
                     help="wall-time budget of fire/lbfgs runs, s")
+    ap.add_argument("--from-csv", default=None,
+                    help="only redraw the figure from an existing CSV of this script")
     a = ap.parse_args()
     rows = []
     ctx = context()
+    if a.from_csv:
+        with open(a.from_csv) as f:
+            rows = [dict(r, wall=float(r["wall"]), residual=float(r["residual"]),
+                         stress_error=float(r["stress_error"])) for r in csv.DictReader(f)]
+        if rows:
+            ctx = {"commit": rows[0].get("commit", "?"), "date": rows[0].get("date", "?")}
+        plot(a, rows, ctx)
+        return
     for solver in a.solvers.split(","):
         tols = a.dem_tols if solver == "dem" else a.tols
         for tol in [float(t) for t in tols.split(",")]:
@@ -92,19 +102,25 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
+    plot(a, rows, ctx)
+
+
+def plot(a, rows, ctx):
+    """Error = max(force residual in P a^2, relative stress error): a run whose forces are
+    small but whose cell is far from P (L-BFGS failing) must not look accurate."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4.2))
     names = {"dem": "DEM", "auto": "DEM+Newton", "fire": "FIRE 2.0", "lbfgs": "L-BFGS"}
     for solver in a.solvers.split(","):
-        pts = sorted((r["wall"], r["residual"]) for r in rows
+        pts = sorted((r["wall"], max(r["residual"], r["stress_error"])) for r in rows
                      if r["solver"] == solver and r["residual"] == r["residual"])
         if pts:
             ax.loglog([p[0] for p in pts], [max(p[1], 1e-16) for p in pts], "o-",
                       label=names.get(solver, solver))
     ax.set_xlabel("wall time, s")
-    ax.set_ylabel("max force residual, P a$^2$")
+    ax.set_ylabel("max(force residual / P a$^2$, stress error)")
     ax.set_title(f"{a.label} ({ctx['commit']}, {ctx['date']})", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
