@@ -203,7 +203,7 @@ TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {
   const RelaxSummary s = relax_auto(p, P);  // DEM down to 1 kPa, FIRE (mu = 0), then Newton
   INFO(s.message);
   CHECK(s.equilibrium());
-  CHECK(s.fire_steps > 0);  // mu = 0: FIRE finishes the rearrangement before Newton
+  CHECK(s.minimizer_steps > 0);  // mu = 0: FIRE finishes the rearrangement before Newton
   // Round-off floor ~ kappa/2 ulp(L)/a ~ 1e-10 P a^2 at this kappa.
   CHECK(s.residual.max_force_residual < 1e-9);
   CHECK(s.residual.stress_error < 1e-10);

@@ -67,15 +67,19 @@ class Enthalpy {
   void start_point(double* u) const {
     for (int k = 0; k < p_.size(); ++k)
       for (int q = 0; q < 3; ++q) u[3 * k + q] = p_.position[k][q] / a_;
-    for (int q = 0; q < 3; ++q) u[3 * p_.size() + q] = (p_.cell.length[q] - L0_[q]) / a_;
+    for (int q = 0; q < 3; ++q) u[3 * p_.size() + q] = (p_.cell.length[q] - L0_[q]) / a_ * cell_scale_[q];
   }
+  // Cell coordinates become s_a eta_a / a: s_a = sqrt(k_cell,a / k_contact) gives them the
+  // curvature of a grain coordinate (preconditioning: the affine mode is ~n times stiffer,
+  // and an unscaled first L-BFGS step overshoots it). Call before start_point.
+  void set_cell_scale(const Vec3& s) { cell_scale_ = s; }
 
   // H~ at u; gradient into grad if not null.
   double operator()(const double* u, double* grad) {
     const int n = p_.size();
     Vec3 e, g;
     for (int q = 0; q < 3; ++q) {
-      e[q] = u[3 * n + q] * a_ / L0_[q];
+      e[q] = u[3 * n + q] / cell_scale_[q] * a_ / L0_[q];
       g[q] = 1.0 + e[q];
     }
     for (int k = 0; k < n; ++k)
@@ -91,7 +95,7 @@ class Enthalpy {
       const Eigen::VectorXd& f = model_.residual();
       for (int k = 0; k < n; ++k)
         for (int q = 0; q < 3; ++q) grad[3 * k + q] = -g[q] * f[model_.translation_dof(k) + q] / unit_f;
-      for (int q = 0; q < 3; ++q) grad[3 * n + q] = -f[model_.cell_dof() + q] / unit_f;
+      for (int q = 0; q < 3; ++q) grad[3 * n + q] = -f[model_.cell_dof() + q] / unit_f / cell_scale_[q];
     }
     return H;
   }
@@ -131,6 +135,7 @@ class Enthalpy {
   NetworkModel model_;
   double P_, a_, omega0_, w0_;
   Vec3 L0_;
+  Vec3 cell_scale_ = Vec3::Ones();
   long evaluations_ = 0;
 };
 
@@ -181,8 +186,12 @@ void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
 #ifdef GRANPACK_HAVE_NLOPT
   const int dim = h.size();
   std::vector<double> u(dim);
+  double k_contact = 0.0;
+  Vec3 k_cell;
+  h.stiffness_scales(k_contact, k_cell);
+  if (k_contact > 0.0 && (k_cell.array() > 0.0).all())
+    h.set_cell_scale((k_cell / k_contact).cwiseSqrt());
   h.start_point(u.data());
-  std::vector<double> best = u;
   LbfgsContext c;
   c.h = &h;
   c.o = &o;

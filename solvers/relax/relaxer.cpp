@@ -35,8 +35,8 @@ void AutoOptions::validate() const {
   require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
   require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
   require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
-  require_range("fire_tol", fire_tol, 0.0, 1.0, true);
-  require_range("fire_seconds", fire_seconds, 0.0, INFINITY, true);
+  require_range("minimizer_tol", minimizer_tol, 0.0, 1.0, true);
+  require_range("minimizer_seconds", minimizer_seconds, 0.0, INFINITY, true);
 }
 
 namespace {
@@ -150,14 +150,29 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
           done = true;
           break;
         }
-        if (packing.material.friction == 0.0 && a.fire_tol > 0.0) {
+        if (packing.material.friction == 0.0 && a.minimizer_tol > 0.0) {
           MinimizeOptions m = minimize_options(o);
-          m.tol_force = std::min(a.fire_tol, d.criteria.tol_force);
-          m.max_seconds = a.fire_seconds;
-          const MinimizeSummary fs = minimize_enthalpy(packing, m, MinimizerKind::Fire);
-          r.fire_steps += fs.iterations;
-          log += "FIRE " + std::to_string(fs.iterations) + " steps to " + sci(m.tol_force) + " (" +
-                 to_string(fs.termination) + "); ";
+          m.tol_force = std::min(a.minimizer_tol, d.criteria.tol_force);
+          m.max_seconds = a.minimizer_seconds;
+          MinimizeSummary fs;
+          bool need_fire = true;
+          if (have_nlopt()) {
+            const Packing start = packing;
+            fs = minimize_enthalpy(packing, m, MinimizerKind::Lbfgs);
+            r.minimizer_steps += fs.iterations;
+            log += "L-BFGS " + std::to_string(fs.iterations) + " evaluations to " +
+                   sci(fs.residual.max_force_residual) + " (" + to_string(fs.termination) + "); ";
+            const double worst = std::max(fs.residual.max_force_residual, fs.residual.stress_error);
+            need_fire = fs.termination != Termination::Interrupted && !(worst < 1e-4);
+            if (need_fire && !(worst < std::max(ds.residual.max_force_residual, ds.residual.stress_error)))
+              packing = start;  // worse than DEM left it: FIRE from DEM's state
+          }
+          if (need_fire) {
+            fs = minimize_enthalpy(packing, m, MinimizerKind::Fire);
+            r.minimizer_steps += fs.iterations;
+            log += "FIRE " + std::to_string(fs.iterations) + " steps to " + sci(m.tol_force) + " (" +
+                   to_string(fs.termination) + "); ";
+          }
           if (fs.termination == Termination::Interrupted) {
             r.termination = fs.termination;
             r.residual = fs.residual;

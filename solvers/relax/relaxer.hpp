@@ -27,17 +27,19 @@ std::string to_string(SolverKind k);
 // rigidity), the state before Newton is restored, DEM continues with both switch
 // tolerances divided by retry_factor, and Newton tries again, at most max_attempts
 // times; after that DEM alone finishes with the user's criteria.
-// mu = 0: between DEM and Newton, FIRE (solvers/minimize) finishes the rearrangement to
-// fire_tol: after a pressure step a frictionless network keeps negative curvature (Newton
-// declines: "not settled") long after DEM's residual is below 1e-2, and FIRE crosses
-// that stretch 3-4x faster than DEM (docs/performance.md). fire_tol = 0 skips it.
+// mu = 0: between DEM and Newton, an enthalpy minimiser (solvers/minimize) finishes the
+// rearrangement to minimizer_tol: after a pressure step a frictionless network keeps
+// negative curvature (Newton declines: "not settled") long after DEM's residual is below
+// 1e-2. L-BFGS first (NLopt; it crosses that stretch ~10x faster than DEM and stops near
+// 1e-5, where H's round-off ends it), FIRE when L-BFGS ends above 1e-4 or is not built
+// in (docs/performance.md). minimizer_tol = 0 skips the stage.
 struct AutoOptions {
   double switch_tol_force = 1e-2;   // range (0, 1)
   double switch_tol_energy = 1e-5;  // range (0, 1)
   double retry_factor = 10.0;       // range (1, 1e6]
   int max_attempts = 3;             // range [1, 100]
-  double fire_tol = 1e-6;           // mu = 0: FIRE to this force residual; [0, 1)
-  double fire_seconds = 0.0;        // its wall-time budget, s (0: none)
+  double minimizer_tol = 1e-6;      // mu = 0: minimiser to this force residual; [0, 1)
+  double minimizer_seconds = 0.0;        // its wall-time budget, s (0: none)
   void validate() const;
 };
 
@@ -63,7 +65,7 @@ struct RelaxSummary {
   EquilibriumReport residual;  // of the final state
   long dem_steps = 0;
   long iterations = 0;       // Newton / minimiser iterations
-  long fire_steps = 0;       // auto, mu = 0: FIRE steps before Newton
+  long minimizer_steps = 0;  // auto, mu = 0: L-BFGS evaluations + FIRE steps before Newton
   long factorizations = 0;   // sparse factorizations
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;

@@ -44,8 +44,8 @@ Command add_relax(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", args->output, "Output state file (.gps or .xyz)")->required();
   sub->add_option("--solver", args->solver,
-                  "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then FIRE to "
-                  "--auto-fire-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
+                  "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
+                  "--auto-minimizer-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
                   "(mu = 0 only)")
       ->capture_default_str()
       ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
@@ -68,8 +68,8 @@ Command add_relax(CLI::App& app) {
   sub->add_option("--switch-tol-energy", args->relax.automatic.switch_tol_energy,
                   "auto: and the kinetic energy per grain is below this, in P a^3")
       ->capture_default_str()->check(CLI::Range(1e-300, 0.999));
-  sub->add_option("--auto-fire-tol", args->relax.automatic.fire_tol,
-                  "auto, mu = 0: FIRE finishes the rearrangement to this force residual "
+  sub->add_option("--auto-minimizer-tol", args->relax.automatic.minimizer_tol,
+                  "auto, mu = 0: L-BFGS (FIRE if it fails) finishes the rearrangement to this force residual "
                   "before Newton (0: straight from DEM to Newton)")
       ->capture_default_str()->check(CLI::Range(0.0, 0.999));
   sub->add_option("--max-seconds", args->relax.minimize.max_seconds,
@@ -110,7 +110,7 @@ Command add_relax(CLI::App& app) {
       j["iterations"] = s.iterations;
       j["factorizations"] = s.factorizations;
       j["dem_steps"] = s.dem_steps;
-      j["fire_steps"] = s.fire_steps;
+      j["minimizer_steps"] = s.minimizer_steps;
       j["steps"] = s.dem_steps;
       j["newton_attempts"] = s.newton_attempts;
       j["solver_seconds"] = s.wall_seconds;
@@ -123,7 +123,7 @@ Command add_relax(CLI::App& app) {
       std::printf("solver: %s, %s (%s)\n", to_string(s.solver).c_str(),
                   to_string(s.termination).c_str(), s.message.c_str());
       std::printf("cost: %ld DEM steps, %ld FIRE steps, %ld iterations, %ld factorizations, %.3f s\n",
-                  s.dem_steps, s.fire_steps, s.iterations, s.factorizations, s.wall_seconds);
+                  s.dem_steps, s.minimizer_steps, s.iterations, s.factorizations, s.wall_seconds);
       std::printf("wall time: %.3f s\n", wall);
     }
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
