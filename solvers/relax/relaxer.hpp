@@ -30,7 +30,7 @@ std::string to_string(SolverKind k);
 // mu = 0: between DEM and Newton, an enthalpy minimiser (solvers/minimize) finishes the
 // rearrangement to minimizer_tol: after a pressure step a frictionless network keeps
 // negative curvature (Newton declines: "not settled") long after DEM's residual is below
-// 1e-2. L-BFGS first (NLopt; it crosses that stretch ~10x faster than DEM and stops near
+// 1e-2. L-BFGS first (NLopt; it crosses that stretch 5-7x faster than DEM and stops near
 // 1e-5, where H's round-off ends it), FIRE when L-BFGS ends above 1e-4 or is not built
 // in (docs/performance.md). minimizer_tol = 0 skips the stage.
 struct AutoOptions {
