@@ -9,6 +9,7 @@
 #include "minimize/minimizer.hpp"
 #include "model/errors.hpp"
 #include "newton/newton_solver.hpp"
+#include "protocol/preparation.hpp"
 
 using namespace granpack;
 
@@ -61,4 +62,26 @@ TEST_CASE("minimize: friction is refused (no enthalpy to minimise)") {
   o.pressure = -1.0;
   p.material.friction = 0.0;
   CHECK_THROWS_AS(minimize_enthalpy(p, o, MinimizerKind::Fire), InputError);
+}
+
+TEST_CASE("minimize: L-BFGS takes a random packing through a sqrt(10) pressure step") {
+  // A frictionless random packing at 10 kPa, the target 31.6 kPa: the cell must shrink
+  // affinely and the grains rearrange. Unscaled, the cell coordinates (an affine mode ~n
+  // times stiffer than a grain) made the first line search overshoot the cell (stress
+  // error ~0.7, NLopt -1); scaled, L-BFGS brings both residuals down together.
+  if (!have_nlopt()) return;
+  PreparationOptions po;
+  po.protocol = Protocol::A;
+  po.gas.n = 150;
+  po.gas.seed = 3;
+  po.pressure = 1e4;
+  Packing p = prepare(po).packing;
+  MinimizeOptions o;
+  o.pressure = 1e4 * std::sqrt(10.0);
+  o.tol_force = 1e-4;
+  const MinimizeSummary s = minimize_enthalpy(p, o, MinimizerKind::Lbfgs);
+  INFO(s.message);
+  CHECK(s.residual.stress_error < 1e-4);
+  CHECK(s.residual.max_force_residual < 1e-3);
+  CHECK(mean_stress(p) == test::rel(o.pressure, 1e-3));
 }
