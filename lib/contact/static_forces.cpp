@@ -1,19 +1,15 @@
 #include "contact/static_forces.hpp"
 
-#include <unordered_map>
-
 #include "contact/hertz_mindlin.hpp"
 #include "contact/neighbor_list.hpp"
+#include "contact/tangential_history.hpp"
 
 namespace granpack {
 
 ContactForces compute_static_forces(const Packing& p) {
   NeighborList list;
   list.build(p.position, p.radius, p.cell, 0.0);
-  std::unordered_map<std::uint64_t, std::size_t> history;
-  history.reserve(p.contacts.size());
-  for (std::size_t c = 0; c < p.contacts.size(); ++c)
-    history.emplace(ContactStore::key(p.contacts.i[c], p.contacts.j[c]), c);
+  const TangentialHistory history(p.contacts);
 
   const double modulus = p.material.effective_modulus();
   const bool frictional = p.material.friction > 0.0;
@@ -27,14 +23,7 @@ ContactForces compute_static_forces(const Packing& p) {
     const Vec3 n = r / d;
     const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
     const double nf = hertz_normal_force(modulus, rstar, h);
-    Vec3 t = Vec3::Zero();
-    if (frictional) {
-      auto it = history.find(ContactStore::key(a, b));
-      if (it != history.end() && p.contacts.overlap[it->second] > 0.0) {
-        t = rotate_tangential(p.contacts.tangential_force[it->second],
-                              p.contacts.normal[it->second], n, 0.0);
-      }
-    }
+    const Vec3 t = frictional ? history.rotated(a, b, n) : Vec3(Vec3::Zero());
     f.i.push_back(a);
     f.j.push_back(b);
     f.branch.push_back(r);

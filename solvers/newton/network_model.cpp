@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/hertz_mindlin.hpp"
+#include "contact/tangential_history.hpp"
 
 namespace granpack {
 
@@ -75,12 +76,7 @@ void NetworkModel::begin_increment(const Packing& p) {
   std::fill(rotation_.begin(), rotation_.end(), Vec3::Zero());
   build_position_.clear();
   rebuild_if_needed(p);
-  std::unordered_map<std::uint64_t, std::size_t> history;
-  if (frictional_) {
-    history.reserve(p.contacts.size());
-    for (std::size_t c = 0; c < p.contacts.size(); ++c)
-      history.emplace(ContactStore::key(p.contacts.i[c], p.contacts.j[c]), c);
-  }
+  const TangentialHistory history(p.contacts);
   for (std::size_t c = 0; c < list_.size(); ++c) {
     const int a = list_.first()[c], b = list_.second()[c];
     const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
@@ -93,12 +89,9 @@ void NetworkModel::begin_increment(const Packing& p) {
     s.r0 = r;
     s.h0 = h;
     if (frictional_) {
-      auto it = history.find(ContactStore::key(a, b));
-      // The same rotation onto the current normal as compute_static_forces: the
-      // increment starts from the forces `analyze` sees.
-      if (it != history.end() && p.contacts.overlap[it->second] > 0.0)
-        s.t0 = rotate_tangential(p.contacts.tangential_force[it->second],
-                                 p.contacts.normal[it->second], n, 0.0);
+      // The same rule as compute_static_forces: the increment starts from the forces
+      // `analyze` sees.
+      s.t0 = history.rotated(a, b, n);
       const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
       const double limit = law_.friction * hertz_normal_force(law_.modulus, rstar, h);
       if (s.t0.norm() >= (1.0 - 1e-9) * limit) s.status = SlipStatus::Slip;
