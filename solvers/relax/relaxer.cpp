@@ -79,6 +79,10 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
   r.termination = s.round_off_limited ? Termination::Converged : s.termination;
 }
 
+// auto, mu = 0: an L-BFGS stage ending with max(force residual, stress error) above this
+// hands over to FIRE (below it, Newton's basin has been reached in every case measured).
+constexpr double kLbfgsEnough = 1e-4;
+
 std::string sci(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2g", v);
@@ -163,7 +167,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             log += "L-BFGS " + std::to_string(fs.iterations) + " evaluations to " +
                    sci(fs.residual.max_force_residual) + " (" + to_string(fs.termination) + "); ";
             const double worst = std::max(fs.residual.max_force_residual, fs.residual.stress_error);
-            need_fire = fs.termination != Termination::Interrupted && !(worst < 1e-4);
+            need_fire = fs.termination != Termination::Interrupted && !(worst < kLbfgsEnough);
             if (need_fire && !(worst < std::max(ds.residual.max_force_residual, ds.residual.stress_error)))
               packing = start;  // worse than DEM left it: FIRE from DEM's state
           }
