@@ -284,12 +284,16 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
         (r["branch"].get<std::string>() == "up" ? up : down).push_back(b);
       }
       down.push_back(up.back());
-      const CycleIrreversibility irr = cycle_irreversibility(up, down, modulus);
-      nlohmann::json pts = nlohmann::json::array();
-      for (const auto& q : irr.points)
-        pts.push_back({{"pressure", q.pressure}, {"delta_phi", q.delta_phi}});
-      s["delta_phi_irr"] = pts;
-      s["delta_w_ext"] = irr.delta_w_ext;  // E~ a^3 per grain
+      try {  // a table edited by hand could have unmatched levels: report, do not fail the run
+        const CycleIrreversibility irr = cycle_irreversibility(up, down, modulus);
+        nlohmann::json pts = nlohmann::json::array();
+        for (const auto& q : irr.points)
+          pts.push_back({{"pressure", q.pressure}, {"delta_phi", q.delta_phi}});
+        s["delta_phi_irr"] = pts;
+        s["delta_w_ext"] = irr.delta_w_ext;  // E~ a^3 per grain
+      } catch (const InputError& e) {
+        s["delta_phi_irr_error"] = e.what();
+      }
     }
     write_text_atomic(summary_path.string(), s.dump(2) + "\n");
   };
