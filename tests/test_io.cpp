@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "io/native_state.hpp"
+#include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "io/xyz_state.hpp"
 #include "model/errors.hpp"
@@ -553,4 +554,23 @@ TEST_CASE("io: a failed write leaves the old file intact") {
   }
   CHECK(read_text(path) == old);
   CHECK(dir.entries() == std::vector<std::string>{"state.gps"});  // no temporary left
+}
+
+TEST_CASE("io: a run's JSON file that is missing or broken is an InputError naming it") {
+  TempDir d("json");
+  const std::string good = d.file("summary.json"), bad = d.file("broken.json");
+  { std::ofstream(good) << "{\"complete\": true, \"levels_done\": 3}\n"; }
+  { std::ofstream(bad) << "{\"complete\": tru"; }
+  const nlohmann::json j = read_json_file(good);
+  CHECK(j["complete"] == true);
+  CHECK(j["levels_done"] == 3);
+  for (const std::string& f : {bad, d.file("absent.json")}) {
+    CAPTURE(f);
+    try {
+      (void)read_json_file(f);
+      FAIL("no exception");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find(f) != std::string::npos);
+    }
+  }
 }

@@ -57,6 +57,13 @@ std::set<std::pair<int, int>> backbone_contacts(const Packing& p) {
   return s;
 }
 
+// Contacts of `b` that `a` does not have.
+std::size_t missing_from(const std::set<std::pair<int, int>>& a, const std::set<std::pair<int, int>>& b) {
+  std::size_t k = 0;
+  for (const auto& c : b) k += !a.count(c);
+  return k;
+}
+
 // Static residuals of a state as `analyze` computes them.
 EquilibriumReport static_residual(const Packing& p, double pressure) {
   const ContactForces f = compute_static_forces(p);
@@ -173,10 +180,7 @@ TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens 
   INFO(s.message);
   CHECK(s.equilibrium());
   CHECK(s.residual.max_force_residual < 1e-10);
-  const auto low = backbone_contacts(p);
-  std::size_t lost = 0;
-  for (const auto& c : high) lost += !low.count(c);
-  CHECK(lost > 0);
+  CHECK(missing_from(backbone_contacts(p), high) > 0);  // contacts lost
 }
 
 TEST_CASE("newton: a compression step closes new contacts") {
@@ -188,10 +192,7 @@ TEST_CASE("newton: a compression step closes new contacts") {
   INFO(s.message);
   CHECK(s.equilibrium());
   CHECK(s.residual.max_force_residual < 1e-10);
-  const auto high = backbone_contacts(p);
-  std::size_t gained = 0;
-  for (const auto& c : high) gained += !low.count(c);
-  CHECK(gained > 0);
+  CHECK(missing_from(low, backbone_contacts(p)) > 0);  // contacts gained
 }
 
 TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "analysis/cycle_irreversibility.hpp"
+#include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 
@@ -187,13 +188,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     throw InputError(dir.string() + " has a cycle.csv but no summary.json: its parameters "
                      "cannot be checked; use another --out");
   if (fs::exists(summary_path)) {
-    nlohmann::json old;
-    try {
-      std::ifstream in(summary_path);
-      in >> old;
-    } catch (const std::exception& e) {
-      throw InputError(summary_path.string() + ": not a cycle summary (" + e.what() + ")");
-    }
+    const nlohmann::json old = read_json_file(summary_path.string());
     const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
     std::string diff;
     for (auto it = params.begin(); it != params.end(); ++it) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "io/json_file.hpp"
 #include "model/errors.hpp"
 #include "protocol/cycle_run.hpp"
 
@@ -103,13 +104,7 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
     const fs::path sd = dir / sample_dir_name(s);
     const fs::path pj = sd / "prepare.json";
     if (fs::exists(pj)) {
-      nlohmann::json j;
-      try {
-        std::ifstream in(pj);
-        in >> j;
-      } catch (const std::exception& e) {
-        throw InputError(pj.string() + ": " + e.what());
-      }
+      const nlohmann::json j = read_json_file(pj.string());
       const nlohmann::json& r = j.contains("report") ? j["report"] : j;
       for (const auto& k : prepare_stat_keys())
         if (r.contains(k) && r[k].is_number()) prep[k].push_back(r[k].get<double>());
@@ -121,12 +116,9 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
     agg.samples.push_back(s);
     const fs::path summary = sd / "summary.json";
     if (fs::exists(summary)) {
-      try {
-        std::ifstream in(summary);
-        nlohmann::json j;
-        in >> j;
-        if (j.value("complete", false)) agg.complete.push_back(s);
-      } catch (const std::exception&) {
+      try {  // a summary being rewritten by a running sample: not complete yet
+        if (read_json_file(summary.string()).value("complete", false)) agg.complete.push_back(s);
+      } catch (const InputError&) {
       }
     }
     for (const auto& f : rows) {

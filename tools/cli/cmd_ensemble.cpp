@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "progress.hpp"
@@ -73,9 +74,7 @@ int run_sample(const EnsembleArgs& a, int k) {
   const fs::path initial = dir / "initial.gps", pj = dir / "prepare.json";
   bool prepared = false;
   if (fs::exists(pj)) {
-    std::ifstream in(pj);
-    nlohmann::json old;
-    in >> old;
+    const nlohmann::json old = read_json_file(pj.string());
     if (old["parameters"] != params)
       throw InputError(dir.string() + " was prepared with other parameters (" +
                        old["parameters"].dump() + " there, " + params.dump() +
