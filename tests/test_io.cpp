@@ -127,6 +127,7 @@ Packing random_packing(unsigned seed, int n, int m) {
 void check_bitwise_equal(const Packing& a, const Packing& b, bool with_contacts) {
   CHECK(same_bits(a.cell.length, b.cell.length));
   CHECK(same_bits(a.cell.strain_rate, b.cell.strain_rate));
+  CHECK(same_bits(a.cell.length_fine, b.cell.length_fine));
   CHECK(bits(a.material.young) == bits(b.material.young));
   CHECK(bits(a.material.poisson) == bits(b.material.poisson));
   CHECK(bits(a.material.friction) == bits(b.material.friction));
@@ -140,6 +141,11 @@ void check_bitwise_equal(const Packing& a, const Packing& b, bool with_contacts)
         !same_bits(a.velocity[k], b.velocity[k]) ||
         !same_bits(a.angular_velocity[k], b.angular_velocity[k]))
       ++bad;
+  CHECK(bad == 0);
+  REQUIRE(a.position_fine.size() == b.position_fine.size());
+  bad = 0;
+  for (std::size_t k = 0; k < a.position_fine.size(); ++k)
+    bad += !same_bits(a.position_fine[k], b.position_fine[k]);
   CHECK(bad == 0);
   if (!with_contacts) return;
   REQUIRE(a.contacts.size() == b.contacts.size());
@@ -244,6 +250,34 @@ TEST_CASE("io: native round trip is bitwise exact") {
   write_state(r, dir.file("again.gps"));
   CHECK(read_text(dir.file("again.gps")) == out.str());
   CHECK(dir.entries().size() == 2);  // no temporaries left behind
+}
+
+TEST_CASE("io: the sub-ulp parts of the positions (fine section) round-trip bit for bit") {
+  Packing p = random_packing(11, 40, 30);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  p.position_fine.resize(p.size());
+  for (int k = 0; k < p.size(); ++k)
+    for (int a = 0; a < 3; ++a) {
+      const double x = p.position[k][a];
+      p.position_fine[k][a] = u(rng) * (std::nextafter(x, 1.0) - x);  // |lo| <= ulp/2
+    }
+  p.cell.length_fine = Vec3(1e-19, -2.5e-20, 0.0);
+  std::ostringstream out;
+  write_native_state(p, out);
+  CHECK(out.str().find("\nfine 40\n") != std::string::npos);
+  CHECK(out.str().find("\ncell.length_fine 1e-19 -2.5e-20 0\n") != std::string::npos);
+  std::istringstream in(out.str());
+  const Packing q = read_native_state(in, "memory");
+  check_bitwise_equal(p, q, true);
+  // A packing without them writes no fine section and reads back without them.
+  p.position_fine.clear();
+  p.cell.length_fine.setZero();
+  std::ostringstream plain;
+  write_native_state(p, plain);
+  CHECK(plain.str().find("fine") == std::string::npos);
+  std::istringstream in2(plain.str());
+  CHECK_FALSE(read_native_state(in2, "memory").has_fine_positions());
 }
 
 TEST_CASE("io: native reader takes comments, blank lines, any header order and defaults") {
@@ -394,6 +428,19 @@ TEST_CASE("io: native parse errors give the file name and line") {
            "unexpected end of file: expected 3 grains, found 2"},
           {{{10, "\x01"}}, 9, "unexpected end of file: expected 'end'"},
           {{{10, "end\n0 1 2"}}, 11, "unexpected content after 'end'"},
+          {{{7, kNativeLines[6] + "\nfine 2\n0 0 0 0\n1 0 0 0"}}, 8, "must list all 3 grains"},
+          {{{7, kNativeLines[6] + "\nfine 3\n0 0 0 0\n1 0 0\n2 0 0 0"}},
+           10,
+           "expected 4 numbers for fine position 1, found 3"},
+          {{{7, kNativeLines[6] + "\nfine 3\n0 0 0 0\n2 0 0 0\n1 0 0 0"}},
+           10,
+           "expected index 1, found 2"},
+          {{{7, kNativeLines[6] + "\nfine 3\n0 0 0 0\n1 0 0 0"}},
+           11,
+           "expected 3 fine positions, found 2 before 'contacts'"},
+          {{{7, kNativeLines[6] + "\nfine 3\n0 0 0 0\n1 0 0 0\n2 0 0 0\n3 0 0 0"}},
+           12,
+           "more fine-position lines than the 3 declared by 'fine 3'"},
       });
   // A repeated contact pair.
   const std::string path = dir.file("twice.gps");

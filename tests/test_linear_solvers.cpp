@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <cfloat>
+#include <cmath>
 #include <random>
 
 #include "newton/bordered_solver.hpp"
@@ -106,12 +108,12 @@ TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complem
   CHECK_FALSE(chol.solve(bad, f, 0.0, true, dq));
 }
 
-TEST_CASE("network model: the round-off floor of an FCC lattice follows (3/2) N ulp(L) / h per contact") {
+TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 ulp(h)/h + 2 eps) per contact") {
   // Every contact of the lattice carries the same N and h, and each grain has 12, so the
-  // floor is sqrt(12) (3/2) N ulp(L) / h / (P a^2) exactly. (With P consistent with h,
-  // P ~ h^(3/2), it grows as 1/h ~ kappa; here P is a fixed reference.)
+  // floor is sqrt(12) N (3/2 ulp(h)/h + 2 eps) / (P a^2) exactly: the overlap is formed
+  // without cancellation (Packing::overlap), so it no longer carries ulp(L) (which made
+  // the floor 1e-10 at 10 kPa, n = 4000).
   const double a = 1e-3;
-  double floor_of[2], expect[2];
   const double spacing[2] = {0.999e-3, 0.9999e-3};
   for (int s = 0; s < 2; ++s) {
     Packing p = test::fcc_lattice(2, a, spacing[s]);
@@ -119,14 +121,14 @@ TEST_CASE("network model: the round-off floor of an FCC lattice follows (3/2) N 
     m.evaluate(p, false);
     const double h = a - spacing[s];
     const double N = m.elastic_energy() / (0.4 * h * m.touching());  // W = sum (2/5) N h
-    const double L = p.cell.length.maxCoeff();
-    const double ulp = std::nextafter(L, INFINITY) - L;
+    const double h_ulp = std::nextafter(h, INFINITY) - h;
     REQUIRE(m.touching() == 6 * p.size());
-    expect[s] = std::sqrt(12.0) * 1.5 * N * ulp / h / (1e4 * a * a);
-    floor_of[s] = m.round_off_floor();
-    CHECK(floor_of[s] == test::rel(expect[s], 1e-6));
+    const double expect =
+        std::sqrt(12.0) * N * (1.5 * h_ulp / h + 2.0 * DBL_EPSILON) / (1e4 * a * a);
+    CHECK(m.round_off_floor() == test::rel(expect, 1e-3));
+    // The old floor of absolute double positions, (3/2) N ulp(L) / h, is 1e3x higher.
+    const double L = p.cell.length.maxCoeff();
+    CHECK(m.round_off_floor() < 1e-2 * std::sqrt(12.0) * 1.5 * N *
+                                    (std::nextafter(L, INFINITY) - L) / h / (1e4 * a * a));
   }
-  // h 10x smaller (same cell binade): N ~ h^(3/2), N/h ~ h^(1/2): at fixed P the floor
-  // drops by sqrt(10).
-  CHECK(floor_of[0] / floor_of[1] == test::rel(std::sqrt(10.0), 1e-3));
 }

@@ -2,9 +2,11 @@
 // with DEM, and the hard cases of the design card (STYLE.md 9; DESIGN.md "Solvers").
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "analysis/backbone.hpp"
@@ -12,6 +14,7 @@
 #include "approx.hpp"
 #include "contact/static_forces.hpp"
 #include "dem/dem_solver.hpp"
+#include "io/native_state.hpp"
 #include "lattice.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
@@ -205,12 +208,31 @@ TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {
   INFO(s.message);
   CHECK(s.equilibrium());
   CHECK(s.minimizer_steps > 0);  // mu = 0: FIRE finishes the rearrangement before Newton
-  // Round-off floor ~ kappa/2 ulp(L)/a ~ 1e-10 P a^2 at this kappa.
-  CHECK(s.residual.max_force_residual < 1e-9);
+  // The target of issue 4; with plain double positions the round-off floor at this kappa
+  // was ~1e-10 P a^2 and this check had to read 1e-9.
+  CHECK(s.residual.max_force_residual < 1e-10);
   CHECK(s.residual.stress_error < 1e-10);
   const StateReport r = analyze_state(p, P);
   CHECK(r.kappa == doctest::Approx(181000).epsilon(0.01));
   CHECK(r.z_star == doctest::Approx(6.0).epsilon(0.02));  // isostatic: z* = 2d = 6
+
+  // Far below the round-off floor of double positions, which at this kappa is ~1e-10:
+  // (3/2) ulp(L) / h ~ 4e-11 per contact. Double-double positions (Packing::position_fine)
+  // and cancellation-free overlaps (Packing::overlap) let Newton go on to ~1e-14.
+  const NewtonSummary t = newton(p, P, 1e-13);
+  INFO(t.message);
+  CHECK(tight(t, 1e-13));
+  CHECK(t.round_off_floor < 1e-14);
+  CHECK(p.has_fine_positions());
+  // What is written is what analyze reads back: the fine section carries the sub-ulp parts.
+  std::stringstream file;
+  write_native_state(p, file);
+  const Packing q = read_native_state(file, "memory");
+  const EquilibriumReport back = static_residual(q, P);
+  CHECK(back.max_force_residual == test::rel(t.residual.max_force_residual, 1e-6));
+  Packing rounded = q;  // the same state without them is back at the floor of doubles
+  rounded.position_fine.clear();
+  CHECK(static_residual(rounded, P).max_force_residual > 1e-12);
 }
 
 TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") {

@@ -16,9 +16,9 @@ ContactForces compute_static_forces(const Packing& p) {
   ContactForces f;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const int a = list.first()[k], b = list.second()[k];
-    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    Vec3 r;
+    const double h = p.overlap(a, b, r);  // to ~ulp(h), with the sub-ulp positions if any
     const double d = r.norm();
-    const double h = p.radius[a] + p.radius[b] - d;
     if (h <= 0.0 || d == 0.0) continue;
     const Vec3 n = r / d;
     const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);

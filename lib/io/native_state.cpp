@@ -21,6 +21,8 @@ constexpr const char* kGrainFields[] = {"index", "radius", "x",  "y",  "z", "vx"
 constexpr int kGrainColumns = 11;
 constexpr const char* kContactFields[] = {"i", "j", "tx", "ty", "tz", "nx", "ny", "nz", "overlap"};
 constexpr int kContactColumns = 9;
+constexpr const char* kFineFields[] = {"index", "fx", "fy", "fz"};
+constexpr int kFineColumns = 4;
 
 void append_number(std::string* line, double value) {
   line->push_back(' ');
@@ -33,6 +35,9 @@ void append_vec(std::string* line, const Vec3& v) {
 
 void check_sizes(const Packing& p) {
   const std::size_t n = p.radius.size();
+  if (!p.position_fine.empty() && p.position_fine.size() != n)
+    throw InputError("cannot write state: " + std::to_string(p.position_fine.size()) +
+                     " fine positions for " + std::to_string(n) + " grains");
   if (p.position.size() != n || p.velocity.size() != n || p.angular_velocity.size() != n)
     throw InputError("cannot write state: packing arrays disagree in length (" +
                      std::to_string(p.position.size()) + " positions, " +
@@ -56,6 +61,7 @@ class NativeParser {
     read_version();
     read_header(&p);
     read_grains(&p);
+    read_fine(&p);
     read_contacts(&p);
     read_end();
     if (reader_.bad()) throw FileError(name_, 0, "read error");
@@ -133,6 +139,7 @@ class NativeParser {
     Key keys[] = {
         {"cell.length", 3, p->cell.length.data(), false},
         {"cell.strain_rate", 3, p->cell.strain_rate.data(), false},
+        {"cell.length_fine", 3, p->cell.length_fine.data(), false},
         {"material.young", 1, &p->material.young, false},
         {"material.poisson", 1, &p->material.poisson, false},
         {"material.friction", 1, &p->material.friction, false},
@@ -172,8 +179,8 @@ class NativeParser {
   // True when the current line starts with one of the format's keywords (not a data row).
   bool is_keyword_line() const {
     static constexpr std::string_view kKeywords[] = {
-        "grains",           "contacts",         "end",
-        "cell.length",      "cell.strain_rate", "pressure",
+        "grains",           "contacts",         "end",              "fine",
+        "cell.length",      "cell.strain_rate", "pressure",         "cell.length_fine",
         "material.young",   "material.poisson", "material.friction",
         "material.density", "material.damping"};
     return std::find(std::begin(kKeywords), std::end(kKeywords), tokens_[0]) != std::end(kKeywords);
@@ -210,12 +217,45 @@ class NativeParser {
     }
   }
 
-  void read_contacts(Packing* p) {
+  // Optional 'fine N' section (N = the number of grains): the sub-ulp parts of the
+  // positions written after a Newton refinement. Leaves the next line's tokens read.
+  void read_fine(Packing* p) {
     const long n = static_cast<long>(p->radius.size());
     if (!next_tokens()) fail("unexpected end of file: expected 'contacts M'");
+    if (tokens_[0] != "fine") return;
+    const long count = section_count("fine");
+    if (count != n)
+      fail("'fine " + std::to_string(count) + "' must list all " + std::to_string(n) + " grains");
+    p->position_fine.reserve(static_cast<std::size_t>(n));
+    for (long k = 0; k < n; ++k) {
+      const std::string what = "fine position " + std::to_string(k);
+      if (!next_tokens())
+        fail("unexpected end of file: expected " + std::to_string(n) + " fine positions, found " +
+             std::to_string(k));
+      if (is_keyword_line())
+        fail("expected " + std::to_string(n) + " fine positions, found " + std::to_string(k) +
+             " before '" + token(0) + "'");
+      if (tokens_.size() != kFineColumns)
+        fail("expected " + std::to_string(kFineColumns) + " numbers for " + what + ", found " +
+             std::to_string(tokens_.size()));
+      const long index = integer(0, what + " index");
+      if (index != k)
+        fail("fine positions must be listed in order: expected index " + std::to_string(k) +
+             ", found " + std::to_string(index));
+      double v[kFineColumns];
+      for (int c = 1; c < kFineColumns; ++c) v[c] = number(c, what + " " + kFineFields[c]);
+      p->position_fine.emplace_back(v[1], v[2], v[3]);
+    }
+    fine_read_ = true;
+    if (!next_tokens()) fail("unexpected end of file: expected 'contacts M'");
+  }
+
+  void read_contacts(Packing* p) {
+    const long n = static_cast<long>(p->radius.size());
     if (tokens_[0] != "contacts") {
       if (starts_with_number())
-        fail("more grain lines than the " + std::to_string(n) + " declared by 'grains " +
+        fail(std::string(fine_read_ ? "more fine-position" : "more grain") + " lines than the " +
+             std::to_string(n) + " declared by '" + (fine_read_ ? "fine " : "grains ") +
              std::to_string(n) + "'");
       fail("expected 'contacts M', found '" + token(0) + "'");
     }
@@ -265,6 +305,7 @@ class NativeParser {
   std::string line_;
   std::vector<std::string_view> tokens_;
   long contacts_declared_ = 0;
+  bool fine_read_ = false;
 };
 
 }  // namespace
@@ -282,6 +323,7 @@ void write_native_state(const Packing& p, std::ostream& out) {
   out << "# granpack native state; SI units (m, s, kg, Pa, rad); see docs/state-format.md\n";
   emit("cell.length", p.cell.length.data(), 3);
   emit("cell.strain_rate", p.cell.strain_rate.data(), 3);
+  if (!p.cell.length_fine.isZero(0.0)) emit("cell.length_fine", p.cell.length_fine.data(), 3);
   emit("material.young", &p.material.young, 1);
   emit("material.poisson", &p.material.poisson, 1);
   emit("material.friction", &p.material.friction, 1);
@@ -300,6 +342,18 @@ void write_native_state(const Packing& p, std::ostream& out) {
     append_vec(&line, p.angular_velocity[k]);
     line.push_back('\n');
     out << line;
+  }
+
+  if (p.has_fine_positions()) {
+    out << "fine " << p.position_fine.size() << "\n#";
+    for (const char* f : kFineFields) out << ' ' << f;
+    out << '\n';
+    for (std::size_t k = 0; k < p.position_fine.size(); ++k) {
+      line = std::to_string(k);
+      append_vec(&line, p.position_fine[k]);
+      line.push_back('\n');
+      out << line;
+    }
   }
 
   const ContactStore& c = p.contacts;

@@ -13,6 +13,10 @@ namespace granpack {
 
 struct Cell {
   Vec3 length = Vec3::Ones();       // L_1, L_2, L_3, m
+  // Sub-ulp part of the lengths, m (the cell is length + length_fine; |.| <= ulp(L) / 2).
+  // Zero except after a Newton refinement: it goes with Packing::position_fine, since a
+  // rounded L would put ulp(L) back into every contact across the boundary.
+  Vec3 length_fine = Vec3::Zero();
   Vec3 strain_rate = Vec3::Zero();  // eps_dot_alpha, 1/s (positive = expansion)
 
   double volume() const { return length.prod(); }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "model/errors.hpp"
+#include "model/fine_position.hpp"
 
 namespace granpack {
 
@@ -12,6 +13,26 @@ void Packing::resize(int n) {
   velocity.assign(n, Vec3::Zero());
   angular_velocity.assign(n, Vec3::Zero());
   radius.assign(n, 0.0);
+  position_fine.clear();
+}
+
+Vec3 Packing::separation(int i, int j, Vec3* low) const {
+  const Vec3& xi = position[i];
+  const Vec3& xj = position[j];
+  const bool fine_parts = !position_fine.empty();
+  Vec3 r, lo;
+  for (int a = 0; a < 3; ++a)
+    r[a] = fine::separation(xi[a], fine_parts ? position_fine[i][a] : 0.0, xj[a],
+                            fine_parts ? position_fine[j][a] : 0.0, cell.length[a],
+                            cell.length_fine[a], lo[a]);
+  if (low) *low = lo;
+  return r;
+}
+
+double Packing::overlap(int i, int j, Vec3& r) const {
+  Vec3 lo;
+  r = separation(i, j, &lo);
+  return fine::overlap(r, lo, radius[i], radius[j]);
 }
 
 double Packing::mean_diameter() const {
@@ -38,11 +59,18 @@ void Packing::validate() const {
   if (n == 0) throw InputError("packing has no grains");
   if (position.size() != n || velocity.size() != n || angular_velocity.size() != n)
     throw InputError("packing arrays disagree in length (positions, velocities, radii)");
+  if (!cell.length_fine.allFinite())
+    throw InputError("non-finite fine cell length");
+  if (!position_fine.empty() && position_fine.size() != n)
+    throw InputError("packing has " + std::to_string(position_fine.size()) +
+                     " fine positions for " + std::to_string(n) + " grains");
   double rmax = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!(radius[k] > 0.0) || !std::isfinite(radius[k]))
       throw InputError("grain " + std::to_string(k) + ": radius " +
                        std::to_string(radius[k]) + " must be positive");
+    if (!position_fine.empty() && !position_fine[k].allFinite())
+      throw InputError("grain " + std::to_string(k) + ": non-finite fine position");
     if (!position[k].allFinite() || !velocity[k].allFinite() ||
         !angular_velocity[k].allFinite())
       throw InputError("grain " + std::to_string(k) + ": non-finite position or velocity");

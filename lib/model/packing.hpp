@@ -18,6 +18,11 @@ struct Packing {
   double pressure = 0.0;  // target pressure P of the last relaxation, Pa (0: unknown)
 
   std::vector<Vec3> position;          // m, folded into the cell
+  // Sub-ulp part of the positions, m: grain k is at position[k] + position_fine[k], with
+  // |position_fine| <= ulp(position) / 2 (model/fine_position.hpp). Empty (= zero) except
+  // after a Newton refinement, which needs it to get below the round-off floor of double
+  // positions; the DEM and the minimisers drop it when they move grains.
+  std::vector<Vec3> position_fine;
   std::vector<Vec3> velocity;          // fluctuating velocity u_i (affine part excluded), m/s
   std::vector<Vec3> angular_velocity;  // rad/s
   std::vector<double> radius;          // m
@@ -32,6 +37,15 @@ struct Packing {
   }
   // Moment of inertia of a solid sphere, 2/5 m R^2.
   double inertia(int k) const { return 0.4 * mass(k) * radius[k] * radius[k]; }
+
+  // Minimum-image separation x_j - x_i with the sub-ulp parts (fine::separation): error
+  // ~ ulp(|x_j - x_i|) instead of ulp(L); `low` (if given) receives its rounding. The
+  // contact geometry of the static analyses and of Newton; the DEM uses
+  // Cell::minimum_image of the rounded positions.
+  Vec3 separation(int i, int j, Vec3* low = nullptr) const;
+  // Overlap h = R_i + R_j - |r_ij| to ~ulp(h) (fine::overlap); r receives r_ij.
+  double overlap(int i, int j, Vec3& r) const;
+  bool has_fine_positions() const { return !position_fine.empty(); }
 
   double mean_diameter() const;
   double mean_mass() const;

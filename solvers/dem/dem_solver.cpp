@@ -224,6 +224,8 @@ DemSummary DemSolver::run(Packing& p) {
       sum.message = "step budget (" + std::to_string(opt_.max_steps) + ") used up";
       break;
     }
+    p.position_fine.clear();  // the DEM moves the rounded positions and cell (no-op after
+    p.cell.length_fine.setZero();  // step 0)
     half_kick();
     // Drift: fluctuating motion, then the affine map of positions and cell.
     double vmax2 = 0.0;

@@ -52,6 +52,8 @@ class Enthalpy {
  public:
   Enthalpy(Packing& p, double pressure, double skin)
       : p_(p), model_(p, pressure, skin), P_(pressure) {
+    p.position_fine.clear();  // the minimisers move plain double positions and lengths
+    p.cell.length_fine.setZero();
     a_ = p.mean_diameter();
     L0_ = p.cell.length;
     omega0_ = p.cell.volume();

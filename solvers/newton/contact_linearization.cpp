@@ -28,13 +28,13 @@ struct Frame {
 }  // namespace
 
 ContactState evaluate_contact(const ContactLaw& law, double Ri, double Rj, const Vec3& r,
-                              const Vec3& theta_i, const Vec3& theta_j,
+                              double overlap, const Vec3& theta_i, const Vec3& theta_j,
                               const IncrementStart& st, ContactJacobian* jac) {
   ContactState out;
   if (jac) jac->setZero();
   Frame f;
   f.d = r.norm();
-  f.h = Ri + Rj - f.d;
+  f.h = overlap;
   if (f.h <= 0.0 || f.d == 0.0) return out;
   f.n = r / f.d;
   f.N = hertz_normal_force(law.modulus, law.eff_radius, f.h);

@@ -70,9 +70,20 @@ struct ContactState {
 };
 
 // Evaluates the contact at branch r and rotations theta_i, theta_j; fills `jac` (exact
-// derivatives of the model above) when not null. R_i, R_j: radii, m.
+// derivatives of the model above) when not null. R_i, R_j: radii, m. `overlap` is
+// h = R_i + R_j - |r|, given by the caller when it knows it better than the difference of
+// doubles (Packing::overlap: to ~ulp(h), the round-off floor of tight equilibria).
 ContactState evaluate_contact(const ContactLaw& law, double radius_i, double radius_j,
-                              const Vec3& r, const Vec3& theta_i, const Vec3& theta_j,
-                              const IncrementStart& start, ContactJacobian* jac);
+                              const Vec3& r, double overlap, const Vec3& theta_i,
+                              const Vec3& theta_j, const IncrementStart& start,
+                              ContactJacobian* jac);
+
+// The same with h = R_i + R_j - |r| in plain double arithmetic.
+inline ContactState evaluate_contact(const ContactLaw& law, double radius_i, double radius_j,
+                                     const Vec3& r, const Vec3& theta_i, const Vec3& theta_j,
+                                     const IncrementStart& start, ContactJacobian* jac) {
+  return evaluate_contact(law, radius_i, radius_j, r, radius_i + radius_j - r.norm(), theta_i,
+                          theta_j, start, jac);
+}
 
 }  // namespace granpack

@@ -1,10 +1,12 @@
 #include "newton/network_model.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/tangential_history.hpp"
+#include "model/fine_position.hpp"
 
 namespace granpack {
 
@@ -79,9 +81,9 @@ void NetworkModel::begin_increment(const Packing& p) {
   const TangentialHistory history(p.contacts);
   for (std::size_t c = 0; c < list_.size(); ++c) {
     const int a = list_.first()[c], b = list_.second()[c];
-    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    Vec3 r;
+    const double h = p.overlap(a, b, r);
     const double d = r.norm();
-    const double h = p.radius[a] + p.radius[b] - d;
     if (h <= 0.0 || d == 0.0) continue;
     const Vec3 n = r / d;
     IncrementStart s;
@@ -131,11 +133,11 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
   Mat3 s = Mat3::Zero();
   touching_ = sliding_ = 0;
-  double hsum = 0.0, energy = 0.0;
+  double hsum = 0.0, energy = 0.0, energy_err = 0.0;  // energy: compensated sum
   triplets_.clear();
   const Vec3 inv_len = p.cell.length.cwiseInverse();
-  const double lmax = p.cell.length.maxCoeff();
-  const double ulp = std::nextafter(lmax, INFINITY) - lmax;
+  // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
+  // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 4 eps).
   floor_sq_.assign(n, 0.0);
 
   ContactJacobian J;
@@ -151,10 +153,11 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
 
   for (std::size_t c = 0; c < list_.size(); ++c) {
     const int i = list_.first()[c], j = list_.second()[c];
-    const Vec3 r = p.cell.minimum_image(p.position[j] - p.position[i]);
+    Vec3 r;
+    const double h = p.overlap(i, j, r);
     const double rs = p.radius[i] + p.radius[j];
     const double d2 = r.squaredNorm();
-    if (d2 >= rs * rs || d2 == 0.0) {
+    if (h <= 0.0 || d2 == 0.0) {
       state_[c].touching = false;
       pair_start_[c] = -1;
       continue;
@@ -163,7 +166,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     IncrementStart& st = start_of(i, j, r, n_ij);
     pair_start_[c] = static_cast<int>(&st - starts_.data());
     law_.eff_radius = p.radius[i] * p.radius[j] / rs;
-    const ContactState cs = evaluate_contact(law_, p.radius[i], p.radius[j], r, rotation_[i],
+    const ContactState cs = evaluate_contact(law_, p.radius[i], p.radius[j], r, h, rotation_[i],
                                              rotation_[j], st, with_stiffness ? &J : nullptr);
     state_[c] = cs;
     if (!cs.touching) {
@@ -177,10 +180,16 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     }
     if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
     hsum += cs.overlap;
-    const double dn = 1.5 * cs.normal_force * ulp / cs.overlap;
+    const double h_ulp = std::nextafter(cs.overlap, INFINITY) - cs.overlap;
+    const double dn = cs.normal_force * (1.5 * h_ulp / cs.overlap + 4.0 * DBL_EPSILON / 2.0);
     floor_sq_[i] += dn * dn;
     floor_sq_[j] += dn * dn;
-    energy += 0.4 * cs.normal_force * cs.overlap;
+    // Compensated (TwoSum) so that the minimisers' line searches see changes of W_el
+    // down to ulp(W_el), not the rounding of thousands of terms.
+    double sum, err;
+    fine::two_sum(energy, 0.4 * cs.normal_force * cs.overlap, sum, err);
+    energy = sum;
+    energy_err += err;
     force_[j] += cs.force;
     force_[i] -= cs.force;
     moment_[i] += cs.moment_i;
@@ -228,7 +237,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   const double vol = p.cell.volume();
   stress_ = 0.5 * (s + s.transpose()) / vol;
   mean_overlap_ = touching_ ? hsum / touching_ : 0.0;
-  elastic_energy_ = energy;
+  elastic_energy_ = energy + energy_err;
   round_off_floor_ =
       n ? std::sqrt(*std::max_element(floor_sq_.begin(), floor_sq_.end())) / (pressure_ * a * a) : 0.0;
 
@@ -280,23 +289,24 @@ ContactForces NetworkModel::contact_forces() const {
 }
 
 void NetworkModel::apply_step(Packing& p, const Eigen::VectorXd& dq, double t) {
+  // x -> (1 + e) o (x + y), kept to double-double accuracy (model/fine_position.hpp):
+  // the last decades of a tight equilibrium are sub-ulp moves of the grains.
   const double a = diameter_;
   Vec3 e;
   for (int q = 0; q < 3; ++q) e[q] = t * dq[edof_ + q] / p.cell.length[q];
-  const Vec3 g = Vec3::Ones() + e;
+  if (!p.has_fine_positions()) p.position_fine.assign(p.size(), Vec3::Zero());
   for (int k = 0; k < p.size(); ++k) {
-    Vec3 x = p.position[k];
-    if (ydof_[k] >= 0) x += t * dq.segment<3>(ydof_[k]);
+    if (ydof_[k] >= 0) fine::add(p.position[k], p.position_fine[k], t * dq.segment<3>(ydof_[k]));
     if (tdof_[k] >= 0) rotation_[k] += (t / a) * dq.segment<3>(tdof_[k]);
-    p.position[k] = x.cwiseProduct(g);
+    fine::scale(p.position[k], p.position_fine[k], e);
   }
-  p.cell.length = p.cell.length.cwiseProduct(g);
+  fine::scale(p.cell.length, p.cell.length_fine, e);
 }
 
 void NetworkModel::apply_affine(Packing& p, const Vec3& strain) {
-  const Vec3 g = Vec3::Ones() + strain;
-  for (auto& x : p.position) x = x.cwiseProduct(g);
-  p.cell.length = p.cell.length.cwiseProduct(g);
+  if (!p.has_fine_positions()) p.position_fine.assign(p.size(), Vec3::Zero());
+  for (int k = 0; k < p.size(); ++k) fine::scale(p.position[k], p.position_fine[k], strain);
+  fine::scale(p.cell.length, p.cell.length_fine, strain);
 }
 
 void NetworkModel::predict_pressure(Packing& p, double pressure) {
@@ -309,15 +319,19 @@ void NetworkModel::predict_pressure(Packing& p, double pressure) {
 
 void NetworkModel::save(const Packing& p, Snapshot& s) const {
   s.position = p.position;
+  s.position_fine = p.position_fine;
   s.rotation = rotation_;
   s.length = p.cell.length;
+  s.length_fine = p.cell.length_fine;
   s.starts = starts_.size();
 }
 
 void NetworkModel::restore(Packing& p, const Snapshot& s) {
   p.position = s.position;
+  p.position_fine = s.position_fine;
   rotation_ = s.rotation;
   p.cell.length = s.length;
+  p.cell.length_fine = s.length_fine;
   for (std::size_t q = s.starts; q < starts_.size(); ++q) start_index_.erase(start_keys_[q]);
   if (starts_.size() > s.starts) {
     starts_.resize(s.starts);
@@ -333,7 +347,7 @@ bool NetworkModel::free_grain(Packing& p, int k, double margin) {
     for (int q = adj_start_[k]; q < adj_start_[k + 1]; ++q) {
       const int c = adj_[q];
       const int other = list_.first()[c] == k ? list_.second()[c] : list_.first()[c];
-      const Vec3 r = p.cell.minimum_image(p.position[other] - p.position[k]);
+      const Vec3 r = p.separation(k, other);
       const double d = r.norm();
       const double h = p.radius[k] + p.radius[other] - d;
       if (h <= 0.0 || d == 0.0) continue;
@@ -341,7 +355,10 @@ bool NetworkModel::free_grain(Packing& p, int k, double margin) {
       move -= (h + margin) * r / d;
     }
     if (!touching) return true;
-    p.position[k] += move;
+    if (p.has_fine_positions())
+      fine::add(p.position[k], p.position_fine[k], move);
+    else
+      p.position[k] += move;
   }
   return false;
 }
@@ -401,7 +418,10 @@ void NetworkModel::commit(Packing& p) {
   for (int k = 0; k < p.size(); ++k) {
     p.velocity[k].setZero();
     p.angular_velocity[k].setZero();
-    p.position[k] = p.cell.wrap(p.position[k]);
+    if (p.has_fine_positions())
+      fine::wrap(p.position[k], p.position_fine[k], p.cell.length, p.cell.length_fine);
+    else
+      p.position[k] = p.cell.wrap(p.position[k]);
   }
   p.cell.strain_rate.setZero();
   p.pressure = pressure_;

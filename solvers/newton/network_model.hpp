@@ -77,11 +77,12 @@ class NetworkModel {
   double mean_overlap() const { return mean_overlap_; }
   // Elastic energy W_el = sum_c (2/5) N_c h_c of the normal forces (Hertz), J.
   double elastic_energy() const { return elastic_energy_; }
-  // Round-off floor of the force residual, P a^2: the positions are doubles of
-  // magnitude up to L, so each overlap carries an error ~ ulp(L_max) and each normal force
-  // dN = (3/2) N ulp / h; the floor is the largest grain's sqrt(sum dN^2) / (P a^2).
-  // No solver can bring the residual of the stored state below it (~1e-10 at 10 kPa,
-  // n = 4000; docs/solvers.md).
+  // Round-off floor of the force residual, P a^2: positions are double-double
+  // (Packing::position_fine) and overlaps are formed without cancellation
+  // (Packing::overlap), so each overlap is known to ~ulp(h) and each normal force to
+  // dN = N (3/2 ulp(h)/h + 2 ulp(1)); the floor is the largest grain's sqrt(sum dN^2) /
+  // (P a^2), a few 1e-16. (With plain double positions and h = R_i + R_j - |r| it was
+  // (3/2) N ulp(L) / h: ~2e-10 at 10 kPa, n = 4000; docs/solvers.md.)
   double round_off_floor() const { return round_off_floor_; }
   int touching() const { return touching_; }
   int sliding() const { return sliding_; }
@@ -99,8 +100,8 @@ class NetworkModel {
   // Snapshot of what apply_step changes (line search). Restoring also forgets contacts
   // that closed after the snapshot: a rejected trial step must not fix their r0.
   struct Snapshot {
-    std::vector<Vec3> position, rotation;
-    Vec3 length;
+    std::vector<Vec3> position, position_fine, rotation;
+    Vec3 length, length_fine;
     std::size_t starts = 0;
   };
   void save(const Packing& packing, Snapshot& s) const;
