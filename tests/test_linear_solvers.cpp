@@ -91,6 +91,34 @@ TEST_CASE("bordered solver: GMRES with the symmetric-part preconditioner and the
   }
 }
 
+TEST_CASE("bordered solver: the next unsymmetric solve reuses the factor, and still meets its tolerance") {
+  if (!have_suitesparse()) return;
+  const int m = 200;
+  const SparseMatrix K = bordered_matrix(m, 0.4, 7);
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(m + 3, -1.0, 2.0);
+  BorderedSolver s(LinearSolverKind::Auto, 1e-11);
+  Eigen::VectorXd dq;
+  REQUIRE(s.solve(K, f, 0.0, false, dq));
+  CHECK(s.factorizations() == 1);
+  CHECK(s.reused_preconditioners() == 0);
+  // A nearby matrix (the next Newton iterate): the old factor preconditions it.
+  SparseMatrix K2 = K;
+  for (int q = 0; q < m; ++q) K2.coeffRef(q, q) *= 1.0 + 1e-3 * std::sin(q);
+  K2.coeffRef(m, 0) += 0.01;  // and the cell border changes too
+  REQUIRE(s.solve(K2, f, 0.0, false, dq));
+  CHECK(s.factorizations() == 1);
+  CHECK(s.reused_preconditioners() == 1);
+  const Eigen::VectorXd exact2 = Eigen::MatrixXd(K2).fullPivLu().solve(f);
+  CHECK((dq - exact2).norm() <= 1e-9 * exact2.norm());
+  // A matrix the old factor cannot precondition within one restart cycle: refactorised.
+  SparseMatrix K3 = K;
+  for (int q = 0; q < m; ++q) K3.coeffRef(q, q) *= std::pow(10.0, 3.0 * std::sin(1.7 * q));
+  REQUIRE(s.solve(K3, f, 0.0, false, dq));
+  CHECK(s.factorizations() >= 2);
+  const Eigen::VectorXd exact3 = Eigen::MatrixXd(K3).fullPivLu().solve(f);
+  CHECK((dq - exact3).norm() <= 1e-9 * exact3.norm());
+}
+
 TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complement on the cell") {
   const int m = 150;
   SparseMatrix K = bordered_matrix(m, 0.0, 5);

@@ -172,6 +172,27 @@ TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history f
   CHECK(after.phi == test::rel(before.phi, 1e-3));
 }
 
+TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give the exact-solve state") {
+  // mu = 0.3, a 20 % compression: GMRES to eta ~ (|f_k|/|f_k-1|)^2 <= 1e-3
+  // with the last factor reused, against every system solved to 1e-10 with a fresh one.
+  Packing exact = prepared(Protocol::D, 200, 1e4, 2);
+  Packing inexact = exact;
+  NewtonOptions o;
+  o.pressure = 1.2e4;
+  o.inexact = false;
+  const NewtonSummary se = NewtonSolver(o).run(exact);
+  o.inexact = true;
+  const NewtonSummary si = NewtonSolver(o).run(inexact);
+  INFO(se.message);
+  INFO(si.message);
+  CHECK(tight(se));
+  CHECK(tight(si));
+  CHECK(si.krylov_iterations < se.krylov_iterations);
+  CHECK(missing_from(backbone_contacts(exact), backbone_contacts(inexact)) == 0);
+  CHECK(missing_from(backbone_contacts(inexact), backbone_contacts(exact)) == 0);
+  CHECK(inexact.solid_fraction() == test::rel(exact.solid_fraction(), 1e-9));
+}
+
 TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens contacts") {
   Packing p = prepared(Protocol::A, 150, 1e4);
   p.material.friction = 0.3;

@@ -5,14 +5,6 @@
 
 namespace granpack {
 
-BorderedSolver::BorderedSolver(LinearSolverKind kind, double krylov_tolerance)
-    : kind_(kind),
-      krylov_tolerance_(krylov_tolerance),
-      direct_(kind),
-      preconditioner_(LinearSolverKind::Auto) {
-  require_range("krylov_tolerance", krylov_tolerance, 0.0, 1.0, false);
-}
-
 namespace {
 
 // The blocks of K = [A B; C D] (D: the last three rows and columns).
@@ -58,6 +50,19 @@ struct SchurSolve {
 
 }  // namespace
 
+struct BorderedSolver::Schur : SchurSolve {};
+
+BorderedSolver::BorderedSolver(LinearSolverKind kind, double krylov_tolerance)
+    : kind_(kind),
+      krylov_tolerance_(krylov_tolerance),
+      direct_(kind),
+      preconditioner_(LinearSolverKind::Auto),
+      schur_(new Schur) {
+  require_range("krylov_tolerance", krylov_tolerance, 0.0, 1.0, false);
+}
+
+BorderedSolver::~BorderedSolver() = default;
+
 bool BorderedSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
                            bool symmetric, Eigen::VectorXd& dq) {
   if (!symmetric && kind_ == LinearSolverKind::Auto && have_suitesparse() &&
@@ -84,6 +89,32 @@ bool BorderedSolver::solve_direct(const SparseMatrix& K, const Eigen::VectorXd& 
 bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f,
                                   double lambda, Eigen::VectorXd& dq) {
   const int m = static_cast<int>(K.rows()) - 3;
+  const Border k(K);
+  auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    out.noalias() = K * v;
+    if (lambda != 0.0) out.head(m) += lambda * v.head(m);
+  };
+  auto prec = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    if (!schur_->apply(preconditioner_, k, v, out)) out.setZero(v.size());
+  };
+  // Inexact Newton: a GMRES that stagnated (round-off in the preconditioned products)
+  // below 1e-6 relative still gives a good step; the line search guards it.
+  auto good = [&](const GmresResult& r) {
+    return (r.converged || r.relative_residual <= 1e-6) && dq.allFinite();
+  };
+  // The factor of the last solve first (successive Newton matrices are alike; a
+  // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it,
+  // bordered by the current cell blocks; a fresh factorisation if that does not converge.
+  if (prepared_size_ == m && schur_->prepare(preconditioner_, k)) {
+    const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 60, dq, workspace_);
+    krylov_ += r.iterations;
+    if (r.converged && dq.allFinite()) {
+      ++reused_;
+      backend_ = "gmres+cholmod";
+      return true;
+    }
+  }
+  prepared_size_ = -1;
   A_ = K.topLeftCorner(m, m);
   SparseMatrix S = 0.5 * (A_ + SparseMatrix(A_.transpose()));
   const double dmean = S.diagonal().cwiseAbs().mean();
@@ -106,22 +137,12 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   }
   if (!factored) return false;
   preconditioner_shift_ = rel;
-  const Border k(K);
-  SchurSolve schur;
-  if (!schur.prepare(preconditioner_, k)) return false;
-  auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
-    out.noalias() = K * v;
-    if (lambda != 0.0) out.head(m) += lambda * v.head(m);
-  };
-  auto prec = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
-    if (!schur.apply(preconditioner_, k, v, out)) out.setZero(v.size());
-  };
-  const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 600, dq);
+  if (!schur_->prepare(preconditioner_, k)) return false;
+  prepared_size_ = m;
+  const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 600, dq, workspace_);
   krylov_ += r.iterations;
   backend_ = "gmres+cholmod";
-  // Inexact Newton: a GMRES that stagnated (round-off in the preconditioned products)
-  // below 1e-6 relative still gives a good step; the line search guards it.
-  return (r.converged || r.relative_residual <= 1e-6) && dq.allFinite();
+  return good(r);
 }
 
 }  // namespace granpack

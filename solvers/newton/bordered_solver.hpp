@@ -9,11 +9,16 @@
 //     by the same bordered matrix with A replaced by its symmetric part (A + A^T)/2,
 //     shifted until positive definite (CHOLMOD). The asymmetry (sliding contacts, the
 //     Mindlin stiffness's dependence on N) is a small part of K, so GMRES needs few
-//     iterations, and a supernodal Cholesky costs a fraction of an LU of A. When GMRES
+//     iterations, and a supernodal Cholesky costs a fraction of an LU of A. The factor is
+//     kept and tried first on the next solve (one restart cycle), refactorised only when
+//     that does not converge; GMRES's forcing term comes from the caller. When GMRES
 //     stagnates above 1e-6 relative (short of `krylov_tolerance`), the direct LU
 //     (UMFPACK) solve is used instead.
 //   an explicit linear solver kind: that factorisation of A, Schur complement.
+#include <memory>
 #include <string>
+
+#include "newton/gmres.hpp"
 
 #include "newton/network_model.hpp"
 #include "newton/sparse_solver.hpp"
@@ -24,6 +29,9 @@ class BorderedSolver {
  public:
   // krylov_tolerance: GMRES stops at |f - K dq| <= tol |f|. Range (0, 1).
   BorderedSolver(LinearSolverKind kind, double krylov_tolerance = 1e-10);
+  ~BorderedSolver();
+  BorderedSolver(const BorderedSolver&) = delete;
+  BorderedSolver& operator=(const BorderedSolver&) = delete;
 
   // dq = (K + lambda diag(1_A, 0_cell))^-1 f. `symmetric`: K is symmetric (mu = 0).
   // Returns false when A (shifted by lambda) is singular, or not positive definite in
@@ -31,8 +39,14 @@ class BorderedSolver {
   bool solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda, bool symmetric,
              Eigen::VectorXd& dq);
 
+  // GMRES tolerance of the next solves (inexact Newton: the forcing term). Range (0, 1).
+  void set_krylov_tolerance(double tol) { krylov_tolerance_ = tol; }
+  double krylov_tolerance() const { return krylov_tolerance_; }
+
   long factorizations() const { return factorizations_; }  // all, since construction
   long krylov_iterations() const { return krylov_; }       // all, since construction
+  // Unsymmetric solves done with the previous solve's preconditioner (no factorisation).
+  long reused_preconditioners() const { return reused_; }
   const std::string& backend() const { return backend_; }  // of the last solve
 
  private:
@@ -47,8 +61,13 @@ class BorderedSolver {
   SparseSolver preconditioner_;
   SparseMatrix A_;
   double preconditioner_shift_ = 0.0;  // last shift that made sym(A) SPD, / mean |diag|
+  struct Schur;                   // the Schur-complement data of preconditioner_'s factor
+  std::unique_ptr<Schur> schur_;
+  int prepared_size_ = -1;        // size of A that preconditioner_ factorised (-1: none)
+  GmresWorkspace workspace_;
   long factorizations_ = 0;
   long krylov_ = 0;
+  long reused_ = 0;
   std::string backend_;
 };
 

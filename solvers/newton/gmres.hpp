@@ -11,12 +11,33 @@ struct GmresResult {
   double relative_residual = 0.0;  // |b - K x| / |b| (true residual, not the estimate)
 };
 
+// Work arrays of gmres(), kept by the caller between solves: the Krylov basis of an
+// n = 4000 frictional system is 24 000 x 61 doubles (12 MB), and allocating it per solve
+// cost page faults on every Newton iteration.
+struct GmresWorkspace {
+  Eigen::MatrixXd V, Z, H;
+  Eigen::VectorXd r, w, zj, cs, sn, g;
+  void resize(int n, int restart) {
+    if (V.rows() != n || V.cols() != restart + 1) {
+      V.resize(n, restart + 1);
+      Z.resize(n, restart);
+      r.resize(n);
+      w.resize(n);
+      zj.resize(n);
+    }
+    H.resize(restart + 1, restart);
+    cs.resize(restart);
+    sn.resize(restart);
+    g.resize(restart + 1);
+  }
+};
+
 // Stops at |b - K x| <= tol |b|, after max_iter iterations, or when a restart cycle does
 // not halve the true residual (stagnation: round-off or a poor preconditioner). x starts
 // at zero. `apply(v, out)`: out = K v; `prec(v, out)`: out = M^-1 v.
 template <class Apply, class Prec>
 GmresResult gmres(const Apply& apply, const Prec& prec, const Eigen::VectorXd& b, double tol,
-                  int restart, int max_iter, Eigen::VectorXd& x) {
+                  int restart, int max_iter, Eigen::VectorXd& x, GmresWorkspace& ws) {
   const int n = static_cast<int>(b.size());
   GmresResult res;
   x.setZero(n);
@@ -25,8 +46,9 @@ GmresResult gmres(const Apply& apply, const Prec& prec, const Eigen::VectorXd& b
     res.converged = true;
     return res;
   }
-  Eigen::MatrixXd V(n, restart + 1), Z(n, restart), H(restart + 1, restart);
-  Eigen::VectorXd r(n), w(n), cs(restart), sn(restart), g(restart + 1);
+  ws.resize(n, restart);
+  Eigen::MatrixXd &V = ws.V, &Z = ws.Z, &H = ws.H;
+  Eigen::VectorXd &r = ws.r, &w = ws.w, &zj = ws.zj, &cs = ws.cs, &sn = ws.sn, &g = ws.g;
   double last = bnorm;
   while (res.iterations < max_iter) {
     apply(x, w);
@@ -43,7 +65,6 @@ GmresResult gmres(const Apply& apply, const Prec& prec, const Eigen::VectorXd& b
     H.setZero();
     int j = 0;
     while (j < restart && res.iterations < max_iter) {
-      Eigen::VectorXd zj(n);
       prec(V.col(j), zj);
       Z.col(j) = zj;
       apply(zj, w);
@@ -84,6 +105,13 @@ GmresResult gmres(const Apply& apply, const Prec& prec, const Eigen::VectorXd& b
     last = now;
   }
   return res;
+}
+
+template <class Apply, class Prec>
+GmresResult gmres(const Apply& apply, const Prec& prec, const Eigen::VectorXd& b, double tol,
+                  int restart, int max_iter, Eigen::VectorXd& x) {
+  GmresWorkspace ws;
+  return gmres(apply, prec, b, tol, restart, max_iter, x, ws);
 }
 
 }  // namespace granpack

@@ -37,6 +37,10 @@ namespace {
 constexpr int kShortBacktracks = 5;
 // Largest Levenberg-Marquardt shift, relative to mean |diag K~|.
 constexpr double kMaxShift = 1e-2;
+// Largest forcing term of the inexact Newton. Eisenstat-Walker's 0.1 doubled the Newton
+// iterations of a frictional n = 4000 state (23 against 10, each a factorisation); 1e-3
+// keeps 10 and cuts GMRES iterations 8x against solving to 1e-10 (docs/solvers.md).
+constexpr double kMaxForcing = 1e-3;
 
 bool converged(const EquilibriumReport& r, double tol, bool frictional) {
   return r.max_force_residual < tol && r.stress_error < tol &&
@@ -82,6 +86,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       decades < 1e-6 ? 1 : std::max(1, static_cast<int>(std::ceil(decades * opt_.increments_per_decade - 1e-9)));
 
   double lm = 0.0;  // Levenberg-Marquardt shift carried from one iteration to the next
+  double eta = 0.1, fnorm_prev = -1.0;  // forcing term (inexact Newton) and the last |f~|
   std::vector<char> active;
   std::vector<int> degree;
   Eigen::VectorXd dq;
@@ -135,6 +140,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
 
     int iterations = 0;
     long passes = 0;
+    fnorm_prev = -1.0;             // forcing terms restart with each increment
     double start_residual = -1.0;  // force residual at the increment's first iterate
     bool frozen = false;           // statuses frozen after a semi-smooth stall
     double best = INFINITY;        // lowest force residual of the increment so far
@@ -179,6 +185,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         const int changed = model.update_statuses();
         last_step = 1.0;
         if (changed > 0) {
+          fnorm_prev = -1.0;  // a new residual function: restart the forcing terms
           ++passes;
           ++sum.status_passes;
           if (passes > opt_.max_status_passes) {
@@ -263,6 +270,18 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       const double phi0 = enthalpy_merit ? H0 : 0.5 * f.squaredNorm();
       const SparseMatrix& K = model.stiffness();
       const double diag_scale = K.diagonal().cwiseAbs().mean();
+      // Forcing term of the inexact Newton (Eisenstat & Walker 1996, choice 2), with their
+      // safeguard against a sudden drop of eta; fnorm_prev < 0 at an increment's start.
+      const double fnorm = f.norm();
+      if (opt_.inexact && fnorm_prev > 0.0) {
+        double e = 0.9 * (fnorm / fnorm_prev) * (fnorm / fnorm_prev);
+        if (0.9 * eta * eta > 0.1) e = std::max(e, 0.9 * eta * eta);
+        eta = std::clamp(e, 1e-10, kMaxForcing);
+      } else {
+        eta = opt_.inexact ? kMaxForcing : 1e-10;
+      }
+      fnorm_prev = fnorm;
+      solver.set_krylov_tolerance(eta);
       // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
       const double hbar = std::max(model.mean_overlap(), 1e-12 * a);
       const int nd = model.dofs();

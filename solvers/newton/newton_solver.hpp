@@ -70,6 +70,11 @@ struct NewtonOptions {
   double skin = 0.1;
   // Back-end of the linear solves (sparse_solver.hpp).
   LinearSolverKind linear_solver = LinearSolverKind::Auto;
+  // mu > 0 (GMRES): inexact Newton with Eisenstat-Walker forcing terms (choice 2,
+  // gamma = 0.9, alpha = 2, eta in [1e-10, 1e-3]): GMRES solves to |f - K dq| <= eta |f|
+  // with eta ~ (|f_k| / |f_k-1|)^2, loose while the residual is large, tight near the
+  // solution (superlinear convergence kept). false: eta = 1e-10 for every solve.
+  bool inexact = true;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;
   // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.

@@ -1,5 +1,8 @@
 #include "newton/sparse_solver.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <cmath>
@@ -52,6 +55,31 @@ struct SparseSolver::Impl {
 #endif
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+  // Sparsity pattern of the last symbolic analysis (CHOLMOD, UMFPACK): successive Newton
+  // matrices of an unchanged contact set share it, and the fill-reducing ordering is a
+  // large part of a factorisation's cost at n = 4000.
+  LinearSolverKind analyzed = LinearSolverKind::Auto;
+  std::vector<int> outer, inner;
+
+  // True when K has the pattern analysed last for `kind`; otherwise records it.
+  bool same_pattern(const SpMat& K, LinearSolverKind kind) {
+    if (!K.isCompressed()) {
+      analyzed = LinearSolverKind::Auto;
+      return false;
+    }
+    const int cols = static_cast<int>(K.cols());
+    const int nnz = static_cast<int>(K.nonZeros());
+    const bool same = analyzed == kind && static_cast<int>(outer.size()) == cols + 1 &&
+                      static_cast<int>(inner.size()) == nnz &&
+                      std::equal(outer.begin(), outer.end(), K.outerIndexPtr()) &&
+                      std::equal(inner.begin(), inner.end(), K.innerIndexPtr());
+    if (!same) {
+      analyzed = kind;
+      outer.assign(K.outerIndexPtr(), K.outerIndexPtr() + cols + 1);
+      inner.assign(K.innerIndexPtr(), K.innerIndexPtr() + nnz);
+    }
+    return same;
+  }
 };
 
 SparseSolver::SparseSolver(LinearSolverKind kind) : kind_(kind), impl_(new Impl) {
@@ -83,10 +111,12 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
   switch (k) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
     case LinearSolverKind::Cholmod:
-      impl_->cholmod.compute(K);
+      if (!impl_->same_pattern(K, k)) impl_->cholmod.analyzePattern(K);
+      impl_->cholmod.factorize(K);
       return impl_->cholmod.info() == Eigen::Success;
     case LinearSolverKind::Umfpack:
-      impl_->umfpack.compute(K);
+      if (!impl_->same_pattern(K, k)) impl_->umfpack.analyzePattern(K);
+      impl_->umfpack.factorize(K);
       return impl_->umfpack.info() == Eigen::Success;
 #endif
     case LinearSolverKind::EigenLdlt: {

@@ -74,6 +74,7 @@ void add(RelaxSummary& r, const DemSummary& s) {
 void add(RelaxSummary& r, const NewtonSummary& s) {
   r.iterations += s.iterations;
   r.factorizations += s.factorizations;
+  r.krylov_iterations += s.krylov_iterations;
   r.residual = s.residual;
   // Stalled at round-off: as good as this state can be represented; judge() decides.
   r.termination = s.round_off_limited ? Termination::Converged : s.termination;

@@ -67,6 +67,7 @@ struct RelaxSummary {
   long iterations = 0;       // Newton / minimiser iterations
   long minimizer_steps = 0;  // auto, mu = 0: L-BFGS evaluations + FIRE steps before Newton
   long factorizations = 0;   // sparse factorizations
+  long krylov_iterations = 0;  // GMRES iterations of Newton's solves (mu > 0)
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;
   bool equilibrium() const { return termination == Termination::Converged; }

@@ -58,6 +58,9 @@ Command add_relax(CLI::App& app) {
                   "umfpack, eigen-ldlt, eigen-lu")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "cholmod", "umfpack", "eigen-ldlt", "eigen-lu"}));
+  sub->add_flag("!--exact-linear-solves", args->relax.newton.inexact,
+                "Newton, mu > 0: solve every GMRES system to 1e-10 instead of the inexact-Newton "
+                "forcing terms (Eisenstat-Walker; same result, more Krylov iterations)");
   sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
@@ -109,6 +112,7 @@ Command add_relax(CLI::App& app) {
       j["solver"] = to_string(s.solver);
       j["iterations"] = s.iterations;
       j["factorizations"] = s.factorizations;
+      j["krylov_iterations"] = s.krylov_iterations;
       j["dem_steps"] = s.dem_steps;
       j["minimizer_steps"] = s.minimizer_steps;
       j["steps"] = s.dem_steps;
