@@ -193,6 +193,41 @@ TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give th
   CHECK(inexact.solid_fraction() == test::rel(exact.solid_fraction(), 1e-9));
 }
 
+TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jump of the residual)") {
+  // A DEM state at eps_F = 1e-2 after a sqrt(10) step (mu = 0): some grains the backbone
+  // count calls rattlers still bear a load on nearly coplanar contacts. Freeing them
+  // (rattler_load = inf, the old rule) throws their load onto the neighbours; keeping them
+  // starts Newton from the residual DEM left.
+  Packing start = prepared(Protocol::A, 500, 1e4);
+  start.material.friction = 0.0;
+  DemOptions d;
+  d.pressure = 1e4 * std::sqrt(10.0);
+  d.criteria.tol_force = 1e-2;
+  d.criteria.tol_energy = 1e-5;
+  DemSolver(d).run(start);
+  const double dem_residual = static_residual(start, d.pressure).max_force_residual;
+  auto first_residual = [&](double rattler_load) {
+    Packing p = start;
+    NewtonOptions o;
+    o.pressure = d.pressure;
+    o.max_iterations = 1;
+    o.allow_unsettled_start = true;
+    o.rattler_load = rattler_load;
+    double first = -1.0;
+    o.log = [&](const std::string& line) {
+      const auto at = line.find("it 0: |F| ");
+      if (at != std::string::npos && first < 0.0) first = std::stod(line.substr(at + 10));
+    };
+    NewtonSolver(o).run(p);
+    return first;
+  };
+  CAPTURE(dem_residual);
+  // (Rattlers with small loads are still freed: their load, < 1 % of the mean force,
+  // stays within the residual's order.)
+  CHECK(first_residual(1e-2) < 1.5 * dem_residual);
+  CHECK(first_residual(1e200) > 10.0 * dem_residual);
+}
+
 TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens contacts") {
   Packing p = prepared(Protocol::A, 150, 1e4);
   p.material.friction = 0.3;

@@ -25,6 +25,7 @@ void NewtonOptions::validate() const {
   require_range("armijo", armijo, 0.0, 0.5, false);
   require_range("skin", skin, 0.0, 1.0 + 1e-12, false);
   require_range("rattler_margin", rattler_margin, 0.0, 1.0 + 1e-12, false);
+  require_range("rattler_load", rattler_load, 0.0, 1e300, true);
 }
 
 NewtonSolver::NewtonSolver(NewtonOptions options) : opt_(std::move(options)) {
@@ -89,6 +90,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   double eta = 0.1, fnorm_prev = -1.0;  // forcing term (inexact Newton) and the last |f~|
   std::vector<char> active;
   std::vector<int> degree;
+  std::vector<double> load;  // largest normal force on each grain, N
   Eigen::VectorXd dq;
   NetworkModel::Snapshot snap;
 
@@ -101,13 +103,24 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     const Backbone bb = find_backbone(cf, n, mu, bo);
     active.assign(n, 0);
     degree.assign(n, 0);
+    load.assign(n, 0.0);
+    double mean_force = 0.0;
     for (std::size_t c = 0; c < cf.size(); ++c) {
       ++degree[cf.i[c]];
       ++degree[cf.j[c]];
+      load[cf.i[c]] = std::max(load[cf.i[c]], cf.normal_force[c]);
+      load[cf.j[c]] = std::max(load[cf.j[c]], cf.normal_force[c]);
+      mean_force += cf.normal_force[c];
     }
+    if (!cf.i.empty()) mean_force /= static_cast<double>(cf.i.size());
     int pinned = -1;
+    int loaded = 0;
     for (int k = 0; k < n; ++k) {
       active[k] = !bb.is_rattler[k];
+      if (!active[k] && load[k] > opt_.rattler_load * mean_force) {
+        active[k] = 1;  // a loaded "rattler": kept as an unknown (see rattler_load)
+        ++loaded;
+      }
       if (active[k] && (pinned < 0 || degree[k] > degree[pinned])) pinned = k;
     }
     bool moved = false;
@@ -117,7 +130,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         model.free_grain(p, k, margin);
         moved = true;
       }
-    sum.rattlers = bb.n_rattlers;
+    sum.rattlers = bb.n_rattlers - loaded;
     if (active == model.active()) return moved;
     model.set_active(active, pinned);
     return true;

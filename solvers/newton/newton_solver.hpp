@@ -77,6 +77,12 @@ struct NewtonOptions {
   bool inexact = true;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;
+  // A grain the backbone count calls a rattler (too few contacts to be held) is freed only
+  // if none of its contacts carries more than this fraction of the mean normal force:
+  // far from equilibrium (a DEM state at 1e-2) a grain on three nearly coplanar contacts
+  // can bear a full load, and freeing it threw ~5 P a^2 onto its neighbours (A0,
+  // n = 4000). Such a grain stays an unknown. Range [0, 1e300) (large: free them all).
+  double rattler_load = 1e-2;
   // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
   std::function<void(const std::string&)> log;
   // Stops when this returns true (checked once per iteration).

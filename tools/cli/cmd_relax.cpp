@@ -58,6 +58,9 @@ Command add_relax(CLI::App& app) {
                   "umfpack, eigen-ldlt, eigen-lu")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "cholmod", "umfpack", "eigen-ldlt", "eigen-lu"}));
+  sub->add_flag("--newton-unsettled", args->relax.newton.allow_unsettled_start,
+                "Newton, mu = 0: iterate with shifted (modified-Newton) steps even when the start has "
+                "negative curvature, instead of declining at once (auto then uses L-BFGS/FIRE/DEM)");
   sub->add_flag("!--exact-linear-solves", args->relax.newton.inexact,
                 "Newton, mu > 0: solve every GMRES system to 1e-10 instead of the inexact-Newton "
                 "forcing terms (Eisenstat-Walker; same result, more Krylov iterations)");
