@@ -54,6 +54,7 @@ class Enthalpy {
       : p_(p), model_(p, pressure, skin), P_(pressure) {
     p.position_fine.clear();  // the minimisers move plain double positions and lengths
     p.cell.length_fine.setZero();
+    model_.set_precise_geometry(false);
     a_ = p.mean_diameter();
     L0_ = p.cell.length;
     omega0_ = p.cell.volume();

@@ -153,9 +153,17 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
 
   for (std::size_t c = 0; c < list_.size(); ++c) {
     const int i = list_.first()[c], j = list_.second()[c];
-    Vec3 r;
-    const double h = p.overlap(i, j, r);
     const double rs = p.radius[i] + p.radius[j];
+    // Cheap rejection of the pairs apart on the rounded positions (their error ~ulp(L)
+    // is far inside the 1e-9 margin); the double-double geometry only for the others.
+    const Vec3 r_rounded = p.cell.minimum_image(p.position[j] - p.position[i]);
+    if (r_rounded.squaredNorm() >= rs * rs * (1.0 + 1e-9)) {
+      state_[c].touching = false;
+      pair_start_[c] = -1;
+      continue;
+    }
+    Vec3 r = r_rounded;
+    const double h = precise_ ? p.overlap(i, j, r) : rs - r.norm();
     const double d2 = r.squaredNorm();
     if (h <= 0.0 || d2 == 0.0) {
       state_[c].touching = false;
@@ -163,7 +171,8 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       continue;
     }
     const Vec3 n_ij = r / std::sqrt(d2);
-    IncrementStart& st = start_of(i, j, r, n_ij);
+    // The pair's increment start, found once (hash lookup) and then kept by index.
+    IncrementStart& st = pair_start_[c] >= 0 ? starts_[pair_start_[c]] : start_of(i, j, r, n_ij);
     pair_start_[c] = static_cast<int>(&st - starts_.data());
     law_.eff_radius = p.radius[i] * p.radius[j] / rs;
     const ContactState cs = evaluate_contact(law_, p.radius[i], p.radius[j], r, h, rotation_[i],
@@ -333,6 +342,8 @@ void NetworkModel::restore(Packing& p, const Snapshot& s) {
   p.cell.length = s.length;
   p.cell.length_fine = s.length_fine;
   for (std::size_t q = s.starts; q < starts_.size(); ++q) start_index_.erase(start_keys_[q]);
+  for (int& ps : pair_start_)
+    if (ps >= static_cast<int>(s.starts)) ps = -1;  // those starts are dropped below
   if (starts_.size() > s.starts) {
     starts_.resize(s.starts);
     start_keys_.resize(s.starts);

@@ -49,6 +49,10 @@ class NetworkModel {
   // statuses; the statuses found are stored, so update_statuses() then reports 0.
   void set_return_mapping(bool on) { law_.return_mapping = on; }
   double pressure() const { return pressure_; }
+  // Contact geometry from the double-double positions (Packing::overlap; default) or from
+  // the rounded ones (h to ~ulp(2R), a third cheaper): the minimisers, which stop far
+  // above that floor and move plain doubles, use the latter.
+  void set_precise_geometry(bool on) { precise_ = on; }
   bool frictional() const { return frictional_; }
 
   // Freezes the history at the current configuration (see above). Statuses: slip for
@@ -130,6 +134,7 @@ class NetworkModel {
   double diameter_;       // mean diameter a, m
   double max_radius_;
   bool frictional_;
+  bool precise_ = true;
   ContactLaw law_;
 
   NeighborList list_;
