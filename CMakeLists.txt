@@ -18,6 +18,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No contraction of a*b+c into fma: the error-free sums of lib/model/fine_position.hpp
+# (double-double positions) rely on every product and sum being rounded separately.
+add_compile_options(-ffp-contract=off)
 
 # One library per layer of DESIGN.md; lib/ never includes solvers/ or tools/.
 file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/*.cpp)

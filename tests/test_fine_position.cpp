@@ -97,8 +97,60 @@ TEST_CASE("fine positions: the affine map of a strain is applied to double-doubl
   fine::scale(hi, lo, e);
   for (int a = 0; a < 3; ++a) {
     CAPTURE(a);
-    // Quad carries 64 bits: compare to ~1e-19 relative.
     CHECK(std::fabs(static_cast<double>((hi[a] + static_cast<Quad>(lo[a])) - exact[a])) <
           1e-22);
+  }
+}
+
+TEST_CASE("fine positions: the overlap of a near-touching pair is known to ~ulp(h), across the boundary too") {
+  // h ~ 1e-5 a: h = R_i + R_j - |r| cancels two numbers of 1e-3 m to 1e-8 m. The reference
+  // in quadruple precision from the same double-double positions and cell.
+  Packing p;
+  p.resize(2);
+  p.cell.length = Vec3(0.016, 0.0161, 0.0159);
+  p.cell.length_fine = Vec3(1.1e-18, 0.0, -7e-19);
+  p.radius = {5e-4, 5.1e-4};
+  const double d = 1.01e-3 - 1e-8;  // |r| for h = 1e-8 m
+  const Vec3 dir = Vec3(0.6, 0.48, 0.64).normalized();
+  p.position[0] = Vec3(0.0157, 0.008, 0.0003);
+  p.position_fine = {Vec3(2e-19, -1e-19, 3e-20), Vec3::Zero()};
+  p.position[1] = p.cell.wrap(p.position[0] + d * dir);  // across the x boundary
+  p.position_fine[1] = Vec3(-4e-19, 1.5e-19, 0.0);
+  Vec3 r;
+  const double h = p.overlap(0, 1, r);
+  Quad q2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const Quad L = static_cast<Quad>(p.cell.length[a]) + p.cell.length_fine[a];
+    Quad x = static_cast<Quad>(p.position[1][a]) - p.position[0][a];
+    x -= L * std::nearbyint(static_cast<double>(x / L));
+    x += static_cast<Quad>(p.position_fine[1][a]) - p.position_fine[0][a];
+    q2 += x * x;
+  }
+  // sqrt by Newton's iteration in Quad from the double estimate.
+  Quad qd = std::sqrt(static_cast<double>(q2));
+  for (int it = 0; it < 3; ++it) qd = 0.5 * (qd + q2 / qd);
+  const Quad exact_h = (static_cast<Quad>(p.radius[0]) + p.radius[1]) - qd;
+  CAPTURE(h);
+  CHECK(h > 0.0);
+  CHECK(std::fabs(static_cast<double>(h - exact_h)) <= 4.0 * ulp(h));
+  // The plain difference of doubles is off by ~ulp(2R) / h ~ 1e-11 relative, 1e4 ulp(h).
+  const double plain = p.radius[0] + p.radius[1] - p.cell.minimum_image(p.position[1] - p.position[0]).norm();
+  CHECK(std::fabs(static_cast<double>(plain - exact_h)) > 100.0 * ulp(h));
+}
+
+TEST_CASE("fine positions: wrap uses the sub-ulp part of the cell length") {
+  const Vec3 L(0.016, 0.016, 0.016), L_lo(2e-18, -3e-18, 0.0);
+  Vec3 hi(0.0165, -0.0004, 0.005), lo(1e-19, -2e-19, 0.0);
+  const Quad before[3] = {static_cast<Quad>(hi[0]) + lo[0], static_cast<Quad>(hi[1]) + lo[1],
+                          static_cast<Quad>(hi[2]) + lo[2]};
+  fine::wrap(hi, lo, L, L_lo);
+  const Quad full[3] = {static_cast<Quad>(L[0]) + L_lo[0], static_cast<Quad>(L[1]) + L_lo[1],
+                        static_cast<Quad>(L[2]) + L_lo[2]};
+  const Quad expect[3] = {before[0] - full[0], before[1] + full[1], before[2]};
+  for (int a = 0; a < 3; ++a) {
+    CAPTURE(a);
+    CHECK(hi[a] >= 0.0);
+    CHECK(hi[a] < L[a]);
+    CHECK(std::fabs(static_cast<double>((static_cast<Quad>(hi[a]) + lo[a]) - expect[a])) < 1e-21);
   }
 }

@@ -134,6 +134,10 @@ TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complem
   SparseMatrix bad = K;
   bad.coeffRef(3, 3) = -50.0;
   CHECK_FALSE(chol.solve(bad, f, 0.0, true, dq));
+  // ...and the same solver, its symbolic analysis reused after the failed numeric
+  // factorisation, solves the good matrix again.
+  REQUIRE(chol.solve(K, f, 0.0, true, dq));
+  CHECK((dq - exact).norm() <= 1e-10 * exact.norm());
 }
 
 TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 ulp(h)/h + 2 eps) per contact") {
@@ -145,6 +149,7 @@ TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 u
   const double spacing[2] = {0.999e-3, 0.9999e-3};
   for (int s = 0; s < 2; ++s) {
     Packing p = test::fcc_lattice(2, a, spacing[s]);
+    p.material.friction = 0.0;  // mu > 0 adds the tangential term (below)
     NetworkModel m(p, 1e4, 0.1);
     m.evaluate(p, false);
     const double h = a - spacing[s];
@@ -154,6 +159,13 @@ TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 u
     const double expect =
         std::sqrt(12.0) * N * (1.5 * h_ulp / h + 2.0 * DBL_EPSILON) / (1e4 * a * a);
     CHECK(m.round_off_floor() == test::rel(expect, 1e-3));
+    // mu > 0: + K_T eps (R_i + R_j) per contact, K_T = alpha_T K_N, K_N = (3/2) N / h.
+    Packing pf = p;
+    pf.material.friction = 0.3;
+    NetworkModel mf(pf, 1e4, 0.1);
+    mf.evaluate(pf, false);
+    const double dT = pf.material.tangential_ratio() * 1.5 * N / h * DBL_EPSILON * a;
+    CHECK(mf.round_off_floor() == test::rel(expect + std::sqrt(12.0) * dT / (1e4 * a * a), 1e-3));
     // The old floor of absolute double positions, (3/2) N ulp(L) / h, is 1e3x higher.
     const double L = p.cell.length.maxCoeff();
     CHECK(m.round_off_floor() < 1e-2 * std::sqrt(12.0) * 1.5 * N *

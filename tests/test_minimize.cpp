@@ -41,10 +41,7 @@ TEST_CASE("minimize: FIRE and L-BFGS reach the Newton equilibrium of a frictionl
     Packing p = start;
     MinimizeOptions o;
     o.pressure = P;
-    // L-BFGS's line search compares enthalpies: near the minimum H - H_min ~ g^2 / k, which
-    // at g = 1e-7 P a^2 is ~1e-17 P a^3, the rounding of H (~0.1 P a^3 here) itself, so
-    // reaching 1e-7 is luck of the rounding; 1e-6 is not. FIRE uses forces only.
-    const double tol = kind == MinimizerKind::Lbfgs ? 1e-6 : 1e-7;
+    const double tol = 1e-7;
     o.tol_force = tol;
     o.max_iterations = 200000;
     const MinimizeSummary s = minimize_enthalpy(p, o, kind);

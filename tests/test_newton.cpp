@@ -180,14 +180,17 @@ TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give th
   NewtonOptions o;
   o.pressure = 1.2e4;
   o.inexact = false;
+  o.reuse_factors = false;
   const NewtonSummary se = NewtonSolver(o).run(exact);
   o.inexact = true;
+  o.reuse_factors = true;
   const NewtonSummary si = NewtonSolver(o).run(inexact);
   INFO(se.message);
   INFO(si.message);
   CHECK(tight(se));
   CHECK(tight(si));
   CHECK(si.krylov_iterations < se.krylov_iterations);
+  CHECK(si.factorizations < se.factorizations);
   CHECK(missing_from(backbone_contacts(exact), backbone_contacts(inexact)) == 0);
   CHECK(missing_from(backbone_contacts(inexact), backbone_contacts(exact)) == 0);
   CHECK(inexact.solid_fraction() == test::rel(exact.solid_fraction(), 1e-9));
@@ -219,6 +222,7 @@ TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jum
       if (at != std::string::npos && first < 0.0) first = std::stod(line.substr(at + 10));
     };
     NewtonSolver(o).run(p);
+    REQUIRE(first >= 0.0);  // the first iterate was logged
     return first;
   };
   CAPTURE(dem_residual);

@@ -328,6 +328,7 @@ RattlerPushResult push_rattlers(const Packing& input, const std::vector<char>& i
     }
 
     p.position[i] = p.cell.wrap(x);
+    if (p.has_fine_positions()) p.position_fine[i].setZero();  // a new, rounded position
     p.velocity[i].setZero();
     p.angular_velocity[i].setZero();
     return settled;

@@ -1,6 +1,7 @@
 #include "model/packing.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "model/errors.hpp"
@@ -14,6 +15,7 @@ void Packing::resize(int n) {
   angular_velocity.assign(n, Vec3::Zero());
   radius.assign(n, 0.0);
   position_fine.clear();
+  cell.length_fine.setZero();
 }
 
 Vec3 Packing::separation(int i, int j, Vec3* low) const {
@@ -59,8 +61,15 @@ void Packing::validate() const {
   if (n == 0) throw InputError("packing has no grains");
   if (position.size() != n || velocity.size() != n || angular_velocity.size() != n)
     throw InputError("packing arrays disagree in length (positions, velocities, radii)");
-  if (!cell.length_fine.allFinite())
-    throw InputError("non-finite fine cell length");
+  // The sub-ulp parts must be sub-ulp: a few ulp(L) at most (Newton writes |.| <= ulp/2;
+  // a fold can leave up to ulp(L)). Anything larger is a corrupt or hand-made file whose
+  // rounded and precise geometries would disagree.
+  auto ulp_of = [](double x) { return std::nextafter(std::fabs(x), INFINITY) - std::fabs(x); };
+  for (int a = 0; a < 3; ++a)
+    if (!(std::fabs(cell.length_fine[a]) <= 4.0 * ulp_of(cell.length[a])))
+      throw InputError("fine cell length " + std::to_string(a + 1) + " = " +
+                       std::to_string(cell.length_fine[a]) +
+                       " m is not below a few ulp of the length (at most 4 ulp(L))");
   if (!position_fine.empty() && position_fine.size() != n)
     throw InputError("packing has " + std::to_string(position_fine.size()) +
                      " fine positions for " + std::to_string(n) + " grains");
@@ -69,8 +78,12 @@ void Packing::validate() const {
     if (!(radius[k] > 0.0) || !std::isfinite(radius[k]))
       throw InputError("grain " + std::to_string(k) + ": radius " +
                        std::to_string(radius[k]) + " must be positive");
-    if (!position_fine.empty() && !position_fine[k].allFinite())
-      throw InputError("grain " + std::to_string(k) + ": non-finite fine position");
+    if (!position_fine.empty())
+      for (int a = 0; a < 3; ++a)
+        if (!(std::fabs(position_fine[k][a]) <= 4.0 * ulp_of(cell.length[a])))
+          throw InputError("grain " + std::to_string(k) + ": fine position " +
+                           std::to_string(position_fine[k][a]) +
+                           " m is not below a few ulp of the cell length (at most 4 ulp(L))");
     if (!position[k].allFinite() || !velocity[k].allFinite() ||
         !angular_velocity[k].allFinite())
       throw InputError("grain " + std::to_string(k) + ": non-finite position or velocity");

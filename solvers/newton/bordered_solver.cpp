@@ -105,7 +105,7 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   // The factor of the last solve first (successive Newton matrices are alike; a
   // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it,
   // bordered by the current cell blocks; a fresh factorisation if that does not converge.
-  if (prepared_size_ == m && schur_->prepare(preconditioner_, k)) {
+  if (reuse_ && prepared_size_ == m && schur_->prepare(preconditioner_, k)) {
     const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 60, dq, workspace_);
     krylov_ += r.iterations;
     if (r.converged && dq.allFinite()) {

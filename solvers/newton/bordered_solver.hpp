@@ -39,6 +39,8 @@ class BorderedSolver {
   bool solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda, bool symmetric,
              Eigen::VectorXd& dq);
 
+  // Unsymmetric solves try the last preconditioner factor first (default true).
+  void set_reuse_preconditioner(bool on) { reuse_ = on; }
   // GMRES tolerance of the next solves (inexact Newton: the forcing term). Range (0, 1).
   void set_krylov_tolerance(double tol) { krylov_tolerance_ = tol; }
   double krylov_tolerance() const { return krylov_tolerance_; }
@@ -64,6 +66,7 @@ class BorderedSolver {
   struct Schur;                   // the Schur-complement data of preconditioner_'s factor
   std::unique_ptr<Schur> schur_;
   int prepared_size_ = -1;        // size of A that preconditioner_ factorised (-1: none)
+  bool reuse_ = true;
   GmresWorkspace workspace_;
   long factorizations_ = 0;
   long krylov_ = 0;

@@ -137,7 +137,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   triplets_.clear();
   const Vec3 inv_len = p.cell.length.cwiseInverse();
   // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
-  // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 4 eps).
+  // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 2 eps) (+ dT, below).
   floor_sq_.assign(n, 0.0);
 
   ContactJacobian J;
@@ -190,7 +190,11 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
     hsum += cs.overlap;
     const double h_ulp = std::nextafter(cs.overlap, INFINITY) - cs.overlap;
-    const double dn = cs.normal_force * (1.5 * h_ulp / cs.overlap + 4.0 * DBL_EPSILON / 2.0);
+    double dn = cs.normal_force * (1.5 * h_ulp / cs.overlap + 2.0 * DBL_EPSILON);
+    // mu > 0: the elastic tangential displacement is formed from r and r0 (both ~2R) and
+    // carries eps 2R: dT ~ K_T eps (R_i + R_j), the floor of friction (~1e-11 P a^2 at
+    // 10 kPa, where K_T 2R / N ~ a / h).
+    if (frictional_) dn += law_.tangential_ratio * cs.k_normal * DBL_EPSILON * rs;
     floor_sq_[i] += dn * dn;
     floor_sq_[j] += dn * dn;
     // Compensated (TwoSum) so that the minimisers' line searches see changes of W_el

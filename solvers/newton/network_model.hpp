@@ -84,8 +84,10 @@ class NetworkModel {
   // Round-off floor of the force residual, P a^2: positions are double-double
   // (Packing::position_fine) and overlaps are formed without cancellation
   // (Packing::overlap), so each overlap is known to ~ulp(h) and each normal force to
-  // dN = N (3/2 ulp(h)/h + 2 ulp(1)); the floor is the largest grain's sqrt(sum dN^2) /
-  // (P a^2), a few 1e-16. (With plain double positions and h = R_i + R_j - |r| it was
+  // dN = N (3/2 ulp(h)/h + 2 ulp(1)); mu > 0 adds dT = K_T eps (R_i + R_j) (the tangential
+  // displacement is still a difference of two vectors of length ~2R). The floor is the
+  // largest grain's sqrt(sum (dN + dT)^2) / (P a^2): a few 1e-16 for mu = 0, ~1e-11 at
+  // 10 kPa with friction. (With plain double positions and h = R_i + R_j - |r| it was
   // (3/2) N ulp(L) / h: ~2e-10 at 10 kPa, n = 4000; docs/solvers.md.)
   double round_off_floor() const { return round_off_floor_; }
   int touching() const { return touching_; }

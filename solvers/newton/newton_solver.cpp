@@ -72,6 +72,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
 
   NetworkModel model(p, P, opt_.skin);
   BorderedSolver solver(opt_.linear_solver);
+  solver.set_reuse_preconditioner(opt_.reuse_factors);
   const bool frictional = model.frictional();
   const double mu = p.material.friction;
   const bool symmetric = !frictional;  // mu = 0: enthalpy Hessian
@@ -283,12 +284,13 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       const double phi0 = enthalpy_merit ? H0 : 0.5 * f.squaredNorm();
       const SparseMatrix& K = model.stiffness();
       const double diag_scale = K.diagonal().cwiseAbs().mean();
-      // Forcing term of the inexact Newton (Eisenstat & Walker 1996, choice 2), with their
-      // safeguard against a sudden drop of eta; fnorm_prev < 0 at an increment's start.
+      // Forcing term of the inexact Newton (Eisenstat & Walker 1996, choice 2); fnorm_prev
+      // < 0 at an increment's start.
       const double fnorm = f.norm();
       if (opt_.inexact && fnorm_prev > 0.0) {
-        double e = 0.9 * (fnorm / fnorm_prev) * (fnorm / fnorm_prev);
-        if (0.9 * eta * eta > 0.1) e = std::max(e, 0.9 * eta * eta);
+        // (Their safeguard max(eta, 0.9 eta_prev^2) when 0.9 eta_prev^2 > 0.1 cannot act
+        // with eta <= kMaxForcing = 1e-3.)
+        const double e = 0.9 * (fnorm / fnorm_prev) * (fnorm / fnorm_prev);
         eta = std::clamp(e, 1e-10, kMaxForcing);
       } else {
         eta = opt_.inexact ? kMaxForcing : 1e-10;

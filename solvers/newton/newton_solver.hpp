@@ -75,6 +75,9 @@ struct NewtonOptions {
   // with eta ~ (|f_k| / |f_k-1|)^2, loose while the residual is large, tight near the
   // solution (superlinear convergence kept). false: eta = 1e-10 for every solve.
   bool inexact = true;
+  // mu > 0 (GMRES): try the previous solve's preconditioner factor first (one restart
+  // cycle) and factorise only when it does not converge. false: a fresh factor per solve.
+  bool reuse_factors = true;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;
   // A grain the backbone count calls a rattler (too few contacts to be held) is freed only

@@ -47,6 +47,8 @@ void PreparationOptions::validate() const {
 void dilate_and_agitate(Packing& p, double dilation, double agitation, double pressure,
                         std::uint64_t seed) {
   const double g = 1.0 + dilation;
+  p.position_fine.clear();  // positions and cell are rescaled as plain doubles
+  p.cell.length_fine.setZero();
   p.cell.length *= g;
   p.cell.strain_rate.setZero();
   for (auto& x : p.position) x *= g;

@@ -157,7 +157,9 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
         }
         if (packing.material.friction == 0.0 && a.minimizer_tol > 0.0) {
           MinimizeOptions m = minimize_options(o);
-          m.tol_force = std::min(a.minimizer_tol, d.criteria.tol_force);
+          // To minimizer_tol, or only to the user's target when that is looser (a 1e-4
+          // target need not pay L-BFGS's way to 1e-6: A0, n = 4000, 92 000 evaluations).
+          m.tol_force = std::min(std::max(a.minimizer_tol, o.newton.tol_force), d.criteria.tol_force);
           m.max_seconds = a.minimizer_seconds;
           MinimizeSummary fs;
           bool need_fire = true;

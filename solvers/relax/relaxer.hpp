@@ -32,7 +32,8 @@ std::string to_string(SolverKind k);
 // negative curvature (Newton declines: "not settled") long after DEM's residual is below
 // 1e-2. L-BFGS first (NLopt; it crosses that stretch 5-7x faster than DEM and stops near
 // 1e-5, where H's round-off ends it), FIRE when L-BFGS ends above 1e-4 or is not built
-// in (docs/performance.md). minimizer_tol = 0 skips the stage.
+// in (docs/performance.md). minimizer_tol = 0 skips the stage; a Newton target looser
+// than minimizer_tol is the minimiser's target instead.
 struct AutoOptions {
   double switch_tol_force = 1e-2;   // range (0, 1)
   double switch_tol_energy = 1e-5;  // range (0, 1)

@@ -61,9 +61,15 @@ Command add_relax(CLI::App& app) {
   sub->add_flag("--newton-unsettled", args->relax.newton.allow_unsettled_start,
                 "Newton, mu = 0: iterate with shifted (modified-Newton) steps even when the start has "
                 "negative curvature, instead of declining at once (auto then uses L-BFGS/FIRE/DEM)");
-  sub->add_flag("!--exact-linear-solves", args->relax.newton.inexact,
-                "Newton, mu > 0: solve every GMRES system to 1e-10 instead of the inexact-Newton "
-                "forcing terms (Eisenstat-Walker; same result, more Krylov iterations)");
+  sub->add_flag_callback(
+      "--exact-linear-solves",
+      [args] {
+        args->relax.newton.inexact = false;
+        args->relax.newton.reuse_factors = false;
+      },
+      "Newton, mu > 0: solve every GMRES system to 1e-10 with a fresh preconditioner factor, "
+      "instead of the inexact-Newton forcing terms and the reused factor (same result, for "
+      "comparison: more Krylov iterations and factorisations)");
   sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
