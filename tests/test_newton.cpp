@@ -295,6 +295,31 @@ TEST_CASE("newton: a frictionless isostatic packing at kappa ~ 181000") {
   CHECK(static_residual(rounded, P).max_force_residual > 1e-12);
 }
 
+TEST_CASE("newton: auto for mu = 0 takes a sqrt(10) step by L-BFGS, FIRE and Newton, without DEM") {
+  Packing p = prepared(Protocol::A, 300, 1e4);
+  p.material.friction = 0.0;
+  Packing q = p;
+  const RelaxSummary s = relax_auto(p, 1e4 * std::sqrt(10.0));
+  INFO(s.message);
+  CHECK(s.equilibrium());
+  CHECK(s.dem_steps == 0);
+  CHECK(s.minimizer_steps > 0);
+  CHECK(s.message.rfind("auto: L-BFGS", 0) == 0);
+  CHECK(s.residual.max_force_residual < 1e-10);
+  CHECK(s.residual.stress_error < 1e-10);
+  // The DEM-first path reaches an equilibrium of the same density (the rearrangement may
+  // differ in detail).
+  RelaxOptions o;
+  o.solver = SolverKind::Auto;
+  o.dem.pressure = 1e4 * std::sqrt(10.0);
+  o.automatic.minimizer_first = false;
+  const RelaxSummary d = relax(q, o);
+  INFO(d.message);
+  CHECK(d.equilibrium());
+  CHECK(d.dem_steps > 0);
+  CHECK(q.solid_fraction() == test::rel(p.solid_fraction(), 1e-4));
+}
+
 TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") {
   Packing p = prepared(Protocol::D, 150, 1e4);
   const RelaxSummary s = relax_auto(p, 1e5);  // DEM does the step to 1e-2, Newton the rest

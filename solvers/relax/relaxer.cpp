@@ -140,6 +140,57 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
       double tol_f = a.switch_tol_force, tol_e = a.switch_tol_energy;
       std::string log;
       bool done = false;
+      if (packing.material.friction == 0.0 && a.minimizer_tol > 0.0 && a.minimizer_first &&
+          have_nlopt()) {
+        // L-BFGS from the input state, FIRE past its stall, Newton (see AutoOptions).
+        const Packing start = packing;
+        MinimizeOptions m = minimize_options(o);
+        m.tol_force = std::max(a.minimizer_tol, o.newton.tol_force);
+        m.max_seconds = a.minimizer_seconds;
+        MinimizeSummary fs = minimize_enthalpy(packing, m, MinimizerKind::Lbfgs);
+        r.minimizer_steps += fs.iterations;
+        log += "L-BFGS " + std::to_string(fs.iterations) + " evaluations to " +
+               sci(fs.residual.max_force_residual) + " (" + to_string(fs.termination) + "); ";
+        auto worst = [](const MinimizeSummary& x) {
+          return std::max(x.residual.max_force_residual, x.residual.stress_error);
+        };
+        if (fs.termination != Termination::Converged && fs.termination != Termination::Interrupted &&
+            worst(fs) < kLbfgsEnough) {
+          fs = minimize_enthalpy(packing, m, MinimizerKind::Fire);
+          r.minimizer_steps += fs.iterations;
+          log += "FIRE " + std::to_string(fs.iterations) + " steps to " +
+                 sci(fs.residual.max_force_residual) + " (" + to_string(fs.termination) + "); ";
+        }
+        if (fs.termination == Termination::Interrupted) {
+          r.termination = fs.termination;
+          r.residual = fs.residual;
+          r.message = "auto: " + log + fs.message;
+          r.wall_seconds = seconds();
+          return r;
+        }
+        if (fs.termination == Termination::Converged) {
+          const Packing before = packing;
+          NewtonSolver newton(newton_options(o));
+          const NewtonSummary ns = newton.run(packing);
+          add(r, ns);
+          ++r.newton_attempts;
+          if (ns.termination == Termination::Converged || ns.round_off_limited ||
+              ns.termination == Termination::Interrupted) {
+            log += "Newton: " + ns.message;
+            r.message = log;
+            done = true;
+          } else {
+            packing = before;
+            log += "Newton failed (" + ns.message + "); ";
+          }
+        }
+        if (!done) {
+          // Short of minimizer_tol: the DEM path, from the minimisers' state unless they
+          // made it worse than the switch tolerance.
+          if (!(worst(fs) < a.switch_tol_force)) packing = start;
+          log += "DEM path: ";
+        }
+      }
       for (int attempt = 1; attempt <= a.max_attempts && !done; ++attempt) {
         DemOptions d = o.dem;
         d.criteria.tol_force = std::max(tol_f, o.dem.criteria.tol_force);

@@ -41,6 +41,12 @@ struct AutoOptions {
   int max_attempts = 3;             // range [1, 100]
   double minimizer_tol = 1e-6;      // mu = 0: minimiser to this force residual; [0, 1)
   double minimizer_seconds = 0.0;        // its wall-time budget, s (0: none)
+  // mu = 0: first L-BFGS straight from the input state (no DEM), then FIRE to
+  // minimizer_tol, then Newton; the DEM path below only if that falls short. From the
+  // state before a sqrt(10) step at n = 4000, L-BFGS reaches 1e-4 in 5 700 evaluations
+  // where from DEM's 1e-2 state it needed 90 000, and FIRE then takes its stall at ~5e-5
+  // to 1e-6 in 1 300 (docs/performance.md). false: DEM first, as before.
+  bool minimizer_first = true;
   void validate() const;
 };
 

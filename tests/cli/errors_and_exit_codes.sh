@@ -11,8 +11,8 @@ for sub in "" prepare relax analyze; do
   "$gp" $sub --help > "$tmp/help.txt" 2>&1 || fail "--help of '$sub' exits non-zero"
   grep -q -- "--help" "$tmp/help.txt" || fail "--help of '$sub' prints no options"
 done
-"$gp" relax --help | grep -q -- "--tol-force" || fail "relax --help lacks --tol-force"
-"$gp" relax --help | grep -q -- "--max-steps" || fail "relax --help lacks --max-steps"
+grep -q -- "--tol-force" <<< "$("$gp" relax --help)" || fail "relax --help lacks --tol-force"
+grep -q -- "--max-steps" <<< "$("$gp" relax --help)" || fail "relax --help lacks --max-steps"
 
 "$gp" prepare --protocol D --n 100 --seed 1 --pressure 1e4 -o "$tmp/s.gps" --quiet --max-steps 50 > /dev/null
 status=$?

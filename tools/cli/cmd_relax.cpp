@@ -84,6 +84,9 @@ Command add_relax(CLI::App& app) {
                   "auto, mu = 0: L-BFGS (FIRE if it fails) finishes the rearrangement to this force residual "
                   "before Newton (0: straight from DEM to Newton)")
       ->capture_default_str()->check(CLI::Range(0.0, 0.999));
+  sub->add_flag("!--auto-dem-first", args->relax.automatic.minimizer_first,
+                "auto, mu = 0: start with DEM to --switch-tol as with friction, instead of L-BFGS "
+                "straight from the input state (then FIRE, then Newton)");
   sub->add_option("--max-seconds", args->relax.minimize.max_seconds,
                   "lbfgs/fire: wall-time budget, s (0: none)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
