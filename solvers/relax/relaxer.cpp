@@ -140,6 +140,24 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
       double tol_f = a.switch_tol_force, tol_e = a.switch_tol_energy;
       std::string log;
       bool done = false;
+      // One Newton attempt from the current state: true when it ends the run (converged,
+      // at the round-off floor, or interrupted); otherwise the state is put back.
+      auto newton_attempt = [&](std::string& text) {
+        const Packing before = packing;
+        NewtonSolver newton(newton_options(o));
+        const NewtonSummary ns = newton.run(packing);
+        add(r, ns);
+        ++r.newton_attempts;
+        if (ns.termination == Termination::Converged || ns.round_off_limited ||
+            ns.termination == Termination::Interrupted) {
+          text += "Newton: " + ns.message;
+          r.message = text;
+          return true;
+        }
+        packing = before;
+        text += "Newton failed (" + ns.message + ")";
+        return false;
+      };
       if (packing.material.friction == 0.0 && a.minimizer_tol > 0.0 && a.minimizer_first &&
           have_nlopt()) {
         // L-BFGS from the input state, FIRE past its stall, Newton (see AutoOptions).
@@ -169,20 +187,8 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
           return r;
         }
         if (fs.termination == Termination::Converged) {
-          const Packing before = packing;
-          NewtonSolver newton(newton_options(o));
-          const NewtonSummary ns = newton.run(packing);
-          add(r, ns);
-          ++r.newton_attempts;
-          if (ns.termination == Termination::Converged || ns.round_off_limited ||
-              ns.termination == Termination::Interrupted) {
-            log += "Newton: " + ns.message;
-            r.message = log;
-            done = true;
-          } else {
-            packing = before;
-            log += "Newton failed (" + ns.message + "); ";
-          }
+          done = newton_attempt(log);
+          if (!done) log += "; ";
         }
         if (!done) {
           // Short of minimizer_tol: the DEM path, from the minimisers' state unless they
@@ -239,20 +245,11 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             break;
           }
         }
-        const Packing before = packing;
-        NewtonSolver newton(newton_options(o));
-        const NewtonSummary ns = newton.run(packing);
-        add(r, ns);
-        ++r.newton_attempts;
-        if (ns.termination == Termination::Converged || ns.round_off_limited ||
-            ns.termination == Termination::Interrupted) {
-          log += "Newton: " + ns.message;
-          r.message = log;
+        if (newton_attempt(log)) {
           done = true;
           break;
         }
-        packing = before;
-        log += "Newton failed (" + ns.message + "), back to DEM; ";
+        log += ", back to DEM; ";
         tol_f /= a.retry_factor;
         tol_e /= a.retry_factor;
       }
