@@ -83,6 +83,8 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
 // auto, mu = 0: an L-BFGS stage ending with max(force residual, stress error) above this
 // hands over to FIRE (below it, Newton's basin has been reached in every case measured).
 constexpr double kLbfgsEnough = 1e-4;
+// Evaluations per grain allowed to each minimiser of auto's minimisers-first stage (mu = 0).
+constexpr long kFirstStageBudget = 4;
 
 std::string sci(double v) {
   char b[32];
@@ -165,6 +167,12 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
         MinimizeOptions m = minimize_options(o);
         m.tol_force = std::max(a.minimizer_tol, o.newton.tol_force);
         m.max_seconds = a.minimizer_seconds;
+        // A budget, so that a step L-BFGS cannot take from the input state (A0, n = 4000,
+        // 31.6 -> 100 kPa: 0.08 after 26 000 evaluations) falls back to the DEM path soon:
+        // where it works it needs ~1.5 n (5 700 evaluations at n = 4000, 8 500 to its stall;
+        // FIRE after it 1 300 steps).
+        m.max_iterations = std::min<long>(m.max_iterations,
+                                          std::max<long>(2000, kFirstStageBudget * packing.size()));
         MinimizeSummary fs = minimize_enthalpy(packing, m, MinimizerKind::Lbfgs);
         r.minimizer_steps += fs.iterations;
         log += "L-BFGS " + std::to_string(fs.iterations) + " evaluations to " +
