@@ -186,6 +186,21 @@ class NativeParser {
     return std::find(std::begin(kKeywords), std::end(kKeywords), tokens_[0]) != std::end(kKeywords);
   }
 
+  // Advances to data row k of a section of `count` rows named `plural` ("grains", ...):
+  // every error names the line, the row and what was expected.
+  void next_row(long k, long count, const char* plural, std::size_t columns,
+                const std::string& what) {
+    if (!next_tokens())
+      fail("unexpected end of file: expected " + std::to_string(count) + " " + plural +
+           ", found " + std::to_string(k));
+    if (is_keyword_line())
+      fail("expected " + std::to_string(count) + " " + plural + ", found " + std::to_string(k) +
+           " before '" + token(0) + "'");
+    if (tokens_.size() != columns)
+      fail("expected " + std::to_string(columns) + " numbers for " + what + ", found " +
+           std::to_string(tokens_.size()));
+  }
+
   void read_grains(Packing* p) {
     const long n = section_count("grains");
     const std::size_t reserve = static_cast<std::size_t>(std::min(n, 1L << 20));
@@ -195,15 +210,7 @@ class NativeParser {
     p->angular_velocity.reserve(reserve);
     for (long k = 0; k < n; ++k) {
       const std::string what = "grain " + std::to_string(k);
-      if (!next_tokens())
-        fail("unexpected end of file: expected " + std::to_string(n) + " grains, found " +
-             std::to_string(k));
-      if (is_keyword_line())
-        fail("expected " + std::to_string(n) + " grains, found " + std::to_string(k) + " before '" +
-             token(0) + "'");
-      if (tokens_.size() != kGrainColumns)
-        fail("expected " + std::to_string(kGrainColumns) + " numbers for " + what + ", found " +
-             std::to_string(tokens_.size()));
+      next_row(k, n, "grains", kGrainColumns, what);
       const long index = integer(0, what + " index");
       if (index != k)
         fail("grains must be listed in order: expected index " + std::to_string(k) + ", found " +
@@ -229,15 +236,7 @@ class NativeParser {
     p->position_fine.reserve(static_cast<std::size_t>(n));
     for (long k = 0; k < n; ++k) {
       const std::string what = "fine position " + std::to_string(k);
-      if (!next_tokens())
-        fail("unexpected end of file: expected " + std::to_string(n) + " fine positions, found " +
-             std::to_string(k));
-      if (is_keyword_line())
-        fail("expected " + std::to_string(n) + " fine positions, found " + std::to_string(k) +
-             " before '" + token(0) + "'");
-      if (tokens_.size() != kFineColumns)
-        fail("expected " + std::to_string(kFineColumns) + " numbers for " + what + ", found " +
-             std::to_string(tokens_.size()));
+      next_row(k, n, "fine positions", kFineColumns, what);
       const long index = integer(0, what + " index");
       if (index != k)
         fail("fine positions must be listed in order: expected index " + std::to_string(k) +
@@ -265,15 +264,7 @@ class NativeParser {
     ContactStore& store = p->contacts;
     for (long c = 0; c < m; ++c) {
       const std::string what = "contact " + std::to_string(c);
-      if (!next_tokens())
-        fail("unexpected end of file: expected " + std::to_string(m) + " contacts, found " +
-             std::to_string(c));
-      if (is_keyword_line())
-        fail("expected " + std::to_string(m) + " contacts, found " + std::to_string(c) +
-             " before '" + token(0) + "'");
-      if (tokens_.size() != kContactColumns)
-        fail("expected " + std::to_string(kContactColumns) + " numbers for " + what + ", found " +
-             std::to_string(tokens_.size()));
+      next_row(c, m, "contacts", kContactColumns, what);
       const long a = integer(0, what + " i");
       const long b = integer(1, what + " j");
       if (a < 0 || b >= n || a >= b)
