@@ -139,3 +139,88 @@ TEST_CASE("protocol: options are validated") {
   o.friction_b = -1.0;
   CHECK_THROWS_AS(o.validate(), InputError);
 }
+
+TEST_CASE("protocol: a preparation stopped by its step budget resumes from its state or a checkpoint") {
+  PreparationOptions o = small(Protocol::D, 1e4, 80, 3);
+  const PreparationResult whole = prepare(o);
+  REQUIRE(whole.summary.equilibrium());
+
+  o.dem.max_steps = whole.summary.steps / 3;
+  o.dem.checkpoint_seconds = 1e-9;  // a checkpoint every check interval
+  std::vector<PreparationResume> checkpoints;
+  o.checkpoint = [&](const PreparationResume& c) { checkpoints.push_back(c); };
+  const PreparationResult part = prepare(o);
+  REQUIRE(part.summary.termination == Termination::NoConvergence);
+  CHECK(part.summary.steps == o.dem.max_steps);
+  CHECK(part.stage.tap == 0);
+  CHECK(part.stage.phase == PreparationStage::Phase::Recompression);
+  REQUIRE(checkpoints.size() > 10);
+  const PreparationResume& last = checkpoints.back();
+  CHECK(last.steps <= o.dem.max_steps);
+  CHECK(last.steps > o.dem.max_steps - 2 * o.dem.check_interval);
+  for (int k = 0; k < last.packing.size(); ++k)  // checkpoints hold wrapped positions
+    REQUIRE(last.packing.cell.wrap(last.packing.position[k]) == last.packing.position[k]);
+
+  o.dem.max_steps = DemOptions{}.max_steps;
+  o.checkpoint = nullptr;
+  const PreparationResume from_state{part.packing, part.stage, part.summary.steps,
+                                     part.summary.wall_seconds};
+  for (const PreparationResume* from : {&from_state, &last}) {
+    const PreparationResult r = prepare(o, from);
+    REQUIRE(r.summary.equilibrium());
+    CHECK(r.stages == 1);
+    CHECK(r.summary.steps > from->steps);  // the steps before the resume are counted
+    // Same trajectory up to round-off (summation order after the list rebuild): the
+    // same loose packing, not the same bits.
+    const StateReport a = analyze_state(whole.packing, 1e4), b = analyze_state(r.packing, 1e4);
+    MESSAGE("phi ", a.phi, " / ", b.phi, "  z* ", a.z_star, " / ", b.z_star, "  steps ",
+            whole.summary.steps, " / ", r.summary.steps);
+    CHECK(std::abs(a.phi - b.phi) < 0.01);
+    CHECK(std::abs(a.z_star - b.z_star) < 0.3);
+  }
+}
+
+TEST_CASE("protocol: C interrupted in its tap's recompression resumes there without a second tap") {
+  const PreparationOptions o = small(Protocol::C, 1e4, 100, 5);
+  PreparationResult a = prepare(small(Protocol::A, 1e4, 100, 5));  // the state C taps
+  REQUIRE(a.summary.equilibrium());
+  Packing whole = a.packing;
+  DemSummary whole_summary;
+  REQUIRE(vibrate(whole, o, whole_summary) == 1);
+  REQUIRE(whole_summary.equilibrium());
+
+  // Interrupt at the first progress report of tap 1 (progress is polled every check).
+  PreparationOptions stop = o;
+  stop.dem.progress_seconds = 1e-9;
+  stop.dem.checkpoint_seconds = 1e-9;
+  PreparationStage seen;
+  stop.checkpoint = [&](const PreparationResume& c) { seen = c.stage; };
+  stop.dem.interrupted = [&] { return seen.tap == 1; };
+  Packing part = a.packing;
+  DemSummary part_summary;
+  PreparationStage stage;
+  stage.tap = 1;
+  vibrate(part, stop, part_summary, &stage);
+  REQUIRE(part_summary.termination == Termination::Interrupted);
+  CHECK(stage.tap == 1);
+  CHECK(stage.phase == PreparationStage::Phase::Recompression);
+
+  const PreparationResume from{part, stage, part_summary.steps, 0.0};
+  const PreparationResult r = prepare(o, &from);
+  REQUIRE(r.summary.equilibrium());
+  CHECK(r.stages == 1);  // the recompression only
+  const StateReport w = analyze_state(whole, 1e4), b = analyze_state(r.packing, 1e4);
+  MESSAGE("C phi ", w.phi, " / ", b.phi, "  z* ", w.z_star, " / ", b.z_star, "  steps ",
+          whole_summary.steps, " / ", r.summary.steps);
+  // A second dilation would open every contact again and cost a whole recompression; the
+  // resumed tap ends on the uninterrupted one's state to the chaos of a few hundred steps.
+  CHECK(std::abs(w.phi - b.phi) < 1e-3);
+  CHECK(std::abs(w.z_star - b.z_star) < 0.3);
+  CHECK(r.summary.steps < 2 * whole_summary.steps);
+
+  PreparationResume bad = from;
+  bad.stage.tap = 2;
+  CHECK_THROWS_AS(prepare(o, &bad), InputError);
+  bad.stage.tap = 1;
+  CHECK_THROWS_AS(prepare(small(Protocol::D, 1e4, 100, 5), &bad), InputError);
+}

@@ -17,6 +17,7 @@ void DemOptions::validate() const {
   require_range("cell_damping", cell_damping, 0.0, INFINITY, true);
   require_range("check_interval", check_interval, 1.0, 1e6, true);
   require_range("progress_seconds", progress_seconds, 0.0, INFINITY, false);
+  require_range("checkpoint_seconds", checkpoint_seconds, 0.0, INFINITY, false);
 }
 
 std::string to_string(Termination t) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "analysis/equilibrium.hpp"
+#include "model/packing.hpp"
 
 namespace granpack {
 
@@ -56,6 +57,15 @@ struct DemOptions {
   double progress_seconds = 2.0;
   // Stops when this returns true (e.g. an interrupt flag); checked with progress.
   std::function<bool()> interrupted;
+  // Called with a copy of the current state (positions wrapped, contact history stored,
+  // target pressure set: what run() leaves) and the step count, at most every
+  // checkpoint_seconds of wall time (empty: none). A run killed outright (SIGKILL, a
+  // batch system's time limit, a power cut) can go on from the last copy: run() started
+  // on it continues the trajectory (velocities, cell strain rate and tangential history
+  // are all in the state; only the summation order after the neighbour-list rebuild
+  // differs, at round-off).
+  std::function<void(const Packing&, long step)> checkpoint;
+  double checkpoint_seconds = 300.0;
 
   void validate() const;  // throws InputError
 };

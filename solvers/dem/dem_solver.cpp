@@ -197,7 +197,7 @@ DemSummary DemSolver::run(Packing& p) {
       }
   };
 
-  auto last_progress = t0;
+  auto last_progress = t0, last_checkpoint = t0;
   sum.residual = check(p);
   long step = 0;
   double sim_time = 0.0;
@@ -270,6 +270,15 @@ DemSummary DemSolver::run(Packing& p) {
           sum.message = "interrupted at step " + std::to_string(step);
           break;
         }
+      }
+      if (opt_.checkpoint &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= opt_.checkpoint_seconds) {
+        last_checkpoint = now;
+        Packing copy = p;
+        for (int k = 0; k < n; ++k) copy.position[k] = copy.cell.wrap(copy.position[k]);
+        pairs_.store_history(copy.contacts);
+        copy.pressure = P;
+        opt_.checkpoint(copy, step);
       }
     }
   }

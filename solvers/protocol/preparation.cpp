@@ -1,5 +1,6 @@
 #include "protocol/preparation.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -86,9 +87,31 @@ void accumulate(DemSummary& total, const DemSummary& s) {
   total.simulated_time = time;
 }
 
+// The relaxation options of a preparation stage: pressure, bound on I, and the
+// checkpoint of options.checkpoint (stage, and the cost before this relaxation began).
+DemOptions stage_options(const PreparationOptions& o, const PreparationStage& stage,
+                         const DemSummary& before) {
+  DemOptions dem = o.dem;
+  dem.pressure = o.pressure;
+  dem.inertia_max = o.inertia_max;
+  dem.cell_control = CellControl::Stress;
+  dem.checkpoint = nullptr;
+  if (o.checkpoint) {
+    const auto t0 = std::chrono::steady_clock::now();
+    dem.checkpoint = [&o, stage, steps = before.steps, wall = before.wall_seconds, t0](
+                         const Packing& p, long step) {
+      PreparationResume r{p, stage, steps + step,
+                          wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+      if (stage.phase == PreparationStage::Phase::Agitation) r.stage.agitation_steps += step;
+      o.checkpoint(r);
+    };
+  }
+  return dem;
+}
+
 }  // namespace
 
-PreparationResult prepare(const PreparationOptions& o) {
+PreparationResult prepare(const PreparationOptions& o, const PreparationResume* from) {
   o.validate();
   GasOptions gas = o.gas;
   switch (o.protocol) {
@@ -97,27 +120,51 @@ PreparationResult prepare(const PreparationOptions& o) {
     case Protocol::B: gas.material.friction = o.friction_b; break;
     case Protocol::D: break;  // the material's mu (0.3)
   }
-  PreparationResult r{make_granular_gas(gas), {}, 1};
-  if (o.gas_agitation > 0.0)  // an agitated gas: velocities only (no dilation)
-    dilate_and_agitate(r.packing, 0.0, o.gas_agitation, o.pressure, gas.seed * 0x2545F4914F6CDD1DULL + 7);
-  DemOptions dem = o.dem;
-  dem.pressure = o.pressure;
-  dem.inertia_max = o.inertia_max;
-  dem.cell_control = CellControl::Stress;
-  r.summary = DemSolver(dem).run(r.packing);
-  if (o.protocol != Protocol::C || !r.summary.equilibrium()) return r;
-
-  r.stages += vibrate(r.packing, o, r.summary);
+  PreparationResult r;
+  r.stages = 0;
+  using Phase = PreparationStage::Phase;
+  if (from) {
+    const PreparationStage& st = from->stage;
+    const int taps = o.protocol == Protocol::C ? o.vibration.taps : 0;
+    if (st.tap < 0 || st.tap > taps || (st.tap == 0 && st.phase == Phase::Agitation) ||
+        st.agitation_steps < 0 || from->steps < 0)
+      throw InputError("cannot resume protocol " + to_string(o.protocol) + " at tap " +
+                       std::to_string(st.tap) + " (" + to_string(st.phase) +
+                       "): no such stage" + (taps ? "" : " (only protocol C has taps)"));
+    if (from->packing.size() != gas.n)
+      throw InputError("cannot resume a preparation of n = " + std::to_string(gas.n) +
+                       " from a state of " + std::to_string(from->packing.size()) + " grains");
+    r.packing = from->packing;
+    r.stage = st;
+    r.summary.steps = from->steps;
+    r.summary.wall_seconds = from->wall_seconds;
+  } else {
+    r.packing = make_granular_gas(gas);
+    if (o.gas_agitation > 0.0)  // an agitated gas: velocities only (no dilation)
+      dilate_and_agitate(r.packing, 0.0, o.gas_agitation, o.pressure,
+                         gas.seed * 0x2545F4914F6CDD1DULL + 7);
+  }
+  if (r.stage.tap == 0) {
+    r.stage.phase = Phase::Recompression;
+    accumulate(r.summary, DemSolver(stage_options(o, r.stage, r.summary)).run(r.packing));
+    ++r.stages;
+    if (o.protocol != Protocol::C || !r.summary.equilibrium()) return r;
+    r.stage = PreparationStage{1, Phase::Start, 0};
+  }
+  r.stages += vibrate(r.packing, o, r.summary, &r.stage);
   return r;
 }
 
-int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary) {
+int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary,
+            PreparationStage* at) {
+  using Phase = PreparationStage::Phase;
   o.validate();
-  DemOptions dem = o.dem;
-  dem.pressure = o.pressure;
-  dem.inertia_max = o.inertia_max;
-  dem.cell_control = CellControl::Stress;
+  PreparationStage first{1, Phase::Start, 0};
+  PreparationStage& stage = at ? *at : first;
   const VibrationOptions& v = o.vibration;
+  if (stage.tap < 1 || stage.tap > v.taps)
+    throw InputError("vibrate: tap " + std::to_string(stage.tap) + " is not in 1.." +
+                     std::to_string(v.taps));
   int stages = 0;
   const double a = p.mean_diameter(), m = p.mean_mass();
   const double time_unit = std::sqrt(m / (a * o.pressure));  // sqrt(m/(aP)), s
@@ -127,27 +174,52 @@ int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary) {
   const double kappa = reduced_stiffness(p.material, o.pressure);
   double m_min = INFINITY;
   for (int k = 0; k < p.size(); ++k) m_min = std::min(m_min, p.mass(k));
-  const double dt = dem.time_step_fraction *
+  const double dt = o.dem.time_step_fraction *
                     std::sqrt(m_min / hertz_normal_stiffness(p.material.effective_modulus(),
                                                              a / 4.0, a / kappa));
-  for (int tap = 0; tap < v.taps; ++tap) {
+  const long agitation_steps = static_cast<long>(std::ceil(v.agitation_time * time_unit / dt));
+  for (;;) {
     p.material.friction = v.friction;
-    dilate_and_agitate(p, v.dilation, v.agitation, o.pressure,
-                       o.gas.seed * 0x9E3779B97F4A7C15ULL + 1000003ULL * (tap + 1));
-    if (v.agitation_time > 0.0) {
-      DemOptions free = dem;
+    if (stage.phase == Phase::Start) {
+      dilate_and_agitate(p, v.dilation, v.agitation, o.pressure,
+                         o.gas.seed * 0x9E3779B97F4A7C15ULL + 1000003ULL * stage.tap);
+      stage.phase = agitation_steps > 0 ? Phase::Agitation : Phase::Recompression;
+      stage.agitation_steps = 0;
+    }
+    if (stage.phase == Phase::Agitation) {
+      DemOptions free = stage_options(o, stage, summary);
       free.cell_control = CellControl::Fixed;
-      free.max_steps = static_cast<long>(std::ceil(v.agitation_time * time_unit / dt));
-      accumulate(summary, DemSolver(free).run(p));
+      free.max_steps = std::max(0L, agitation_steps - stage.agitation_steps);
+      const DemSummary s = DemSolver(free).run(p);
+      stage.agitation_steps += s.steps;
+      accumulate(summary, s);
       if (summary.termination == Termination::Interrupted ||
           summary.termination == Termination::NumericalFailure)
         return stages;
+      stage.phase = Phase::Recompression;
     }
-    accumulate(summary, DemSolver(dem).run(p));
+    accumulate(summary, DemSolver(stage_options(o, stage, summary)).run(p));
     ++stages;
-    if (!summary.equilibrium()) return stages;
+    if (!summary.equilibrium() || stage.tap == v.taps) return stages;
+    stage = PreparationStage{stage.tap + 1, Phase::Start, 0};
   }
-  return stages;
+}
+
+std::string to_string(PreparationStage::Phase phase) {
+  switch (phase) {
+    case PreparationStage::Phase::Start: return "start";
+    case PreparationStage::Phase::Agitation: return "agitation";
+    case PreparationStage::Phase::Recompression: return "recompression";
+  }
+  return "?";
+}
+
+PreparationStage::Phase phase_from_string(const std::string& s) {
+  if (s == "start") return PreparationStage::Phase::Start;
+  if (s == "agitation") return PreparationStage::Phase::Agitation;
+  if (s == "recompression") return PreparationStage::Phase::Recompression;
+  throw InputError("preparation phase = '" + s +
+                   "': must be one of start, agitation, recompression");
 }
 
 }  // namespace granpack

@@ -12,6 +12,7 @@
 // steps (relax --mu, cycle --mu) set the final mu = 0.3 ("the lubricant ceases to
 // operate", section III.A). A0 is not a preparation: it is an A state cycled with mu = 0.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "dem/dem_options.hpp"
@@ -51,6 +52,28 @@ struct VibrationOptions {
   void validate() const;
 };
 
+// Where a preparation stands: what prepare() must still run to finish it.
+struct PreparationStage {
+  enum class Phase {
+    Start,          // the stage has not begun (a tap: dilation and agitation to do)
+    Agitation,      // tap `tap` is in its free agitation (agitation_time > 0)
+    Recompression,  // the stage's stress-controlled relaxation (tap 0: the gas's)
+  };
+  int tap = 0;  // 0: the gas compression; t >= 1: tap t of protocol C
+  Phase phase = Phase::Start;
+  long agitation_steps = 0;  // free-agitation steps of tap `tap` already run
+};
+std::string to_string(PreparationStage::Phase phase);
+PreparationStage::Phase phase_from_string(const std::string& s);  // throws InputError
+
+// A preparation checkpoint: a state written while stage `stage` ran, and the cost so far.
+struct PreparationResume {
+  Packing packing;
+  PreparationStage stage;
+  long steps = 0;             // DEM steps of every stage so far
+  double wall_seconds = 0.0;  // their wall time
+};
+
 struct PreparationOptions {
   Protocol protocol = Protocol::A;
   GasOptions gas;        // n, seed, diameter, material (friction is set by the protocol)
@@ -66,22 +89,35 @@ struct PreparationOptions {
   double friction_b = 0.02;
   VibrationOptions vibration;  // protocol C
   DemOptions dem;        // criteria, step budget, progress; pressure/inertia set from above
+                         // (the step budget applies to each relaxation, also a resumed one)
+  // Called every dem.checkpoint_seconds of wall time with the state and the stage it is
+  // in, and the steps and wall time of the whole preparation so far: what prepare() needs
+  // to resume (empty: none). dem.checkpoint is ignored (this one replaces it).
+  std::function<void(const PreparationResume&)> checkpoint;
   void validate() const;
 };
 
 struct PreparationResult {
   Packing packing;
   DemSummary summary;  // of the last relaxation; steps and wall time summed over all
-  int stages = 1;      // relaxations run (C: 1 + taps)
+  int stages = 1;      // relaxations run (C: 1 + taps), this call only
+  PreparationStage stage;  // the stage it stopped in (the last one when it converged)
 };
 
-PreparationResult prepare(const PreparationOptions& options);
+// Runs the preparation from a new granular gas or, given `from` (a checkpoint or the
+// state an interrupted call returned, with its stage), from there on: the stage in
+// progress continues from the state, then the remaining stages run as they would have.
+PreparationResult prepare(const PreparationOptions& options,
+                          const PreparationResume* from = nullptr);
 
 // The taps of protocol C (VibrationOptions) applied to `packing`, an equilibrium state at
 // options.pressure (prepare() runs them on its A state). Adds the cost of each stage to
 // `summary` (which ends as the last relaxation's) and returns the number of relaxations
 // run; stops early if one fails or is interrupted.
-int vibrate(Packing& packing, const PreparationOptions& options, DemSummary& summary);
+// `stage` (default: tap 1, Start) is where to begin and ends as where it stopped;
+// `packing` must be the state of that stage (at Start: the equilibrium the tap shakes).
+int vibrate(Packing& packing, const PreparationOptions& options, DemSummary& summary,
+            PreparationStage* stage = nullptr);
 
 // Step 1-2 of a tap (VibrationOptions): dilates `packing` by (1 + dilation), clears the
 // contact history (every contact opens) and gives random velocities of rms speed

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
@@ -24,6 +25,7 @@
 #include "protocol/cycle_run.hpp"
 #include "protocol/ensemble.hpp"
 #include "protocol/preparation.hpp"
+#include "preparation_record.hpp"
 #include "shared_options.hpp"
 
 extern char** environ;
@@ -71,15 +73,23 @@ int run_sample(const EnsembleArgs& a, int k) {
   fs::create_directories(dir);
   const std::uint64_t seed = a.prep.gas.seed + static_cast<std::uint64_t>(k);
   const nlohmann::json params = prepare_parameters(a, seed);
-  const fs::path initial = dir / "initial.gps", pj = dir / "prepare.json";
+  const PreparationFiles files{dir / "initial.gps", dir / "initial-unfinished.gps",
+                               dir / "prepare.json"};
   bool prepared = false;
-  if (fs::exists(pj)) {
-    const nlohmann::json old = read_json_file(pj.string());
+  std::optional<PreparationResume> resume;
+  const std::string label = sample_dir_name(k) + " prepare " + a.protocol;
+  if (fs::exists(files.record)) {
+    const nlohmann::json old = read_json_file(files.record.string());
     if (old["parameters"] != params)
       throw InputError(dir.string() + " was prepared with other parameters (" +
                        old["parameters"].dump() + " there, " + params.dump() +
                        " now): use another --out");
-    prepared = fs::exists(initial) && old.value("termination", "") == "converged";
+    prepared = fs::exists(files.state) && old.value("termination", "") == "converged";
+    std::string why;
+    if (!prepared) resume = resume_point(old, files, a.protocol, &why);
+    if (!prepared && !resume && !a.quiet)
+      std::fprintf(stderr, "%s: starting over: the unfinished preparation cannot be resumed (%s)\n",
+                   label.c_str(), why.c_str());
   }
   if (!prepared) {
     PreparationOptions prep = a.prep;
@@ -87,31 +97,19 @@ int run_sample(const EnsembleArgs& a, int k) {
     prep.gas.seed = seed;
     prep.inertia_max = a.prep_imax;
     prep.dem = a.cycle.dem;
-    ProgressPrinter printer(a.quiet, sample_dir_name(k) + " prepare " + a.protocol);
-    prep.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
-    prep.dem.progress_seconds = printer.interval_seconds();
-    prep.dem.interrupted = interrupted;
-    const PreparationResult r = prepare(prep);
-    const StateReport rep = analyze_state(r.packing, prep.pressure, {}, &r.summary.residual);
-    nlohmann::json j = {{"parameters", params},
-                        {"report", to_json(rep)},
-                        {"termination", to_string(r.summary.termination)},
-                        {"message", r.summary.message},
-                        {"steps", r.summary.steps},
-                        {"wall_seconds", r.summary.wall_seconds}};
+    const PreparationResult r = run_recorded_preparation(prep, params, files,
+                                                         resume ? &*resume : nullptr, label,
+                                                         a.quiet);
     if (!r.summary.equilibrium()) {
-      write_state(r.packing, (dir / "initial-unfinished.gps").string());
-      write_text_atomic(pj.string(), j.dump(2) + "\n");
       std::fprintf(stderr, "%s: preparation: %s\n", dir.c_str(), r.summary.message.c_str());
       return r.summary.termination == Termination::Interrupted ? kExitInterrupted
                                                                : kExitNotConverged;
     }
-    write_state(r.packing, initial.string());
-    write_text_atomic(pj.string(), j.dump(2) + "\n");
+    fs::remove(files.unfinished);
   }
 
   CycleRunOptions run;
-  run.input = initial.string();
+  run.input = files.state.string();
   run.out_dir = dir.string();
   run.cycle = a.cycle;
   run.cycle.solver = solver_kind_from_string(a.solver);
@@ -156,7 +154,7 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--tol-force", num(d.criteria.tol_force), "--tol-energy", num(d.criteria.tol_energy),
       "--max-steps", std::to_string(d.max_steps), "--dt-fraction", num(d.time_step_fraction),
       "--skin", num(d.skin), "--cell-mass", num(d.cell_mass_factor),
-      "--cell-damping", num(d.cell_damping)};
+      "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds)};
   if (a.quiet) v.push_back("--quiet");
   return v;
 }
@@ -300,6 +298,7 @@ Command add_ensemble(CLI::App& app) {
   sub->add_option("--solver", a.solver, "Back-end of each level's relaxation")
       ->capture_default_str();
   add_dem_options(sub, c.dem, 1e-3);
+  add_checkpoint_option(sub, c.dem);
   sub->remove_option(sub->get_option("--imax"));
 
   return [args]() {

@@ -1,14 +1,20 @@
 // granpack prepare: assemble an initial state by one of the paper's procedures.
 #include <chrono>
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
+#include "io/json_file.hpp"
 #include "io/state_io.hpp"
+#include "preparation_record.hpp"
 #include "progress.hpp"
 #include "protocol/preparation.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 struct PrepareArgs {
@@ -16,6 +22,24 @@ struct PrepareArgs {
   bool json = false, quiet = false;
   PreparationOptions prep;
 };
+// Everything that decides the prepared state: a resume needs the same.
+nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
+  const Material& m = p.gas.material;
+  const DemOptions& d = p.dem;
+  return {{"protocol", a.protocol}, {"n", p.gas.n}, {"seed", p.gas.seed},
+          {"pressure", p.pressure}, {"phi0", p.gas.solid_fraction},
+          {"gas_agitation", p.gas_agitation}, {"diameter", p.gas.diameter},
+          {"polydispersity", p.gas.polydispersity}, {"young", m.young},
+          {"poisson", m.poisson}, {"mu_d", m.friction}, {"mu0", p.friction_b},
+          {"density", m.density}, {"damping", m.damping}, {"taps", p.vibration.taps},
+          {"dilation", p.vibration.dilation}, {"agitation", p.vibration.agitation},
+          {"agitation_time", p.vibration.agitation_time}, {"tap_mu", p.vibration.friction},
+          {"imax", p.inertia_max}, {"tol_force", d.criteria.tol_force},
+          {"tol_energy", d.criteria.tol_energy}, {"dt_fraction", d.time_step_fraction},
+          {"skin", d.skin}, {"cell_mass", d.cell_mass_factor},
+          {"cell_damping", d.cell_damping}};
+}
+
 }  // namespace
 
 Command add_prepare(CLI::App& app) {
@@ -82,17 +106,34 @@ Command add_prepare(CLI::App& app) {
   sub->get_option("--imax")->description(
       "Bound on I = eps_dot sqrt(m/(aP)) while the gas is compressed and relaxed");
 
+  add_checkpoint_option(sub, args->prep.dem);
+  sub->footer(
+      "An unfinished preparation (Ctrl-C, SIGTERM, a kill, a crash, --max-steps used up) keeps OUT and "
+      "OUT.resume.json, written at the end and every --checkpoint-seconds: the same command "
+      "run again resumes it from there. With other parameters it starts over.");
+
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     PreparationOptions prep = args->prep;
     prep.protocol = protocol_from_string(args->protocol);
     prep.inertia_max = prep.dem.inertia_max;
-    ProgressPrinter printer(args->quiet, "prepare " + args->protocol);
-    prep.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
-    prep.dem.progress_seconds = printer.interval_seconds();
-    prep.dem.interrupted = interrupted;
-    const PreparationResult r = prepare(prep);
-    write_state(r.packing, args->output);
+    const PreparationFiles files{args->output, args->output, args->output + ".resume.json"};
+    const nlohmann::json params = parameters(*args, prep);
+    std::optional<PreparationResume> resume;
+    const std::string label = "prepare " + args->protocol;
+    if (fs::exists(files.record)) {
+      const nlohmann::json old = read_json_file(files.record.string());
+      std::string why = "other parameters";
+      if (old.value("parameters", nlohmann::json()) == params)
+        resume = resume_point(old, files, args->protocol, &why);
+      if (!resume && !args->quiet)
+        std::fprintf(stderr, "%s: starting over: %s records an unfinished preparation that "
+                     "cannot be resumed (%s)\n", label.c_str(), files.record.c_str(), why.c_str());
+    }
+    const PreparationResult r = run_recorded_preparation(prep, params, files,
+                                                         resume ? &*resume : nullptr, label,
+                                                         args->quiet);
+    if (r.summary.equilibrium()) fs::remove(files.record);
     const StateReport rep = analyze_state(r.packing, prep.pressure, {}, &r.summary.residual);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     print_result(rep, &r.summary, args->json, wall);

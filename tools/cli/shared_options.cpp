@@ -33,6 +33,13 @@ void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
 }
 
+void add_checkpoint_option(CLI::App* sub, DemOptions& dem) {
+  sub->add_option("--checkpoint-seconds", dem.checkpoint_seconds,
+                  "Wall time between checkpoints of the preparation (its state and record, "
+                  "from which the same command run again resumes after a crash or a kill)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+}
+
 void print_result(const StateReport& report, const DemSummary* s, bool json,
                   double wall_seconds) {
   if (json) {

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# An unfinished preparation resumes when the same command runs again: prepare (step budget
+# used up; killed with SIGKILL after a checkpoint) and ensemble --sample (its prepare.json).
+# Usage: prepare_resume.sh PATH/TO/granpack
+set -euo pipefail
+GP=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# 1. Step budget used up: exit 3, the state and its record stay; the rerun resumes.
+PREP=(prepare --protocol D --n 80 --pressure 1e4 -o "$T/d.gps" --json)
+set +e
+"$GP" "${PREP[@]}" --seed 4 --max-steps 4000 > "$T/a.json" 2> "$T/a.err"; rc=$?
+set -e
+[ $rc -eq 3 ] || fail "budget: exit $rc, expected 3: $(cat "$T/a.err")"
+[ -s "$T/d.gps" ] || fail "no unfinished state"
+grep -q '"termination": "no_convergence"' "$T/d.gps.resume.json" || fail "record: $(cat "$T/d.gps.resume.json")"
+grep -q '"phase": "recompression"' "$T/d.gps.resume.json" || fail "record has no stage"
+"$GP" "${PREP[@]}" --seed 4 > "$T/b.json" 2> "$T/b.err" || fail "resume: $(cat "$T/b.err")"
+grep -q "resuming from $T/d.gps (tap 0, recompression, 4000 DEM steps done)" "$T/b.err" \
+  || fail "no resume line: $(cat "$T/b.err")"
+[ ! -e "$T/d.gps.resume.json" ] || fail "record left after convergence"
+python3 - "$T/b.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["equilibrium"] is True and j["termination"] == "converged", j
+assert j["steps"] > 4000, j["steps"]  # the steps before the resume are counted
+PY
+
+# 2. Other parameters: a record that does not match is not resumed.
+"$GP" "${PREP[@]}" --seed 4 --max-steps 4000 > /dev/null 2>&1 || true
+"$GP" "${PREP[@]}" --seed 9 > /dev/null 2> "$T/c.err" || fail "new seed: $(cat "$T/c.err")"
+grep -q "starting over: .*d.gps.resume.json records an unfinished preparation that cannot be resumed (other parameters)" "$T/c.err" \
+  || fail "no starting-over line: $(cat "$T/c.err")"
+
+# 3. SIGKILL after a checkpoint: the record says "running"; the rerun resumes from it.
+"$GP" prepare --protocol D --n 300 --seed 6 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.3 -q &
+pid=$!
+for _ in $(seq 1 300); do
+  grep -qs '"termination": "running"' "$T/k.gps.resume.json" && break
+  sleep 0.1
+done
+kill -9 $pid 2> /dev/null || fail "the preparation ended before its first checkpoint"
+wait $pid 2> /dev/null || true
+grep -q '"termination": "running"' "$T/k.gps.resume.json" || fail "no checkpoint record"
+"$GP" prepare --protocol D --n 300 --seed 6 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.3 \
+  --json > "$T/k.json" 2> "$T/k.err" || fail "resume after kill: $(cat "$T/k.err")"
+grep -q "resuming from" "$T/k.err" || fail "no resume after kill: $(cat "$T/k.err")"
+grep -q '"equilibrium": true' "$T/k.json" || fail "not in equilibrium after the resume"
+
+# 4. ensemble --sample: an unfinished preparation resumes from its sample folder.
+ENS=(ensemble --protocol D --n 80 --seed 4 --pressure 1e4 --pmax 1e4 --sample 0 --out "$T/ens")
+set +e
+"$GP" "${ENS[@]}" --max-steps 4000 > /dev/null 2> "$T/e1.err"; rc=$?
+set -e
+[ $rc -eq 3 ] || fail "ensemble budget: exit $rc: $(cat "$T/e1.err")"
+[ -s "$T/ens/sample-0/initial-unfinished.gps" ] || fail "no initial-unfinished.gps"
+"$GP" "${ENS[@]}" > /dev/null 2> "$T/e2.err" || fail "ensemble resume: $(cat "$T/e2.err")"
+grep -q "sample-0 prepare D: resuming from" "$T/e2.err" || fail "ensemble: $(cat "$T/e2.err")"
+[ -s "$T/ens/sample-0/initial.gps" ] || fail "no initial.gps"
+[ ! -e "$T/ens/sample-0/initial-unfinished.gps" ] || fail "initial-unfinished.gps left"
+grep -q '"termination": "converged"' "$T/ens/sample-0/prepare.json" || fail "prepare.json"
+echo "prepare_resume: ok"
