@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(GRANPACK_OPENMP "Parallel force loops with OpenMP" OFF)
+option(GRANPACK_OPENMP "Parallel DEM force and integration loops with OpenMP (if found)" ON)
 option(GRANPACK_BENCHMARKS "Build the Google Benchmark kernels in tools/bench" OFF)
 option(GRANPACK_TESTS "Build the doctest suite" ON)
 
@@ -53,8 +53,10 @@ if(NLOPT_FOUND)
 endif()
 
 if(GRANPACK_OPENMP)
-  find_package(OpenMP REQUIRED)
-  target_link_libraries(granpack PUBLIC OpenMP::OpenMP_CXX)
+  find_package(OpenMP)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(granpack_solvers PUBLIC OpenMP::OpenMP_CXX)
+  endif()
 endif()
 
 file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/cli/*.cpp)

@@ -119,3 +119,51 @@ TEST_CASE("dem: an FCC lattice relaxes to its analytic density under pressure") 
   for (double hc : p.contacts.overlap) CHECK(hc == rel(h, 2e-4));
   MESSAGE("steps ", s.steps, " overlap ", p.contacts.overlap[0], " analytic ", h, " stress error ", s.residual.stress_error, " ke ", s.residual.kinetic_energy, " edot ", p.cell.strain_rate.transpose());
 }
+
+TEST_CASE("dem: the threaded force loop gives the serial result to round-off, and the same bits again") {
+  // A jostled, compressed FCC block with friction: every pair kind (touching, sliding,
+  // separating) in each thread's share of the pair list.
+  const double a = 1e-3;
+  Packing start = test::fcc_lattice(5, a, 0.999 * a);
+  start.material.friction = 0.3;
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {  // xorshift64*, in [-1, 1)
+    state ^= state >> 12, state ^= state << 25, state ^= state >> 27;
+    return static_cast<double>((state * 2685821657736338717ULL) >> 11) * 0x1.0p-52 - 1.0;
+  };
+  for (int k = 0; k < start.size(); ++k) {
+    start.position[k] += 2e-3 * a * Vec3(uniform(), uniform(), uniform());
+    start.velocity[k] = 0.05 * Vec3(uniform(), uniform(), uniform());
+    start.angular_velocity[k] = 50.0 * Vec3(uniform(), uniform(), uniform());
+  }
+  auto run = [&](int threads) {
+    Packing p = start;
+    DemOptions o;
+    o.pressure = 1e5;
+    o.cell_control = CellControl::Fixed;
+    o.max_steps = 300;
+    o.threads = threads;
+    DemSolver(o).run(p);
+    return p;
+  };
+  const Packing serial = run(1), two = run(2), again = run(2), three = run(3);
+  REQUIRE(serial.contacts.size() > 2 * static_cast<std::size_t>(serial.size()));
+  CHECK(two.contacts.size() == serial.contacts.size());
+  CHECK(three.contacts.size() == serial.contacts.size());
+  double dx = 0.0, dv = 0.0, vmax = 0.0;
+  bool same_bits = true;
+  for (int k = 0; k < serial.size(); ++k) {
+    dx = std::max({dx, (two.position[k] - serial.position[k]).norm(),
+                   (three.position[k] - serial.position[k]).norm()});
+    dv = std::max({dv, (two.velocity[k] - serial.velocity[k]).norm(),
+                   (three.velocity[k] - serial.velocity[k]).norm()});
+    vmax = std::max(vmax, serial.velocity[k].norm());
+    same_bits = same_bits && two.position[k] == again.position[k] &&
+                two.velocity[k] == again.velocity[k] &&
+                two.angular_velocity[k] == again.angular_velocity[k];
+  }
+  MESSAGE("threads vs serial after 300 steps: |dx| ", dx / a, " a, |dv| ", dv / vmax, " v_max");
+  CHECK(dx < 1e-12 * a);
+  CHECK(dv < 1e-9 * vmax);
+  CHECK(same_bits);
+}

@@ -52,6 +52,11 @@ struct DemOptions {
   bool quench_free_grains = true;
   // Steps between equilibrium checks (each check is O(n)).
   int check_interval = 10;
+  // Threads of the force loop (OpenMP; without it 1); 0 = one per core. Each thread sums
+  // its share of the pairs into its own grain arrays, which are then added per grain: the
+  // same count gives the same bits on every run, another count another round-off. 1 is
+  // the serial loop (pair order). Measured: 1.3x on 2 cores, n = 4000 (docs/performance.md).
+  int threads = 1;
   // Progress callback, called at most every progress_seconds of wall time (empty: none).
   std::function<void(const DemProgress&)> progress;
   double progress_seconds = 2.0;

@@ -3,12 +3,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "contact/hertz_mindlin.hpp"
 
 namespace granpack {
 
-DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) { opt_.validate(); }
+DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
+  opt_.validate();
+  if (opt_.threads == 0) opt_.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   const int n = p.size();
@@ -36,7 +44,8 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   pp.friction = mat.friction;
   pp.damping = mat.damping;
 
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  // One pair's response (its history updated in place); false if it does not touch.
+  auto pair_load = [&](std::size_t k, PairLoad& out) __attribute__((always_inline)) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     const Vec3 r = p.cell.minimum_image(x[b] - x[a]);
     const double rs = R[a] + R[b];
@@ -44,7 +53,7 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
     if (d2 >= rs * rs) {
       pairs_.overlap[k] = 0.0;  // separated: the history goes
       pairs_.tangential_force[k].setZero();
-      continue;
+      return false;
     }
     const double d = std::sqrt(d2);
     ContactKinematics kin;
@@ -59,28 +68,104 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
       kin.rel_velocity -= (arm_a * w[a] + arm_b * w[b]).cross(kin.normal);
       kin.twist_rate = 0.5 * (w[a] + w[b]).dot(kin.normal);
     }
-    pp.eff_radius = R[a] * R[b] / rs;
-    pp.eff_mass = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
-    const ContactResponse c = hertz_mindlin_step(pp, kin, dt, pairs_.tangential_force[k],
+    PairParams q = pp;
+    q.eff_radius = R[a] * R[b] / rs;
+    q.eff_mass = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
+    const ContactResponse c = hertz_mindlin_step(q, kin, dt, pairs_.tangential_force[k],
                                                  pairs_.normal[k], pairs_.overlap[k]);
-    force_[b] += c.force;
-    force_[a] -= c.force;
-    in_contact_[a] = in_contact_[b] = 1;
-    if (elastic_loads) {
-      const Vec3 fe = c.force - c.normal_viscous * kin.normal;
-      elastic_force_[b] += fe;
-      elastic_force_[a] -= fe;
-    }
+    out.force = c.force;
+    out.elastic = c.force - c.normal_viscous * kin.normal;
+    out.branch = r;
+    out.kcell = c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
+    out.k_normal = c.k_normal;
     if (frictional) {
       const Vec3 nxt = kin.normal.cross(pairs_.tangential_force[k]);
-      moment_[a] -= arm_a * nxt;
-      moment_[b] -= arm_b * nxt;
+      out.moment_a = arm_a * nxt;
+      out.moment_b = arm_b * nxt;
     }
-    s.noalias() += c.force * r.transpose();
-    s_elastic.noalias() += (c.force - c.normal_viscous * kin.normal) * r.transpose();
-    kcell += c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
-    kmax = std::max(kmax, c.k_normal);
-    ++touching;
+    return true;
+  };
+  // Its share of the grain loads, the stress (eq. 5, contact part) and the cell stiffness,
+  // added into `t`.
+  auto add_load = [&](LoadSums& t, std::size_t k, const PairLoad& l) __attribute__((always_inline)) {
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    t.force[b] += l.force;
+    t.force[a] -= l.force;
+    t.contact[a] = t.contact[b] = 1;
+    if (elastic_loads) {
+      t.elastic[b] += l.elastic;
+      t.elastic[a] -= l.elastic;
+    }
+    if (frictional) {
+      t.moment[a] -= l.moment_a;
+      t.moment[b] -= l.moment_b;
+    }
+    t.s.noalias() += l.force * l.branch.transpose();
+    t.s_elastic.noalias() += l.elastic * l.branch.transpose();
+    t.kcell += l.kcell;
+    t.kmax = std::max(t.kmax, l.k_normal);
+    ++t.touching;
+  };
+  const std::size_t np = pairs_.size();
+  const int threads = std::min<int>(opt_.threads, std::max<std::size_t>(1, np / 256));
+  if (threads <= 1) {
+    LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
+    PairLoad l;
+    for (std::size_t k = 0; k < np; ++k)
+      if (pair_load(k, l)) add_load(t, k, l);
+    s = t.s;
+    s_elastic = t.s_elastic;
+    kcell = t.kcell;
+    kmax = t.kmax;
+    touching = t.touching;
+  } else {
+    // Each thread sums its static share of the pairs into its own grain arrays (kept in
+    // its cache), then the threads add them up per grain: the sums are associated by
+    // thread, so the bits depend on the thread count (not on the run).
+    if (static_cast<int>(thread_force_.size()) < threads) {
+      thread_force_.resize(threads);
+      thread_elastic_.resize(threads);
+      thread_moment_.resize(threads);
+      thread_contact_.resize(threads);
+    }
+    std::vector<LoadSums> sums(threads);
+    const long npl = static_cast<long>(np);
+#pragma omp parallel num_threads(threads)
+    {
+#ifdef _OPENMP
+      const int id = omp_get_thread_num();
+#else
+      const int id = 0;
+#endif
+      thread_force_[id].assign(n, Vec3::Zero());
+      thread_moment_[id].assign(frictional ? n : 0, Vec3::Zero());
+      thread_elastic_[id].assign(elastic_loads ? n : 0, Vec3::Zero());
+      thread_contact_[id].assign(n, 0);
+      // On this thread's stack (sums[id] side by side would share cache lines).
+      LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
+                 thread_moment_[id].data(), thread_contact_[id].data()};
+      PairLoad l;
+#pragma omp for schedule(static)
+      for (long k = 0; k < npl; ++k)
+        if (pair_load(static_cast<std::size_t>(k), l)) add_load(t, static_cast<std::size_t>(k), l);
+      sums[id] = t;
+#pragma omp for schedule(static)
+      for (int q = 0; q < n; ++q) {
+        for (int th = 0; th < threads; ++th) {
+          force_[q] += thread_force_[th][q];
+          in_contact_[q] |= thread_contact_[th][q];
+          if (frictional) moment_[q] += thread_moment_[th][q];
+          if (elastic_loads) elastic_force_[q] += thread_elastic_[th][q];
+        }
+      }
+    }
+    for (const LoadSums& t : sums) {
+      s += t.s;
+      s_elastic += t.s_elastic;
+      kcell += t.kcell;
+      kmax = std::max(kmax, t.kmax);
+      touching += t.touching;
+    }
   }
   Mat3 s_kinetic = Mat3::Zero();
   for (int q = 0; q < n; ++q) s_kinetic.noalias() += mass_[q] * u[q] * u[q].transpose();

@@ -43,6 +43,28 @@ class DemSolver {
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
   Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
   Vec3 cell_stiffness_ = Vec3::Zero();  // affine sum K_N (r_a n_a)^2 / L_a^2, N/m
+  // A touching pair's loads: total and elastic force on j, branch vector r, its term of the
+  // affine cell stiffness, moment arms times n x T, K_N.
+  struct PairLoad {
+    Vec3 force, elastic, branch, kcell;
+    Vec3 moment_a = Vec3::Zero(), moment_b = Vec3::Zero();  // set for mu > 0 only
+    double k_normal;
+  };
+  // Where add_load sums a pair's loads: grain arrays (the solver's own, or one thread's)
+  // and the cell sums.
+  struct LoadSums {
+    Vec3* force = nullptr;
+    Vec3* elastic = nullptr;
+    Vec3* moment = nullptr;
+    char* contact = nullptr;
+    Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
+    Vec3 kcell = Vec3::Zero();
+    double kmax = 0.0;
+    long touching = 0;
+  };
+  // Per-thread grain sums of the parallel force loop (DemOptions::threads > 1).
+  std::vector<std::vector<Vec3>> thread_force_, thread_elastic_, thread_moment_;
+  std::vector<std::vector<char>> thread_contact_;
   double k_normal_max_ = 0.0;
   long touching_ = 0;
 };

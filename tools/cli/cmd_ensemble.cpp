@@ -133,6 +133,11 @@ int run_sample(const EnsembleArgs& a, int k) {
   return kExitNotConverged;
 }
 
+int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+// Worker processes at a time.
+int worker_jobs(const EnsembleArgs& a) { return a.jobs > 0 ? a.jobs : cores(); }
+
 // The command line of one worker: this ensemble with --sample k.
 std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
   const PreparationOptions& p = a.prep;
@@ -154,7 +159,8 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--tol-force", num(d.criteria.tol_force), "--tol-energy", num(d.criteria.tol_energy),
       "--max-steps", std::to_string(d.max_steps), "--dt-fraction", num(d.time_step_fraction),
       "--skin", num(d.skin), "--cell-mass", num(d.cell_mass_factor),
-      "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds)};
+      "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds),
+      "--threads", std::to_string(a.cycle.dem.threads)};
   if (a.quiet) v.push_back("--quiet");
   return v;
 }
@@ -163,7 +169,7 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
 // DIR/sample-K/log.txt. Returns the worst exit status.
 int run_workers(const EnsembleArgs& a) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
-  const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = worker_jobs(a);
   std::map<pid_t, int> running;  // pid -> sample
   std::map<int, int> status;     // sample -> exit status
   int next = 0;
