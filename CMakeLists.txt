@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(GRANPACK_OPENMP "Parallel DEM force and integration loops with OpenMP (if found)" ON)
+option(GRANPACK_OPENMP "DEM pair loop in OpenMP threads (--threads), if OpenMP is found" ON)
 option(GRANPACK_BENCHMARKS "Build the Google Benchmark kernels in tools/bench" OFF)
 option(GRANPACK_TESTS "Build the doctest suite" ON)
 

@@ -136,17 +136,26 @@ TEST_CASE("dem: the threaded force loop gives the serial result to round-off, an
     start.velocity[k] = 0.05 * Vec3(uniform(), uniform(), uniform());
     start.angular_velocity[k] = 50.0 * Vec3(uniform(), uniform(), uniform());
   }
-  auto run = [&](int threads) {
+  // Under stress control, so that the stress sums (and the cell stiffness in its damping)
+  // drive the cell and any error in them moves every grain.
+  DemSummary summary[4];
+  auto run = [&](int threads, DemSummary& s) {
     Packing p = start;
     DemOptions o;
     o.pressure = 1e5;
-    o.cell_control = CellControl::Fixed;
     o.max_steps = 300;
     o.threads = threads;
-    DemSolver(o).run(p);
+    s = DemSolver(o).run(p);
     return p;
   };
-  const Packing serial = run(1), two = run(2), again = run(2), three = run(3);
+  const Packing serial = run(1, summary[0]), two = run(2, summary[1]),
+                again = run(2, summary[2]), three = run(3, summary[3]);
+  for (int r = 1; r < 4; ++r) {
+    CHECK(summary[r].residual.stress_error == rel(summary[0].residual.stress_error, 1e-8));
+    CHECK(summary[r].residual.max_force_residual ==
+          rel(summary[0].residual.max_force_residual, 1e-6));
+  }
+  for (int q = 0; q < 3; ++q) CHECK(two.cell.length[q] == rel(serial.cell.length[q], 1e-14));
   REQUIRE(serial.contacts.size() > 2 * static_cast<std::size_t>(serial.size()));
   CHECK(two.contacts.size() == serial.contacts.size());
   CHECK(three.contacts.size() == serial.contacts.size());

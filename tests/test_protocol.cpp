@@ -170,6 +170,8 @@ TEST_CASE("protocol: a preparation stopped by its step budget resumes from its s
     REQUIRE(r.summary.equilibrium());
     CHECK(r.stages == 1);
     CHECK(r.summary.steps > from->steps);  // the steps before the resume are counted
+    // It went on from the state: its own steps are those a whole run has left (~2/3).
+    CHECK(r.summary.steps - from->steps < 0.9 * whole.summary.steps);
     // Same trajectory up to round-off (summation order after the list rebuild): the
     // same loose packing, not the same bits.
     const StateReport a = analyze_state(whole.packing, 1e4), b = analyze_state(r.packing, 1e4);
@@ -194,7 +196,11 @@ TEST_CASE("protocol: C interrupted in its tap's recompression resumes there with
   stop.dem.progress_seconds = 1e-9;
   stop.dem.checkpoint_seconds = 1e-9;
   PreparationStage seen;
-  stop.checkpoint = [&](const PreparationResume& c) { seen = c.stage; };
+  bool start_seen = false;
+  stop.checkpoint = [&](const PreparationResume& c) {
+    seen = c.stage;
+    start_seen = start_seen || (c.stage.tap == 1 && c.stage.phase == PreparationStage::Phase::Start);
+  };
   stop.dem.interrupted = [&] { return seen.tap == 1; };
   Packing part = a.packing;
   DemSummary part_summary;
@@ -204,23 +210,71 @@ TEST_CASE("protocol: C interrupted in its tap's recompression resumes there with
   REQUIRE(part_summary.termination == Termination::Interrupted);
   CHECK(stage.tap == 1);
   CHECK(stage.phase == PreparationStage::Phase::Recompression);
+  CHECK(start_seen);  // the tap's start is a checkpoint of its own
 
   const PreparationResume from{part, stage, part_summary.steps, 0.0};
+  {  // A few steps only: the cell has not been dilated again (a tap moves it by 1e-3).
+    PreparationOptions few = o;
+    few.dem.max_steps = 10;
+    const PreparationResult r10 = prepare(few, &from);
+    CHECK(r10.stages == 1);
+    // Under I <= 1e-2 ten steps move the cell by ~5e-5 at most.
+    for (int q = 0; q < 3; ++q) {
+      MESSAGE("cell change in 10 steps ", r10.packing.cell.length[q] / from.packing.cell.length[q] - 1);
+      CHECK(r10.packing.cell.length[q] == rel(from.packing.cell.length[q], 1e-4));
+    }
+  }
   const PreparationResult r = prepare(o, &from);
   REQUIRE(r.summary.equilibrium());
   CHECK(r.stages == 1);  // the recompression only
   const StateReport w = analyze_state(whole, 1e4), b = analyze_state(r.packing, 1e4);
   MESSAGE("C phi ", w.phi, " / ", b.phi, "  z* ", w.z_star, " / ", b.z_star, "  steps ",
           whole_summary.steps, " / ", r.summary.steps);
-  // A second dilation would open every contact again and cost a whole recompression; the
-  // resumed tap ends on the uninterrupted one's state to the chaos of a few hundred steps.
+  // The resumed tap ends on the uninterrupted one's density (the rearrangement after the
+  // shake is chaotic: contacts and step counts differ).
   CHECK(std::abs(w.phi - b.phi) < 1e-3);
   CHECK(std::abs(w.z_star - b.z_star) < 0.3);
-  CHECK(r.summary.steps < 2 * whole_summary.steps);
 
   PreparationResume bad = from;
   bad.stage.tap = 2;
   CHECK_THROWS_AS(prepare(o, &bad), InputError);
   bad.stage.tap = 1;
   CHECK_THROWS_AS(prepare(small(Protocol::D, 1e4, 100, 5), &bad), InputError);
+}
+
+TEST_CASE("protocol: C interrupted in its free agitation resumes the agitation where it stopped") {
+  PreparationOptions o = small(Protocol::C, 1e4, 100, 5);
+  o.vibration.agitation_time = 3.0;  // in sqrt(m/(aP)): a few hundred free steps
+  PreparationResult a = prepare(small(Protocol::A, 1e4, 100, 5));
+  REQUIRE(a.summary.equilibrium());
+  Packing whole = a.packing;
+  DemSummary whole_summary;
+  PreparationStage whole_stage;
+  whole_stage.tap = 1;
+  REQUIRE(vibrate(whole, o, whole_summary, &whole_stage) == 1);
+  REQUIRE(whole_summary.equilibrium());
+  const long agitation_steps = whole_stage.agitation_steps;
+  REQUIRE(agitation_steps > 100);
+
+  PreparationOptions stop = o;
+  stop.dem.progress_seconds = 1e-9;
+  stop.dem.checkpoint_seconds = 1e-9;
+  PreparationStage seen;
+  stop.checkpoint = [&](const PreparationResume& c) { seen = c.stage; };
+  stop.dem.interrupted = [&] { return seen.phase == PreparationStage::Phase::Agitation; };
+  Packing part = a.packing;
+  DemSummary part_summary;
+  PreparationStage stage;
+  stage.tap = 1;
+  vibrate(part, stop, part_summary, &stage);
+  REQUIRE(part_summary.termination == Termination::Interrupted);
+  REQUIRE(stage.phase == PreparationStage::Phase::Agitation);
+  CHECK(stage.agitation_steps > 0);
+  CHECK(stage.agitation_steps < agitation_steps);
+
+  const PreparationResume from{part, stage, part_summary.steps, 0.0};
+  const PreparationResult r = prepare(o, &from);
+  REQUIRE(r.summary.equilibrium());
+  CHECK(r.stage.agitation_steps == agitation_steps);  // the rest of the agitation, no more
+  CHECK(r.stages == 1);
 }

@@ -74,9 +74,13 @@ void write_state(const Packing& packing, const std::string& path) {
   }
   if (!text) throw InputError("cannot write " + path + ": formatting failed");
 
+  write_text_atomic(path, text.str());
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   bool created = false;
-  int err = write_synced(tmp, text.str(), &created);
+  int err = write_synced(tmp, text, &created);
   if (err != 0) {
     if (created) std::remove(tmp.c_str());
     throw InputError("cannot write " + path + ": " + errno_text(err) +

@@ -24,4 +24,8 @@ Packing read_state(const std::string& path);
 // "cannot write PATH: reason" is thrown.
 void write_state(const Packing& packing, const std::string& path);
 
+// Writes `text` to `path` the same way (temporary in the same directory, synced, renamed):
+// a reader sees the old file or the whole new one, also after a crash or a power cut.
+void write_text_atomic(const std::string& path, const std::string& text);
+
 }  // namespace granpack

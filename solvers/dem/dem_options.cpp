@@ -16,7 +16,7 @@ void DemOptions::validate() const {
   require_range("cell_mass_factor", cell_mass_factor, 0.0, INFINITY, false);
   require_range("cell_damping", cell_damping, 0.0, INFINITY, true);
   require_range("check_interval", check_interval, 1.0, 1e6, true);
-  require_range("threads", threads, 0.0, 4096.0, true);
+  require_range("threads", threads, 0.0, 1024.0 + 1e-9, true);
   require_range("progress_seconds", progress_seconds, 0.0, INFINITY, false);
   require_range("checkpoint_seconds", checkpoint_seconds, 0.0, INFINITY, false);
 }

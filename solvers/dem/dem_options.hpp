@@ -52,10 +52,11 @@ struct DemOptions {
   bool quench_free_grains = true;
   // Steps between equilibrium checks (each check is O(n)).
   int check_interval = 10;
-  // Threads of the force loop (OpenMP; without it 1); 0 = one per core. Each thread sums
-  // its share of the pairs into its own grain arrays, which are then added per grain: the
-  // same count gives the same bits on every run, another count another round-off. 1 is
-  // the serial loop (pair order). Measured: 1.3x on 2 cores, n = 4000 (docs/performance.md).
+  // Threads of the pair loop (OpenMP; a build without it runs 1); 0 = one per core. Each
+  // thread sums its share of the pairs into its own grain arrays, which are then added per
+  // grain: the same count gives the same bits on every run, another count another
+  // round-off. 1 is the serial loop (pair order). Measured on 2 cores, n = 4000: 1.2x
+  // (mu = 0.3) to 1.6x (mu = 0) (docs/performance.md). Range [0, 1024].
   int threads = 1;
   // Progress callback, called at most every progress_seconds of wall time (empty: none).
   std::function<void(const DemProgress&)> progress;
@@ -66,9 +67,9 @@ struct DemOptions {
   // target pressure set: what run() leaves) and the step count, at most every
   // checkpoint_seconds of wall time (empty: none). A run killed outright (SIGKILL, a
   // batch system's time limit, a power cut) can go on from the last copy: run() started
-  // on it continues the trajectory (velocities, cell strain rate and tangential history
-  // are all in the state; only the summation order after the neighbour-list rebuild
-  // differs, at round-off).
+  // on it continues the trajectory to the integrator's accuracy (velocities, cell strain
+  // rate and tangential history are in the state; the first half kick uses viscous forces
+  // at v(n+1) instead of v(n+1/2), an O(dt) difference, and positions are wrapped).
   std::function<void(const Packing&, long step)> checkpoint;
   double checkpoint_seconds = 300.0;
 

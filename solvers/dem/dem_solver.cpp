@@ -15,7 +15,11 @@ namespace granpack {
 
 DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
   opt_.validate();
+#ifdef _OPENMP
   if (opt_.threads == 0) opt_.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+#else
+  opt_.threads = 1;  // built without OpenMP: the serial loop
+#endif
 }
 
 void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
@@ -127,13 +131,16 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
       thread_elastic_.resize(threads);
       thread_moment_.resize(threads);
       thread_contact_.resize(threads);
+      thread_sums_.resize(threads);
     }
-    std::vector<LoadSums> sums(threads);
     const long npl = static_cast<long>(np);
+    int team = 1;  // the threads OpenMP gives (OMP_THREAD_LIMIT etc. may give fewer)
 #pragma omp parallel num_threads(threads)
     {
 #ifdef _OPENMP
       const int id = omp_get_thread_num();
+#pragma omp single
+      team = omp_get_num_threads();  // implicit barrier: every thread sees it below
 #else
       const int id = 0;
 #endif
@@ -141,17 +148,18 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
       thread_moment_[id].assign(frictional ? n : 0, Vec3::Zero());
       thread_elastic_[id].assign(elastic_loads ? n : 0, Vec3::Zero());
       thread_contact_[id].assign(n, 0);
-      // On this thread's stack (sums[id] side by side would share cache lines).
+      // On this thread's stack (the sums of several threads side by side in memory would
+      // share cache lines: measured 0.7x).
       LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
                  thread_moment_[id].data(), thread_contact_[id].data()};
       PairLoad l;
 #pragma omp for schedule(static)
       for (long k = 0; k < npl; ++k)
         if (pair_load(static_cast<std::size_t>(k), l)) add_load(t, static_cast<std::size_t>(k), l);
-      sums[id] = t;
+      thread_sums_[id] = t;
 #pragma omp for schedule(static)
       for (int q = 0; q < n; ++q) {
-        for (int th = 0; th < threads; ++th) {
+        for (int th = 0; th < team; ++th) {
           force_[q] += thread_force_[th][q];
           in_contact_[q] |= thread_contact_[th][q];
           if (frictional) moment_[q] += thread_moment_[th][q];
@@ -159,7 +167,8 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
         }
       }
     }
-    for (const LoadSums& t : sums) {
+    for (int th = 0; th < team; ++th) {
+      const LoadSums& t = thread_sums_[th];
       s += t.s;
       s_elastic += t.s_elastic;
       kcell += t.kcell;
@@ -177,6 +186,12 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   for (int a = 0; a < 3; ++a) cell_stiffness_[a] = kcell[a] / (p.cell.length[a] * p.cell.length[a]);
   k_normal_max_ = kmax;
   touching_ = touching;
+}
+
+void DemSolver::export_state(Packing& p) const {
+  for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
+  pairs_.store_history(p.contacts);
+  p.pressure = opt_.pressure;
 }
 
 bool DemSolver::static_criteria_met(const EquilibriumReport& r) const {
@@ -360,17 +375,14 @@ DemSummary DemSolver::run(Packing& p) {
           std::chrono::duration<double>(now - last_checkpoint).count() >= opt_.checkpoint_seconds) {
         last_checkpoint = now;
         Packing copy = p;
-        for (int k = 0; k < n; ++k) copy.position[k] = copy.cell.wrap(copy.position[k]);
-        pairs_.store_history(copy.contacts);
-        copy.pressure = P;
+        export_state(copy);
         opt_.checkpoint(copy, step);
       }
     }
   }
   for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
   compute_forces(p, 0.0, true);  // loads of the final state (a zero step: history unchanged)
-  pairs_.store_history(p.contacts);
-  p.pressure = P;
+  export_state(p);
   sum.residual = check(p);
   if (sum.termination == Termination::Converged && !sum.residual.equilibrium)
     sum.termination = Termination::NoConvergence;

@@ -34,6 +34,9 @@ class DemSolver {
   EquilibriumReport check(const Packing& p) const;
   bool static_criteria_met(const EquilibriumReport& r) const;
   long quench_free_grains(Packing& p);
+  // What run() leaves in a packing: positions wrapped, contact history stored, the
+  // target pressure set (the final state and every checkpoint copy).
+  void export_state(Packing& p) const;
 
   DemOptions opt_;
   PairList pairs_;
@@ -65,6 +68,7 @@ class DemSolver {
   // Per-thread grain sums of the parallel force loop (DemOptions::threads > 1).
   std::vector<std::vector<Vec3>> thread_force_, thread_elastic_, thread_moment_;
   std::vector<std::vector<char>> thread_contact_;
+  std::vector<LoadSums> thread_sums_;
   double k_normal_max_ = 0.0;
   long touching_ = 0;
 };

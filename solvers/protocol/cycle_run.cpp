@@ -102,27 +102,6 @@ std::string file_digest(const std::string& path) {
   return hex;
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError("cannot write " + tmp);
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError("cannot write " + path + ": " + ec.message());
-  }
-}
-
 nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
   const DemOptions& d = o.dem;
   return {{"input_digest", digest},

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "io/state_io.hpp"  // write_text_atomic
 #include "protocol/pressure_cycle.hpp"
 
 namespace granpack {
@@ -67,7 +68,5 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
 // 64-bit FNV-1a of a file's bytes as 16 hex digits (throws InputError if unreadable).
 std::string file_digest(const std::string& path);
 
-// Writes `text` to `path` atomically (temporary file in the same directory + rename).
-void write_text_atomic(const std::string& path, const std::string& text);
 
 }  // namespace granpack

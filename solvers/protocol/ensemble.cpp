@@ -105,10 +105,14 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
     const fs::path pj = sd / "prepare.json";
     if (fs::exists(pj)) {
       const nlohmann::json j = read_json_file(pj.string());
-      const nlohmann::json& r = j.contains("report") ? j["report"] : j;
-      for (const auto& k : prepare_stat_keys())
-        if (r.contains(k) && r[k].is_number()) prep[k].push_back(r[k].get<double>());
-      ++agg.prepared;
+      // Only equilibrium states count (a sample still preparing writes "running" records,
+      // an unfinished one another termination); records without one are of old builds.
+      if (j.is_object() && j.value("termination", nlohmann::json("converged")) == "converged") {
+        const nlohmann::json& r = j.contains("report") ? j["report"] : j;
+        for (const auto& k : prepare_stat_keys())
+          if (r.contains(k) && r[k].is_number()) prep[k].push_back(r[k].get<double>());
+        ++agg.prepared;
+      }
     }
     const fs::path csv = sd / "cycle.csv";
     if (!fs::exists(csv)) continue;

@@ -181,6 +181,9 @@ int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary,
   for (;;) {
     p.material.friction = v.friction;
     if (stage.phase == Phase::Start) {
+      // A tap boundary: the equilibrium this tap shakes, so that a kill during a short tap
+      // (no timed checkpoint yet) loses at most this tap.
+      if (o.checkpoint) o.checkpoint(PreparationResume{p, stage, summary.steps, summary.wall_seconds});
       dilate_and_agitate(p, v.dilation, v.agitation, o.pressure,
                          o.gas.seed * 0x9E3779B97F4A7C15ULL + 1000003ULL * stage.tap);
       stage.phase = agitation_steps > 0 ? Phase::Agitation : Phase::Recompression;

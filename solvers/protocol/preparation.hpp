@@ -90,9 +90,10 @@ struct PreparationOptions {
   VibrationOptions vibration;  // protocol C
   DemOptions dem;        // criteria, step budget, progress; pressure/inertia set from above
                          // (the step budget applies to each relaxation, also a resumed one)
-  // Called every dem.checkpoint_seconds of wall time with the state and the stage it is
-  // in, and the steps and wall time of the whole preparation so far: what prepare() needs
-  // to resume (empty: none). dem.checkpoint is ignored (this one replaces it).
+  // Called with the state, the stage it is in, and the steps and wall time of the whole
+  // preparation so far — what prepare() needs to resume (empty: none): at most every
+  // dem.checkpoint_seconds of each relaxation, and at the start of every tap of C (phase
+  // Start, the equilibrium to be shaken). dem.checkpoint is ignored (this one replaces it).
   std::function<void(const PreparationResume&)> checkpoint;
   void validate() const;
 };

@@ -18,9 +18,10 @@ set -e
 grep -q '"termination": "no_convergence"' "$T/d.gps.resume.json" || fail "record: $(cat "$T/d.gps.resume.json")"
 grep -q '"phase": "recompression"' "$T/d.gps.resume.json" || fail "record has no stage"
 "$GP" "${PREP[@]}" --seed 4 > "$T/b.json" 2> "$T/b.err" || fail "resume: $(cat "$T/b.err")"
-grep -q "resuming from $T/d.gps (tap 0, recompression, 4000 DEM steps done)" "$T/b.err" \
+grep -q "resuming the preparation recorded in $T/d.gps.resume.json (tap 0, recompression, 4000 DEM steps done)" "$T/b.err" \
   || fail "no resume line: $(cat "$T/b.err")"
 [ ! -e "$T/d.gps.resume.json" ] || fail "record left after convergence"
+[ ! -e "$T/d.gps.resume-a.gps" ] && [ ! -e "$T/d.gps.resume-b.gps" ] || fail "checkpoint slots left"
 python3 - "$T/b.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -31,7 +32,7 @@ PY
 # 2. Other parameters: a record that does not match is not resumed.
 "$GP" "${PREP[@]}" --seed 4 --max-steps 4000 > /dev/null 2>&1 || true
 "$GP" "${PREP[@]}" --seed 9 > /dev/null 2> "$T/c.err" || fail "new seed: $(cat "$T/c.err")"
-grep -q "starting over: .*d.gps.resume.json records an unfinished preparation that cannot be resumed (other parameters)" "$T/c.err" \
+grep -q "starting over: .*d.gps.resume.json records a preparation that cannot be resumed (other parameters)" "$T/c.err" \
   || fail "no starting-over line: $(cat "$T/c.err")"
 
 # 3. SIGKILL after a checkpoint: the record says "running"; the rerun resumes from it.
@@ -46,7 +47,7 @@ wait $pid 2> /dev/null || true
 grep -q '"termination": "running"' "$T/k.gps.resume.json" || fail "no checkpoint record"
 "$GP" prepare --protocol D --n 300 --seed 6 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.3 \
   --json > "$T/k.json" 2> "$T/k.err" || fail "resume after kill: $(cat "$T/k.err")"
-grep -q "resuming from" "$T/k.err" || fail "no resume after kill: $(cat "$T/k.err")"
+grep -q "resuming the preparation" "$T/k.err" || fail "no resume after kill: $(cat "$T/k.err")"
 grep -q '"equilibrium": true' "$T/k.json" || fail "not in equilibrium after the resume"
 
 # 4. ensemble --sample: an unfinished preparation resumes from its sample folder.
@@ -57,8 +58,25 @@ set -e
 [ $rc -eq 3 ] || fail "ensemble budget: exit $rc: $(cat "$T/e1.err")"
 [ -s "$T/ens/sample-0/initial-unfinished.gps" ] || fail "no initial-unfinished.gps"
 "$GP" "${ENS[@]}" > /dev/null 2> "$T/e2.err" || fail "ensemble resume: $(cat "$T/e2.err")"
-grep -q "sample-0 prepare D: resuming from" "$T/e2.err" || fail "ensemble: $(cat "$T/e2.err")"
+grep -q "sample-0 prepare D: resuming the preparation recorded in" "$T/e2.err" || fail "ensemble: $(cat "$T/e2.err")"
 [ -s "$T/ens/sample-0/initial.gps" ] || fail "no initial.gps"
 [ ! -e "$T/ens/sample-0/initial-unfinished.gps" ] || fail "initial-unfinished.gps left"
 grep -q '"termination": "converged"' "$T/ens/sample-0/prepare.json" || fail "prepare.json"
+
+# 5. A record of an older build (no stage, no state slot) resumes from initial-unfinished.gps;
+#    a sample still preparing does not count as prepared in the aggregate.
+ENS1=(ensemble --protocol D --n 80 --seed 3 --pressure 1e4 --pmax 1e4 --sample 1 --out "$T/ens")
+"$GP" "${ENS1[@]}" --max-steps 4000 > /dev/null 2>&1 || true
+python3 - "$T/ens/sample-1/prepare.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for k in ("stage", "state"):
+    j.pop(k)
+json.dump(j, open(sys.argv[1], "w"))
+PY
+"$GP" aggregate "$T/ens" > "$T/agg.out"
+grep -q "1 samples\{0,1\} with a cycle table (1 complete), 1 prepared;" "$T/agg.out" || fail "an unfinished sample counted as prepared: $(cat "$T/agg.out")"
+"$GP" "${ENS1[@]}" > /dev/null 2> "$T/e3.err" || fail "old record: $(cat "$T/e3.err")"
+grep -q "resuming the preparation recorded in .*(tap 0, recompression, 4000 DEM steps done)" "$T/e3.err" \
+  || fail "old record not resumed: $(cat "$T/e3.err")"
 echo "prepare_resume: ok"

@@ -75,37 +75,23 @@ int run_sample(const EnsembleArgs& a, int k) {
   const nlohmann::json params = prepare_parameters(a, seed);
   const PreparationFiles files{dir / "initial.gps", dir / "initial-unfinished.gps",
                                dir / "prepare.json"};
-  bool prepared = false;
-  std::optional<PreparationResume> resume;
   const std::string label = sample_dir_name(k) + " prepare " + a.protocol;
-  if (fs::exists(files.record)) {
-    const nlohmann::json old = read_json_file(files.record.string());
-    if (old["parameters"] != params)
-      throw InputError(dir.string() + " was prepared with other parameters (" +
-                       old["parameters"].dump() + " there, " + params.dump() +
-                       " now): use another --out");
-    prepared = fs::exists(files.state) && old.value("termination", "") == "converged";
-    std::string why;
-    if (!prepared) resume = resume_point(old, files, a.protocol, &why);
-    if (!prepared && !resume && !a.quiet)
-      std::fprintf(stderr, "%s: starting over: the unfinished preparation cannot be resumed (%s)\n",
-                   label.c_str(), why.c_str());
-  }
-  if (!prepared) {
-    PreparationOptions prep = a.prep;
-    prep.protocol = protocol_from_string(a.protocol);
-    prep.gas.seed = seed;
-    prep.inertia_max = a.prep_imax;
-    prep.dem = a.cycle.dem;
-    const PreparationResult r = run_recorded_preparation(prep, params, files,
-                                                         resume ? &*resume : nullptr, label,
-                                                         a.quiet);
+  PreparationOptions prep = a.prep;
+  prep.protocol = protocol_from_string(a.protocol);
+  prep.gas.seed = seed;
+  prep.inertia_max = a.prep_imax;
+  prep.dem = a.cycle.dem;
+  const RecordCheck rc = check_record(files, params, prep, true, label, a.quiet);
+  if (!rc.converged) {
+    const PreparationResult r = run_recorded_preparation(
+        prep, params, files, rc.resume ? &*rc.resume : nullptr, true, label, a.quiet);
     if (!r.summary.equilibrium()) {
       std::fprintf(stderr, "%s: preparation: %s\n", dir.c_str(), r.summary.message.c_str());
       return r.summary.termination == Termination::Interrupted ? kExitInterrupted
                                                                : kExitNotConverged;
     }
-    fs::remove(files.unfinished);
+    std::error_code ec;
+    fs::remove(files.unfinished, ec);
   }
 
   CycleRunOptions run;
@@ -135,8 +121,13 @@ int run_sample(const EnsembleArgs& a, int k) {
 
 int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-// Worker processes at a time.
+// Worker processes at a time, and the DEM threads of each (--threads 0: the cores shared
+// among the workers that run at once).
 int worker_jobs(const EnsembleArgs& a) { return a.jobs > 0 ? a.jobs : cores(); }
+int worker_threads(const EnsembleArgs& a) {
+  if (a.cycle.dem.threads > 0) return a.cycle.dem.threads;
+  return std::max(1, cores() / std::max(1, std::min(worker_jobs(a), a.samples)));
+}
 
 // The command line of one worker: this ensemble with --sample k.
 std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
@@ -160,7 +151,7 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--max-steps", std::to_string(d.max_steps), "--dt-fraction", num(d.time_step_fraction),
       "--skin", num(d.skin), "--cell-mass", num(d.cell_mass_factor),
       "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds),
-      "--threads", std::to_string(a.cycle.dem.threads)};
+      "--threads", std::to_string(worker_threads(a))};
   if (a.quiet) v.push_back("--quiet");
   return v;
 }

@@ -119,21 +119,10 @@ Command add_prepare(CLI::App& app) {
     prep.inertia_max = prep.dem.inertia_max;
     const PreparationFiles files{args->output, args->output, args->output + ".resume.json"};
     const nlohmann::json params = parameters(*args, prep);
-    std::optional<PreparationResume> resume;
     const std::string label = "prepare " + args->protocol;
-    if (fs::exists(files.record)) {
-      const nlohmann::json old = read_json_file(files.record.string());
-      std::string why = "other parameters";
-      if (old.value("parameters", nlohmann::json()) == params)
-        resume = resume_point(old, files, args->protocol, &why);
-      if (!resume && !args->quiet)
-        std::fprintf(stderr, "%s: starting over: %s records an unfinished preparation that "
-                     "cannot be resumed (%s)\n", label.c_str(), files.record.c_str(), why.c_str());
-    }
-    const PreparationResult r = run_recorded_preparation(prep, params, files,
-                                                         resume ? &*resume : nullptr, label,
-                                                         args->quiet);
-    if (r.summary.equilibrium()) fs::remove(files.record);
+    const RecordCheck rc = check_record(files, params, prep, false, label, args->quiet);
+    const PreparationResult r = run_recorded_preparation(
+        prep, params, files, rc.resume ? &*rc.resume : nullptr, false, label, args->quiet);
     const StateReport rep = analyze_state(r.packing, prep.pressure, {}, &r.summary.residual);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     print_result(rep, &r.summary, args->json, wall);

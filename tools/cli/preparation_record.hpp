@@ -4,7 +4,13 @@
 // kept; prepare: OUT.resume.json, removed once the preparation has converged). It holds
 // the parameters, how the run ended ("termination": converged, no_convergence,
 // interrupted, numerical_failure, or "running" at a checkpoint), the stage it stands in,
-// the DEM steps and wall time so far and, at the end, the state's report.
+// the DEM steps and wall time so far, the checkpoint state it belongs to ("state") and, at
+// the end, the state's report.
+//
+// Checkpoint states alternate between two native files beside the record (RECORD-a.gps,
+// RECORD-b.gps, RECORD = the record's path without ".json"): the new state goes to the
+// slot the current record does not name, then the record is replaced, so a kill between
+// the two writes leaves the old record with its own, intact state.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -17,26 +23,37 @@ namespace granpack::cli {
 
 struct PreparationFiles {
   std::filesystem::path state;       // written when the preparation has converged
-  std::filesystem::path unfinished;  // the last state of an unfinished one (may be `state`)
+  std::filesystem::path unfinished;  // the user's copy of the last unfinished state (any
+                                     // format; may be `state`)
   std::filesystem::path record;      // the JSON record
+  std::filesystem::path slot(int k) const;  // checkpoint state k = 0, 1
 };
 
 nlohmann::json to_json(const PreparationStage& stage);
 
-// The resume point a record offers: its unfinished state, stage and cost. Empty when the
-// record is finished, its state file is missing, or it predates stages and the protocol
-// has more than one (C); `why` then says which. Throws InputError on a malformed record.
-std::optional<PreparationResume> resume_point(const nlohmann::json& record,
-                                              const PreparationFiles& files,
-                                              const std::string& protocol, std::string* why);
+// What an existing record means for a run with `params`: converged (the state is there
+// to reuse), a resume point, or neither (no record; finished unusably; other parameters).
+// With other parameters, refuse_other_parameters throws InputError naming both sets;
+// otherwise the run starts over. Unless quiet, says on stderr why a record is not resumed.
+// Malformed records throw InputError naming the file.
+struct RecordCheck {
+  bool converged = false;
+  std::optional<PreparationResume> resume;
+};
+RecordCheck check_record(const PreparationFiles& files, const nlohmann::json& params,
+                         const PreparationOptions& options, bool refuse_other_parameters,
+                         const std::string& label, bool quiet);
 
 // Runs the preparation (resumed from `from` when given) with progress lines labelled
-// `label`, writing the record and the unfinished state every prep.dem.checkpoint_seconds
-// and at the end (converged: the state to files.state).
+// `label`, writing a checkpoint (state slot + record) every prep.dem.checkpoint_seconds
+// and at every tap of C, and at the end the state (converged: files.state; else
+// files.unfinished and a slot) and the record. keep_converged_record = false removes the
+// record and the slots once the state is in equilibrium.
 PreparationResult run_recorded_preparation(const PreparationOptions& prep,
                                            const nlohmann::json& params,
                                            const PreparationFiles& files,
                                            const PreparationResume* from,
+                                           bool keep_converged_record,
                                            const std::string& label, bool quiet);
 
 }  // namespace granpack::cli

@@ -32,7 +32,7 @@ void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax) {
                   "Threads of the DEM force loop (0: one per core). The same count gives the "
                   "same bits on every run; another count changes the round-off (and so, over "
                   "a long chaotic trajectory, the state), hence the default 1")
-      ->capture_default_str()->check(CLI::Range(0, 4096));
+      ->capture_default_str()->check(CLI::Range(0, 1024));
   sub->add_option("--cell-damping", dem.cell_damping,
                   "Cell damping, fraction of critical for the affine stiffness")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
