@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "analysis/state_report.hpp"
 #include "approx.hpp"
@@ -43,6 +45,30 @@ Prepared summarise(const PreparationResult& r, Protocol protocol, double pressur
 
 Prepared prepare_small(Protocol protocol, double pressure) {
   return summarise(prepare(small(protocol, pressure)), protocol, pressure);
+}
+
+// Tap 1 of `o` on the A state `a`, interrupted at the first progress poll after the
+// checkpoint callback has seen a stage for which `stop_at` holds (progress and checkpoints
+// at every check interval); every stage seen goes to `seen` too. The resume point it left.
+PreparationResume interrupted_tap(const Packing& a, const PreparationOptions& o,
+                                  const std::function<bool(const PreparationStage&)>& stop_at,
+                                  std::vector<PreparationStage>* seen = nullptr) {
+  PreparationOptions stop = o;
+  stop.dem.progress_seconds = 1e-9;
+  stop.dem.checkpoint_seconds = 1e-9;
+  bool hit = false;
+  stop.checkpoint = [&](const PreparationResume& c) {
+    hit = hit || stop_at(c.stage);
+    if (seen) seen->push_back(c.stage);
+  };
+  stop.dem.interrupted = [&] { return hit; };
+  PreparationResume r{a, {}, 0, 0.0};
+  r.stage.tap = 1;
+  DemSummary summary;
+  vibrate(r.packing, stop, summary, &r.stage);
+  REQUIRE(summary.termination == Termination::Interrupted);
+  r.steps = summary.steps;
+  return r;
 }
 
 }  // namespace
@@ -191,28 +217,16 @@ TEST_CASE("protocol: C interrupted in its tap's recompression resumes there with
   REQUIRE(vibrate(whole, o, whole_summary) == 1);
   REQUIRE(whole_summary.equilibrium());
 
-  // Interrupt at the first progress report of tap 1 (progress is polled every check).
-  PreparationOptions stop = o;
-  stop.dem.progress_seconds = 1e-9;
-  stop.dem.checkpoint_seconds = 1e-9;
-  PreparationStage seen;
-  bool start_seen = false;
-  stop.checkpoint = [&](const PreparationResume& c) {
-    seen = c.stage;
-    start_seen = start_seen || (c.stage.tap == 1 && c.stage.phase == PreparationStage::Phase::Start);
-  };
-  stop.dem.interrupted = [&] { return seen.tap == 1; };
-  Packing part = a.packing;
-  DemSummary part_summary;
-  PreparationStage stage;
-  stage.tap = 1;
-  vibrate(part, stop, part_summary, &stage);
-  REQUIRE(part_summary.termination == Termination::Interrupted);
-  CHECK(stage.tap == 1);
-  CHECK(stage.phase == PreparationStage::Phase::Recompression);
-  CHECK(start_seen);  // the tap's start is a checkpoint of its own
+  // Interrupted at the first poll of tap 1's recompression.
+  std::vector<PreparationStage> seen;
+  const PreparationResume from =
+      interrupted_tap(a.packing, o, [](const PreparationStage& st) { return st.tap == 1; }, &seen);
+  CHECK(from.stage.tap == 1);
+  CHECK(from.stage.phase == PreparationStage::Phase::Recompression);
+  REQUIRE(!seen.empty());  // the tap's start is a checkpoint of its own
+  CHECK(seen.front().tap == 1);
+  CHECK(seen.front().phase == PreparationStage::Phase::Start);
 
-  const PreparationResume from{part, stage, part_summary.steps, 0.0};
   {  // A few steps only: the cell has not been dilated again (a tap moves it by 1e-3).
     PreparationOptions few = o;
     few.dem.max_steps = 10;
@@ -256,23 +270,13 @@ TEST_CASE("protocol: C interrupted in its free agitation resumes the agitation w
   const long agitation_steps = whole_stage.agitation_steps;
   REQUIRE(agitation_steps > 100);
 
-  PreparationOptions stop = o;
-  stop.dem.progress_seconds = 1e-9;
-  stop.dem.checkpoint_seconds = 1e-9;
-  PreparationStage seen;
-  stop.checkpoint = [&](const PreparationResume& c) { seen = c.stage; };
-  stop.dem.interrupted = [&] { return seen.phase == PreparationStage::Phase::Agitation; };
-  Packing part = a.packing;
-  DemSummary part_summary;
-  PreparationStage stage;
-  stage.tap = 1;
-  vibrate(part, stop, part_summary, &stage);
-  REQUIRE(part_summary.termination == Termination::Interrupted);
-  REQUIRE(stage.phase == PreparationStage::Phase::Agitation);
-  CHECK(stage.agitation_steps > 0);
-  CHECK(stage.agitation_steps < agitation_steps);
+  const PreparationResume from = interrupted_tap(a.packing, o, [](const PreparationStage& st) {
+    return st.phase == PreparationStage::Phase::Agitation;
+  });
+  REQUIRE(from.stage.phase == PreparationStage::Phase::Agitation);
+  CHECK(from.stage.agitation_steps > 0);
+  CHECK(from.stage.agitation_steps < agitation_steps);
 
-  const PreparationResume from{part, stage, part_summary.steps, 0.0};
   const PreparationResult r = prepare(o, &from);
   REQUIRE(r.summary.equilibrium());
   CHECK(r.stage.agitation_steps == agitation_steps);  // the rest of the agitation, no more
