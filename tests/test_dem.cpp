@@ -172,6 +172,11 @@ TEST_CASE("dem: the threaded force loop gives the serial result to round-off, an
                 two.angular_velocity[k] == again.angular_velocity[k];
   }
   MESSAGE("threads vs serial after 300 steps: |dx| ", dx / a, " a, |dv| ", dv / vmax, " v_max");
+#ifdef _OPENMP
+  // The threaded path really ran: its per-thread sums associate differently, which over
+  // 300 steps of a jostled packing leaves the serial bits somewhere.
+  CHECK(dx + dv > 0.0);
+#endif
   CHECK(dx < 1e-12 * a);
   CHECK(dv < 1e-9 * vmax);
   CHECK(same_bits);

@@ -167,10 +167,11 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
         MinimizeOptions m = minimize_options(o);
         m.tol_force = std::max(a.minimizer_tol, o.newton.tol_force);
         m.max_seconds = a.minimizer_seconds;
-        // A budget, so that a step L-BFGS cannot take from the input state (A0, n = 4000,
-        // 31.6 -> 100 kPa: 0.08 after 26 000 evaluations) falls back to the DEM path soon:
-        // where it works it needs ~1.5 n (5 700 evaluations at n = 4000, 8 500 to its stall;
-        // FIRE after it 1 300 steps).
+        // A budget, so that a step that sets off a long rearrangement (A0, n = 4000,
+        // 31.6 -> 100 kPa: L-BFGS converges only after 46 819 evaluations, 12 n, no cheaper
+        // than DEM there; docs/solvers.md) goes to the DEM path soon: a step without one
+        // needs ~1.5 n (5 700 evaluations at n = 4000, 8 500 to its stall; FIRE after it
+        // 1 300 steps).
         m.max_iterations = std::min<long>(m.max_iterations,
                                           std::max<long>(2000, kFirstStageBudget * packing.size()));
         MinimizeSummary fs = minimize_enthalpy(packing, m, MinimizerKind::Lbfgs);
