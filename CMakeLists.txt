@@ -56,6 +56,10 @@ if(GRANPACK_OPENMP)
   find_package(OpenMP)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(granpack_solvers PUBLIC OpenMP::OpenMP_CXX)
+    # OpenMP is for the DEM pair loop only: Eigen would otherwise thread its dense
+    # products (the Newton solver's Schur complements) with one thread per core, which
+    # changes the round-off, and so the bits, from one machine to another.
+    target_compile_definitions(granpack_solvers PUBLIC EIGEN_DONT_PARALLELIZE)
   endif()
 endif()
 

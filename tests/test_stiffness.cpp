@@ -143,6 +143,36 @@ TEST_CASE("stiffness: the geometric term -N/d (I - n n) is resolved by the finit
   CHECK((Kgfd - kn - geo).cwiseAbs().maxCoeff() < 0.05 * geo.cwiseAbs().maxCoeff());
 }
 
+TEST_CASE("stiffness: the in-place assembly follows a contact that opens and closes again") {
+  // K~ is written into a fixed pattern (stiffness_pattern.hpp) rebuilt when the contact
+  // set changes: after each change it must equal the finite differences and a fresh
+  // model's assembly at the same configuration.
+  Packing p = jittered_lattice(0.0, 5);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  const int all = m.touching();
+  REQUIRE(all == 6 * p.size());
+  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();  // a nearest-neighbour direction
+  for (double shift : {1.5, 0.0}) {  // open the contact opposite to dir, then close it
+    CAPTURE(shift);
+    p.position[0] += (shift == 0.0 ? -1.5 : 1.5) * overlap_of(p) * dir;
+    m.evaluate(p, true);
+    CHECK(m.touching() == (shift == 0.0 ? all : all - 1));
+    const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+    NetworkModel fresh(p, kPressure, 0.1);
+    fresh.begin_increment(p);
+    fresh.evaluate(p, true);
+    const Eigen::MatrixXd Kfresh = Eigen::MatrixXd(fresh.stiffness());
+    REQUIRE(Kfresh.rows() == K.rows());
+    CHECK((K - Kfresh).cwiseAbs().maxCoeff() <= 1e-12 * Kfresh.cwiseAbs().maxCoeff());
+    const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
+    std::vector<int> dofs(m.dofs());
+    for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
+    CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
+  }
+}
+
 TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations match finite differences") {
   // K_T scaling s = min(1, sqrt(h/h0)) has a kink at h = h0 (as in the DEM law): the
   // second increment adds an affine compression (s = 1) or expansion (s < 1) large

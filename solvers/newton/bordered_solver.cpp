@@ -11,7 +11,9 @@ namespace {
 struct Border {
   Eigen::MatrixXd B, C;
   Eigen::Matrix3d D;
-  explicit Border(const SparseMatrix& K) {
+  Border() = default;
+  explicit Border(const SparseMatrix& K) { set(K); }
+  void set(const SparseMatrix& K) {
     const int m = static_cast<int>(K.rows()) - 3;
     B = Eigen::MatrixXd(K.block(0, m, m, 3));
     C = Eigen::MatrixXd(K.block(m, 0, 3, m));
@@ -50,7 +52,13 @@ struct SchurSolve {
 
 }  // namespace
 
-struct BorderedSolver::Schur : SchurSolve {};
+// The preconditioner of the unsymmetric solves: the bordered matrix at factorisation
+// time (its cell blocks with it), kept as it is while the factor is reused: a
+// preconditioner need only be close to K, and recomputing A^-1 B for the current cell
+// blocks would cost three triangular solves per Newton iteration.
+struct BorderedSolver::Schur : SchurSolve {
+  Border border;
+};
 
 BorderedSolver::BorderedSolver(LinearSolverKind kind, double krylov_tolerance)
     : kind_(kind),
@@ -89,13 +97,12 @@ bool BorderedSolver::solve_direct(const SparseMatrix& K, const Eigen::VectorXd& 
 bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f,
                                   double lambda, Eigen::VectorXd& dq) {
   const int m = static_cast<int>(K.rows()) - 3;
-  const Border k(K);
   auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
     out.noalias() = K * v;
     if (lambda != 0.0) out.head(m) += lambda * v.head(m);
   };
   auto prec = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
-    if (!schur_->apply(preconditioner_, k, v, out)) out.setZero(v.size());
+    if (!schur_->apply(preconditioner_, schur_->border, v, out)) out.setZero(v.size());
   };
   // Inexact Newton: a GMRES that stagnated (round-off in the preconditioned products)
   // below 1e-6 relative still gives a good step; the line search guards it.
@@ -105,7 +112,7 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   // The factor of the last solve first (successive Newton matrices are alike; a
   // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it,
   // bordered by the current cell blocks; a fresh factorisation if that does not converge.
-  if (reuse_ && prepared_size_ == m && schur_->prepare(preconditioner_, k)) {
+  if (reuse_ && prepared_size_ == m) {
     const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 60, dq, workspace_);
     krylov_ += r.iterations;
     if (r.converged && dq.allFinite()) {
@@ -137,7 +144,8 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   }
   if (!factored) return false;
   preconditioner_shift_ = rel;
-  if (!schur_->prepare(preconditioner_, k)) return false;
+  schur_->border.set(K);
+  if (!schur_->prepare(preconditioner_, schur_->border)) return false;
   prepared_size_ = m;
   const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 600, dq, workspace_);
   krylov_ += r.iterations;

@@ -39,6 +39,7 @@ void NetworkModel::rebuild_if_needed(const Packing& p) {
   }
   if (!rebuild) return;
   list_.build(p.position, p.radius, p.cell, skin_);
+  pattern_valid_ = false;
   build_position_ = p.position;
   build_length_ = p.cell.length;
   const std::size_t m = list_.size();
@@ -123,6 +124,13 @@ void NetworkModel::set_active(const std::vector<char>& active, int pinned) {
   }
   edof_ = next;
   n_dofs_ = next + 3;
+  first_.assign(n, -1);
+  size_.assign(n, 0);
+  for (int k = 0; k < n; ++k) {
+    first_[k] = ydof_[k] >= 0 ? ydof_[k] : tdof_[k];
+    size_[k] = (ydof_[k] >= 0 ? 3 : 0) + (tdof_[k] >= 0 ? 3 : 0);
+  }
+  pattern_valid_ = false;
 }
 
 void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
@@ -134,7 +142,17 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   Mat3 s = Mat3::Zero();
   touching_ = sliding_ = 0;
   double hsum = 0.0, energy = 0.0, energy_err = 0.0;  // energy: compensated sum
-  triplets_.clear();
+  // Stiffness: written into the pattern of the last contact set; a contact that opened or
+  // closed since (the pattern's touching flags differ) means a new pattern and a second
+  // pass (rare: the contact set of a Newton iteration is mostly that of the last one).
+  bool pattern_ok = with_stiffness && pattern_valid_ && stiffness_.rows() == n_dofs_;
+  double* kval = nullptr;
+  const int* kouter = nullptr;
+  if (pattern_ok) {
+    kval = stiffness_.valuePtr();
+    kouter = stiffness_.outerIndexPtr();
+    std::fill(kval, kval + stiffness_.nonZeros(), 0.0);
+  }
   const Vec3 inv_len = p.cell.length.cwiseInverse();
   // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
   // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 2 eps) (+ dT, below).
@@ -236,14 +254,34 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       idx[9 + q] = tdof_[j] < 0 ? -1 : tdof_[j] + q;
       idx[12 + q] = edof_ + q;
     }
-    for (int lr = 0; lr < nloc; ++lr) {
-      const int row = local(lr);
-      if (idx[row] < 0) continue;
-      for (int lc = 0; lc < nloc; ++lc) {
-        const int col = local(lc);
-        if (idx[col] < 0) continue;
+    if (!pattern_ok || !pattern_.touching()[c]) {
+      pattern_ok = false;  // the contact set changed: new pattern, second pass below
+      continue;
+    }
+    // Owner of a local unknown: 0 grain i, 1 grain j (i when i == j: a self-image), 2 cell.
+    const int gj = i == j ? 0 : 1;
+    const int owner[15] = {0, 0, 0, gj, gj, gj, 0, 0, 0, gj, gj, gj, 2, 2, 2};
+    const int grain[2] = {i, j};
+    const auto& off = pattern_.pair_offsets(c);
+    for (int lc = 0; lc < nloc; ++lc) {
+      const int col = local(lc);
+      if (idx[col] < 0) continue;
+      const int base = kouter[idx[col]], gc = owner[col];
+      const int cell_rows = gc == 2 ? 0 : base + pattern_.cell_row_offset(grain[gc]) - edof_;
+      for (int lr = 0; lr < nloc; ++lr) {
+        const int row = local(lr);
+        if (idx[row] < 0) continue;
         const double v = D(row, col);
-        if (v != 0.0) triplets_.emplace_back(idx[row], idx[col], -v * scale[row] * scale[col]);
+        if (v == 0.0) continue;
+        const int gr = owner[row];
+        int pos;
+        if (gc == 2)
+          pos = base + idx[row];  // dense cell column
+        else if (gr == 2)
+          pos = cell_rows + idx[row];
+        else
+          pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
+        kval[pos] -= v * scale[row] * scale[col];
       }
     }
   }
@@ -264,21 +302,25 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     fe[q] = vol * (stress_(q, q) - pressure_);  // Omega (sigma_aa - P), N m
     residual_[edof_ + q] = fe[q] * inv_len[q];
   }
+  if (with_stiffness && !pattern_ok) {
+    std::vector<char> touching(list_.size());
+    for (std::size_t c = 0; c < list_.size(); ++c) touching[c] = state_[c].touching;
+    pattern_.build(first_, size_, n_dofs_, list_.first(), list_.second(), touching, stiffness_);
+    pattern_valid_ = true;
+    evaluate(p, true);  // the same configuration: the same contacts, now in the pattern
+    return;
+  }
   if (with_stiffness) {
     // d[(1 + e) o F_k]/de at e = 0, and d[Omega (sigma_aa - P) / (1 + e_a)]/de beyond the
     // contact terms: -P Omega (every b) - Omega (sigma_aa - P) (b = a).
     for (int k = 0; k < n; ++k) {
       if (ydof_[k] < 0) continue;
-      for (int q = 0; q < 3; ++q)
-        if (force_[k][q] != 0.0)
-          triplets_.emplace_back(ydof_[k] + q, edof_ + q, -force_[k][q] * inv_len[q]);
+      for (int q = 0; q < 3; ++q) kval[kouter[edof_ + q] + ydof_[k] + q] -= force_[k][q] * inv_len[q];
     }
     for (int q = 0; q < 3; ++q)
       for (int b = 0; b < 3; ++b)
-        triplets_.emplace_back(edof_ + q, edof_ + b,
-                               (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b]);
-    stiffness_.resize(n_dofs_, n_dofs_);
-    stiffness_.setFromTriplets(triplets_.begin(), triplets_.end());
+        kval[kouter[edof_ + b] + edof_ + q] +=
+            (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b];
   }
   EquilibriumCriteria crit;
   report_ = check_equilibrium(p, force_, moment_, stress_, pressure_, crit);

@@ -34,6 +34,7 @@
 #include "contact/static_forces.hpp"
 #include "model/packing.hpp"
 #include "newton/contact_linearization.hpp"
+#include "newton/stiffness_pattern.hpp"
 
 namespace granpack {
 
@@ -160,8 +161,10 @@ class NetworkModel {
   std::vector<Vec3> force_, moment_;
   Mat3 stress_ = Mat3::Zero();
   Eigen::VectorXd residual_;
-  SparseMatrix stiffness_;
-  std::vector<Eigen::Triplet<double>> triplets_;
+  SparseMatrix stiffness_;  // values written in place into pattern_'s structure
+  StiffnessPattern pattern_;
+  bool pattern_valid_ = false;  // false after set_active() and a neighbour-list rebuild
+  std::vector<int> first_, size_;  // per grain: first unknown and count (0, 3 or 6)
   EquilibriumReport report_;
   double mean_overlap_ = 0.0;
   double elastic_energy_ = 0.0;
