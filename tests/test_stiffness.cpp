@@ -157,7 +157,8 @@ TEST_CASE("stiffness: the in-place assembly follows a contact that opens and clo
   for (double shift : {1.5, 0.0}) {  // open the contact opposite to dir, then close it
     CAPTURE(shift);
     p.position[0] += (shift == 0.0 ? -1.5 : 1.5) * overlap_of(p) * dir;
-    m.evaluate(p, true);
+    m.evaluate(p, true);  // may take the secant for contacts whose overlap halved (below)
+    m.evaluate(p, true);  // the same configuration: the exact stiffness
     CHECK(m.touching() == (shift == 0.0 ? all : all - 1));
     const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
     NetworkModel fresh(p, kPressure, 0.1);
@@ -171,6 +172,48 @@ TEST_CASE("stiffness: the in-place assembly follows a contact that opens and clo
     for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
     CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
   }
+}
+
+TEST_CASE("stiffness: a contact whose overlap halved since the last stiffness gets the secant 2/3 K") {
+  // An opening contact (network_model.cpp): Newton's tangent step on N ~ h^(3/2) goes to
+  // h/3; the Jacobian of such a contact is scaled by 2/3 (secant N/h), for one evaluation.
+  Packing p = jittered_lattice(0.0, 6);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();
+  p.position[1] += 0.7 * overlap_of(p) * dir;  // the contact opposite dir: h -> ~0.3 h0
+  m.evaluate(p, true);
+  const Eigen::MatrixXd K1 = Eigen::MatrixXd(m.stiffness());
+  m.evaluate(p, true);
+  const Eigen::MatrixXd K2 = Eigen::MatrixXd(m.stiffness());
+  // The one contact of grain 1 with h < h0 / 2: its normal and geometric block.
+  const ContactForces cf = m.contact_forces();
+  Mat3 block = Mat3::Zero();
+  int opening = 0;
+  for (std::size_t c = 0; c < cf.size(); ++c) {
+    if (cf.i[c] != 1 && cf.j[c] != 1) continue;
+    if (cf.overlap[c] > 0.5 * overlap_of(p)) continue;
+    ++opening;
+    const Vec3& n = cf.normal[c];
+    const double h = cf.overlap[c];
+    const double KN = 1.5 * cf.normal_force[c] / h;  // Hertz: dN/dh = (3/2) N / h
+    block += KN * n * n.transpose() - cf.normal_force[c] / (kDiameter - h) * (Mat3::Identity() - n * n.transpose());
+  }
+  REQUIRE(opening == 1);
+  const int r = m.translation_dof(1);  // (grain 0 is pinned)
+  REQUIRE(r >= 0);
+  const Mat3 diff = K2.block<3, 3>(r, r) - K1.block<3, 3>(r, r);
+  CHECK((diff - block / 3.0).cwiseAbs().maxCoeff() < 1e-6 * block.cwiseAbs().maxCoeff());
+  // A grain that does not touch grain 1: its block is unchanged.
+  std::vector<char> near(p.size(), 0);
+  for (std::size_t c = 0; c < cf.size(); ++c)
+    if (cf.i[c] == 1 || cf.j[c] == 1) near[cf.i[c]] = near[cf.j[c]] = 1;
+  int far = -1;
+  for (int k = 2; k < p.size() && far < 0; ++k)
+    if (!near[k]) far = m.translation_dof(k);
+  REQUIRE(far >= 0);
+  CHECK((K2.block<3, 3>(far, far) - K1.block<3, 3>(far, far)).cwiseAbs().maxCoeff() == 0.0);
 }
 
 TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations match finite differences") {

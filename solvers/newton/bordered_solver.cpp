@@ -1,5 +1,7 @@
 #include "newton/bordered_solver.hpp"
 
+#include <chrono>
+
 #include "model/errors.hpp"
 #include "newton/gmres.hpp"
 
@@ -56,6 +58,14 @@ struct SchurSolve {
 // time (its cell blocks with it), kept as it is while the factor is reused: a
 // preconditioner need only be close to K, and recomputing A^-1 B for the current cell
 // blocks would cost three triangular solves per Newton iteration.
+template <class F>
+bool BorderedSolver::timed(F&& factorize) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool ok = factorize();
+  factor_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return ok;
+}
+
 struct BorderedSolver::Schur : SchurSolve {
   Border border;
 };
@@ -86,7 +96,7 @@ bool BorderedSolver::solve_direct(const SparseMatrix& K, const Eigen::VectorXd& 
   if (lambda != 0.0)
     for (int q = 0; q < m; ++q) A_.coeffRef(q, q) += lambda;
   ++factorizations_;
-  const bool ok = direct_.factorize(A_, symmetric);
+  const bool ok = timed([&] { return direct_.factorize(A_, symmetric); });
   backend_ = direct_.backend();
   if (!ok) return false;
   const Border k(K);
@@ -135,7 +145,7 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
   bool factored = false;
   for (int attempt = 0; attempt < 8 && !factored; ++attempt) {
     ++factorizations_;
-    factored = preconditioner_.factorize(S, true);
+    factored = timed([&] { return preconditioner_.factorize(S, true); });
     if (factored) break;
     rel = rel == 0.0 ? 1e-8 : 100.0 * rel;
     const double next = lambda + rel * dmean;

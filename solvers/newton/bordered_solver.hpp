@@ -47,6 +47,7 @@ class BorderedSolver {
 
   long factorizations() const { return factorizations_; }  // all, since construction
   long krylov_iterations() const { return krylov_; }       // all, since construction
+  double factorization_seconds() const { return factor_seconds_; }  // all, since construction
   // Unsymmetric solves done with the previous solve's preconditioner (no factorisation).
   long reused_preconditioners() const { return reused_; }
   const std::string& backend() const { return backend_; }  // of the last solve
@@ -56,13 +57,20 @@ class BorderedSolver {
                     bool symmetric, Eigen::VectorXd& dq);
   bool solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
                     Eigen::VectorXd& dq);
+  template <class F>
+  bool timed(F&& factorize);  // runs factorize(), adds its time to factor_seconds_
 
   LinearSolverKind kind_;
   double krylov_tolerance_;
   SparseSolver direct_;
   SparseSolver preconditioner_;
   SparseMatrix A_;
-  double preconditioner_shift_ = 0.0;  // last shift that made sym(A) SPD, / mean |diag|
+  // Last shift that made sym(A) SPD, / mean |diag|. Starts at 1e-8, not 0: the
+  // geometric terms -N/d (I - n n) and the sliding contacts make sym(A) of a frictional
+  // network indefinite by round-off-sized margins (n = 4000: CHOLMOD fails at shift 0 after
+  // most of a factorisation's work, 0.45 s, and succeeds at 1e-8), and a 1e-8 shift does
+  // not change the preconditioner's quality.
+  double preconditioner_shift_ = 1e-8;
   struct Schur;                   // the Schur-complement data of preconditioner_'s factor
   std::unique_ptr<Schur> schur_;
   int prepared_size_ = -1;        // size of A that preconditioner_ factorised (-1: none)
@@ -70,6 +78,7 @@ class BorderedSolver {
   GmresWorkspace workspace_;
   long factorizations_ = 0;
   long krylov_ = 0;
+  double factor_seconds_ = 0.0;
   long reused_ = 0;
   std::string backend_;
 };

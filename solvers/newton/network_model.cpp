@@ -40,6 +40,7 @@ void NetworkModel::rebuild_if_needed(const Packing& p) {
   if (!rebuild) return;
   list_.build(p.position, p.radius, p.cell, skin_);
   pattern_valid_ = false;
+  opening_h_.assign(list_.size(), 0.0);  // pair indices changed
   build_position_ = p.position;
   build_length_ = p.cell.length;
   const std::size_t m = list_.size();
@@ -228,6 +229,15 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     s.noalias() += cs.force * r.transpose();
     if (!with_stiffness) continue;
 
+    // A contact that opens: Newton on N ~ h^(3/2) -> 0 with the tangent K_N = (3/2) N / h
+    // goes to h / 3 per iteration (a root of multiplicity 3/2: linear convergence, ratio
+    // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations instead of 5, one contact
+    // holding the residual). The secant N / h = (2/3) K_N predicts h -> 0 in one step.
+    // Used where h fell below half its value at the last stiffness evaluation and below
+    // half its increment start: a quasi-Newton stiffness for that contact only (a contact
+    // that stays closed then converges linearly, the line search guarding the step).
+    const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
+    if (h_prev > 0.0 && cs.overlap < 0.5 * h_prev && cs.overlap < 0.5 * st.h0) J *= 2.0 / 3.0;
     // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de.
     const auto Jr = J.block<9, 3>(0, 0);
     G.block<9, 3>(0, 0) = -Jr;
@@ -311,6 +321,8 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     return;
   }
   if (with_stiffness) {
+    opening_h_.resize(list_.size());
+    for (std::size_t c = 0; c < list_.size(); ++c) opening_h_[c] = state_[c].touching ? state_[c].overlap : 0.0;
     // d[(1 + e) o F_k]/de at e = 0, and d[Omega (sigma_aa - P) / (1 + e_a)]/de beyond the
     // contact terms: -P Omega (every b) - Omega (sigma_aa - P) (b = a).
     for (int k = 0; k < n; ++k) {

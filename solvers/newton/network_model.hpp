@@ -165,6 +165,7 @@ class NetworkModel {
   StiffnessPattern pattern_;
   bool pattern_valid_ = false;  // false after set_active() and a neighbour-list rebuild
   std::vector<int> first_, size_;  // per grain: first unknown and count (0, 3 or 6)
+  std::vector<double> opening_h_;  // per candidate pair: h at the last stiffness evaluation, m
   EquilibriumReport report_;
   double mean_overlap_ = 0.0;
   double elastic_energy_ = 0.0;

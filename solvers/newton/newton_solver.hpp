@@ -49,6 +49,13 @@ struct NewtonOptions {
   // row (a stall far from the round-off floor: `auto` then relaxes further by DEM).
   int stall_iterations = 12;
   double settle_ratio = 1.0;
+  // Gives up after this many accepted steps in a row that needed a Levenberg-Marquardt
+  // shift and solve less than half of the Newton system, |K dq - f| > |f| / 2: the shift
+  // dominates, i.e. steps along a mechanism (D, n = 4000, 31.6 kPa: rolling modes of
+  // grains on three contacts; docs/solvers.md), where Newton crawls like a gradient method
+  // (there it stalled after 22 iterations, 50 s) and DEM is cheaper. 0: never. Range
+  // [0, 1e6].
+  int shifted_stall_iterations = 4;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
   bool allow_unsettled_start = false;
@@ -116,6 +123,11 @@ struct NewtonSummary {
   int sliding = 0;             // contacts with slip status at the end
   std::string linear_solver;   // back-end of the last factorisation
   double wall_seconds = 0.0;
+  // Where the time went (within wall_seconds): assembling the stiffness (evaluate with
+  // K), the linear solves (factorisations included), the factorisations alone.
+  double assembly_seconds = 0.0;
+  double linear_seconds = 0.0;
+  double factorization_seconds = 0.0;
   EquilibriumReport residual;  // of the final state (static forces; no velocities)
   bool equilibrium() const { return termination == Termination::Converged; }
 };

@@ -67,6 +67,7 @@ void judge(RelaxSummary& r, const EquilibriumCriteria& c) {
 
 void add(RelaxSummary& r, const DemSummary& s) {
   r.dem_steps += s.steps;
+  r.dem_seconds += s.wall_seconds;
   r.residual = s.residual;
   r.termination = s.termination;
 }
@@ -75,6 +76,10 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
   r.iterations += s.iterations;
   r.factorizations += s.factorizations;
   r.krylov_iterations += s.krylov_iterations;
+  r.newton_seconds += s.wall_seconds;
+  r.assembly_seconds += s.assembly_seconds;
+  r.linear_seconds += s.linear_seconds;
+  r.factorization_seconds += s.factorization_seconds;
   r.residual = s.residual;
   // Stalled at round-off: as good as this state can be represented; judge() decides.
   r.termination = s.round_off_limited ? Termination::Converged : s.termination;

@@ -77,6 +77,13 @@ struct RelaxSummary {
   long krylov_iterations = 0;  // GMRES iterations of Newton's solves (mu > 0)
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;
+  // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,
+  // factorisations), s.
+  double dem_seconds = 0.0;
+  double newton_seconds = 0.0;
+  double assembly_seconds = 0.0;
+  double linear_seconds = 0.0;
+  double factorization_seconds = 0.0;
   bool equilibrium() const { return termination == Termination::Converged; }
 };
 

@@ -16,6 +16,7 @@ import csv
 import json
 import os
 import platform
+import resource
 import subprocess
 import tempfile
 import time
@@ -35,16 +36,20 @@ def run(granpack, state, pressure, solver, tol, mu, budget, extra):
         cmd += ["--max-seconds", str(budget)]
     cmd += extra
     t0 = time.time()
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.time() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # CPU time (user + system) of the run: steadier than wall time on a shared box.
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     os.unlink(out)
     try:
         j = json.loads(p.stdout)
     except json.JSONDecodeError:
-        return {"solver": solver, "tol": tol, "wall": wall, "residual": float("nan"),
+        return {"solver": solver, "tol": tol, "wall": wall, "cpu": cpu, "residual": float("nan"),
                 "stress_error": float("nan"), "termination": "error", "steps": 0,
                 "iterations": 0, "factorizations": 0, "message": p.stderr[-200:]}
-    return {"solver": solver, "tol": tol, "wall": j.get("solver_seconds", wall),
+    return {"solver": solver, "tol": tol, "wall": j.get("solver_seconds", wall), "cpu": cpu,
             "residual": j["max_force_residual"], "stress_error": j["stress_error"],
             "termination": j["termination"], "steps": j["dem_steps"],
             "iterations": j["iterations"], "factorizations": j["factorizations"],

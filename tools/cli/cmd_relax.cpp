@@ -130,6 +130,11 @@ Command add_relax(CLI::App& app) {
       j["steps"] = s.dem_steps;
       j["newton_attempts"] = s.newton_attempts;
       j["solver_seconds"] = s.wall_seconds;
+      j["seconds"] = {{"dem", s.dem_seconds},
+                      {"newton", s.newton_seconds},
+                      {"newton_assembly", s.assembly_seconds},
+                      {"newton_linear_solves", s.linear_seconds},
+                      {"newton_factorizations", s.factorization_seconds}};
       j["wall_seconds"] = wall;
       j["termination"] = to_string(s.termination);
       j["message"] = s.message;
@@ -140,6 +145,11 @@ Command add_relax(CLI::App& app) {
                   to_string(s.termination).c_str(), s.message.c_str());
       std::printf("cost: %ld DEM steps, %ld FIRE steps, %ld iterations, %ld factorizations, %.3f s\n",
                   s.dem_steps, s.minimizer_steps, s.iterations, s.factorizations, s.wall_seconds);
+      if (s.newton_attempts > 0)
+        std::printf("time: DEM %.3f s, Newton %.3f s (assembly %.3f s, linear solves %.3f s, of which "
+                    "factorisations %.3f s)\n",
+                    s.dem_seconds, s.newton_seconds, s.assembly_seconds, s.linear_seconds,
+                    s.factorization_seconds);
       std::printf("wall time: %.3f s\n", wall);
     }
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
