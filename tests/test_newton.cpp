@@ -247,8 +247,9 @@ TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens 
 }
 
 TEST_CASE("newton: a compression step closes new contacts") {
-  // Newton alone fails on this step (a contact at h -> 0 stalls the line search: see
-  // docs/solvers.md); auto hands back to DEM and Newton finishes.
+  // Newton alone failed on this step up to commit e775120 (a contact at h -> 0 stalled the
+  // line search) and does it since dbb8600 (secant stiffness of opening contacts, shifted
+  // preconditioner from the start); auto, the path a user takes, is tested here.
   Packing p = prepared(Protocol::D, 150, 1e4);
   const auto low = backbone_contacts(p);
   const RelaxSummary s = relax_auto(p, 1e4 * std::sqrt(10.0));
@@ -330,4 +331,26 @@ TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") 
   CHECK(s.iterations > 0);
   CHECK(s.residual.max_force_residual < 1e-10);
   CHECK(s.residual.stress_error < 1e-10);
+}
+
+TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {
+  // D, n = 150, sqrt(10) decompression from the prepared state, Newton alone: contacts
+  // open and the network rearranges; the residual climbs from 1.09 to 1.99 P a^2 by the
+  // fifth iteration. divergence_ratio 1.5 says "not settled" there; the default (10) lets
+  // it go on to the other limits.
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  NewtonOptions o;
+  o.pressure = 1e4 / std::sqrt(10.0);
+  Packing q = p;
+  const NewtonSummary loose = NewtonSolver(o).run(q);
+  q = p;
+  o.divergence_ratio = 1.5;
+  const NewtonSummary strict = NewtonSolver(o).run(q);
+  INFO(loose.message);
+  INFO(strict.message);
+  CHECK_FALSE(strict.equilibrium());
+  CHECK(strict.not_settled);
+  CHECK(strict.message.find("not settled") != std::string::npos);
+  CHECK(strict.iterations <= 5);
+  CHECK(loose.iterations > strict.iterations);
 }

@@ -231,7 +231,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
 
     // A contact that opens: Newton on N ~ h^(3/2) -> 0 with the tangent K_N = (3/2) N / h
     // goes to h / 3 per iteration (a root of multiplicity 3/2: linear convergence, ratio
-    // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations instead of 5, one contact
+    // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations, 9 with the secant, one contact
     // holding the residual). The secant N / h = (2/3) K_N predicts h -> 0 in one step.
     // Used where h fell below half its value at the last stiffness evaluation and below
     // half its increment start: a quasi-Newton stiffness for that contact only (a contact

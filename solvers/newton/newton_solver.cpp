@@ -19,7 +19,7 @@ void NewtonOptions::validate() const {
   require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
   require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
-  require_range("shifted_stall_iterations", shifted_stall_iterations, 0.0, 1e6 + 1, true);
+  require_range("divergence_ratio", divergence_ratio, 1.0, INFINITY, false);
   require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
   require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
   require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
@@ -162,7 +162,6 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     int since_best = 0;            // iterations since it was halved
     model.set_return_mapping(frictional && !opt_.fixed_statuses);
     double last_step = 1.0;  // accepted line-search step of the last iteration
-    int shifted_in_row = 0;  // accepted shift-dominated steps in a row (see the option)
     for (;;) {
       if (opt_.interrupted && opt_.interrupted()) {
         finish(Termination::Interrupted, "interrupted");
@@ -250,8 +249,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         failed = true;
         break;
       }
-      if (iterations >= opt_.settle_iterations &&
-          !(rep.max_force_residual < opt_.settle_ratio * start_residual)) {
+      if ((iterations >= opt_.settle_iterations &&
+           !(rep.max_force_residual < opt_.settle_ratio * start_residual)) ||
+          (iterations >= 2 && rep.max_force_residual > opt_.divergence_ratio * start_residual)) {
         sum.not_settled = true;
         finish(Termination::NoConvergence,
                "the network is not settled: force residual " + fmt(rep.max_force_residual) +
@@ -373,21 +373,6 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           t *= 0.5;
         }
         if (accepted) break;
-      }
-      if (accepted && opt_.shifted_stall_iterations > 0) {
-        // The accepted dq is that of accepted_shift; K dq - f measures how much of the
-        // unshifted Newton system it solves (one product with K).
-        const bool dominated = accepted_shift > 0.0 && (K * dq - f).norm() > 0.5 * f.norm();
-        shifted_in_row = dominated ? shifted_in_row + 1 : 0;
-        if (shifted_in_row >= opt_.shifted_stall_iterations) {
-          finish(Termination::NoConvergence,
-                 "a mechanism: " + std::to_string(shifted_in_row) +
-                     " shifted steps in a row solved less than half of the Newton system "
-                     "(force residual " + fmt(model.report().max_force_residual) + " P a^2, increment " +
-                     std::to_string(inc) + ")");
-          failed = true;
-          break;
-        }
       }
       if (accepted)
         lm = accepted_t >= 0.5 ? (accepted_shift * 0.1 < 1e-11 ? 0.0 : accepted_shift * 0.1)

@@ -49,13 +49,11 @@ struct NewtonOptions {
   // row (a stall far from the round-off floor: `auto` then relaxes further by DEM).
   int stall_iterations = 12;
   double settle_ratio = 1.0;
-  // Gives up after this many accepted steps in a row that needed a Levenberg-Marquardt
-  // shift and solve less than half of the Newton system, |K dq - f| > |f| / 2: the shift
-  // dominates, i.e. steps along a mechanism (D, n = 4000, 31.6 kPa: rolling modes of
-  // grains on three contacts; docs/solvers.md), where Newton crawls like a gradient method
-  // (there it stalled after 22 iterations, 50 s) and DEM is cheaper. 0: never. Range
-  // [0, 1e6].
-  int shifted_stall_iterations = 4;
+  // Not settled at once, from the second iteration on, when the force residual exceeds
+  // this times its value at the increment's start: the steps lead away into a
+  // rearrangement (D, n = 4000, 31.6 kPa from DEM's 1e-2 state: 0.009 -> 0.085 -> 0.20,
+  // and 8 iterations, 40 s, before settle_iterations ended it). Range (1, inf).
+  double divergence_ratio = 10.0;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
   bool allow_unsettled_start = false;
