@@ -38,6 +38,20 @@ assert abs(a["pressure"] / 31623 - 1) < 1e-4, a["pressure"]
 assert a["max_force_residual"] < 1e-4, a["max_force_residual"]
 PY
 
+# The same step by auto: Newton to 1e-10, and the time it reports adds up.
+"$gp" relax "$tmp/d.gps" --pressure 31623 --solver auto -o "$tmp/d3.gps" --json --quiet > "$tmp/auto.json"
+python3 - "$tmp/auto.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["equilibrium"] is True and r["max_force_residual"] < 1e-10, r["message"]
+t = r["seconds"]
+assert r["newton_attempts"] >= 1 and r["dem_steps"] > 0, r
+assert t["dem"] > 0 and t["newton"] > 0, t
+assert t["dem"] + t["newton"] <= r["solver_seconds"] * 1.001, (t, r["solver_seconds"])
+assert 0 < t["newton_factorizations"] <= t["newton_linear_solves"] <= t["newton"], t
+assert 0 < t["newton_assembly"] <= t["newton"], t
+PY
+
 # The extended XYZ copy analyses to the same Phi (no history: tangential forces lost).
 "$gp" relax "$tmp/d2.gps" --pressure 31623 --max-steps 0 -o "$tmp/d2.xyz" --quiet > /dev/null
 "$gp" analyze "$tmp/d2.xyz" --json > "$tmp/xyz.json"
