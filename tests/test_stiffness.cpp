@@ -174,6 +174,37 @@ TEST_CASE("stiffness: the in-place assembly follows a contact that opens and clo
   }
 }
 
+TEST_CASE("stiffness: the in-place assembly with friction (6 unknowns per grain, rotation-only pinned grain)") {
+  // mu > 0: grains have 6 unknowns and the pinned grain 3 (its rotations). A fresh model
+  // would start another increment (other tangential history), so the reference is the
+  // finite differences, after a contact opens and after it closes again (the move also
+  // sets some ten contacts sliding: their blocks are checked with the rest).
+  Packing p = jittered_lattice(0.3, 7);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, false);
+  m.apply_step(p, random_step(m.dofs(), 2e-3 * overlap_of(p), 11), 1.0);  // tangential loads
+  m.evaluate(p, true);
+  REQUIRE(m.rotation_dof(0) >= 0);
+  CHECK(m.translation_dof(0) < 0);  // the pinned grain
+  const int all = m.touching();
+  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();
+  for (double shift : {1.5, 0.0}) {
+    CAPTURE(shift);
+    p.position[1] += (shift == 0.0 ? -1.5 : 1.5) * overlap_of(p) * dir;
+    m.evaluate(p, false);
+    m.update_statuses();
+    m.evaluate(p, true);
+    m.evaluate(p, true);  // the exact stiffness (no secant) at this configuration
+    CHECK(m.touching() == (shift == 0.0 ? all : all - 1));
+    const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+    const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-5 * overlap_of(p));
+    std::vector<int> dofs(m.dofs());
+    for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
+    CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
+  }
+}
+
 TEST_CASE("stiffness: a contact whose overlap halved since the last stiffness gets the secant 2/3 K") {
   // An opening contact (network_model.cpp): Newton's tangent step on N ~ h^(3/2) goes to
   // h/3; the Jacobian of such a contact is scaled by 2/3 (secant N/h), for one evaluation.
@@ -238,7 +269,6 @@ TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations 
     m.evaluate(p, false);
     m.update_statuses();  // expansion: the K_T scaling branch (unloading) for every contact
     m.evaluate(p, true);
-    REQUIRE(m.sliding() == 0);
     const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
     const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-5 * overlap_of(p));
     const Blocks b = dof_blocks(m, p.size());

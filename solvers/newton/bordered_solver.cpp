@@ -54,10 +54,6 @@ struct SchurSolve {
 
 }  // namespace
 
-// The preconditioner of the unsymmetric solves: the bordered matrix at factorisation
-// time (its cell blocks with it), kept as it is while the factor is reused: a
-// preconditioner need only be close to K, and recomputing A^-1 B for the current cell
-// blocks would cost three triangular solves per Newton iteration.
 template <class F>
 bool BorderedSolver::timed(F&& factorize) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -66,6 +62,10 @@ bool BorderedSolver::timed(F&& factorize) {
   return ok;
 }
 
+// The preconditioner of the unsymmetric solves: the bordered matrix at factorisation
+// time (its cell blocks with it), kept as it is while the factor is reused: a
+// preconditioner need only be close to K, and recomputing A^-1 B for the current cell
+// blocks would cost three triangular solves per Newton iteration.
 struct BorderedSolver::Schur : SchurSolve {
   Border border;
 };
@@ -120,8 +120,10 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
     return (r.converged || r.relative_residual <= 1e-6) && dq.allFinite();
   };
   // The factor of the last solve first (successive Newton matrices are alike; a
-  // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it,
-  // bordered by the current cell blocks; a fresh factorisation if that does not converge.
+  // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it and
+  // the cell blocks of its factorisation; a fresh factorisation if that does not converge
+  // (GMRES tests the true residual of K, so a stale preconditioner costs iterations, never
+  // accuracy).
   if (reuse_ && prepared_size_ == m) {
     const GmresResult r = gmres(apply, prec, f, krylov_tolerance_, 60, 60, dq, workspace_);
     krylov_ += r.iterations;

@@ -19,7 +19,7 @@ void NewtonOptions::validate() const {
   require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
   require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
-  require_range("divergence_ratio", divergence_ratio, 1.0, INFINITY, false);
+  if (divergence_ratio != 0.0) require_range("divergence_ratio", divergence_ratio, 1.0, INFINITY, false);
   require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
   require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
   require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
@@ -251,7 +251,10 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       }
       if ((iterations >= opt_.settle_iterations &&
            !(rep.max_force_residual < opt_.settle_ratio * start_residual)) ||
-          (iterations >= 2 && rep.max_force_residual > opt_.divergence_ratio * start_residual)) {
+          (opt_.divergence_ratio > 0.0 && iterations >= 2 &&
+           rep.max_force_residual >
+               opt_.divergence_ratio *
+                   std::max({start_residual, 100.0 * model.round_off_floor(), opt_.tol_force}))) {
         sum.not_settled = true;
         finish(Termination::NoConvergence,
                "the network is not settled: force residual " + fmt(rep.max_force_residual) +

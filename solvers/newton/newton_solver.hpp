@@ -52,7 +52,10 @@ struct NewtonOptions {
   // Not settled at once, from the second iteration on, when the force residual exceeds
   // this times its value at the increment's start: the steps lead away into a
   // rearrangement (D, n = 4000, 31.6 kPa from DEM's 1e-2 state: 0.009 -> 0.085 -> 0.20,
-  // and 8 iterations, 40 s, before settle_iterations ended it). Range (1, inf).
+  // and 8 iterations, 40 s, before settle_iterations ended it). The start residual is
+  // taken at least as the target tolerance and 100x the round-off floor, so that a start
+  // with forces already converged (moments or stress not yet) cannot trip it. Range
+  // (1, inf); 0: never.
   double divergence_ratio = 10.0;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
