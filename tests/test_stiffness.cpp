@@ -143,6 +143,28 @@ TEST_CASE("stiffness: the geometric term -N/d (I - n n) is resolved by the finit
   CHECK((Kgfd - kn - geo).cwiseAbs().maxCoeff() < 0.05 * geo.cwiseAbs().maxCoeff());
 }
 
+namespace {
+
+// Moves `grain` by `shift` mean overlaps along the nearest-neighbour direction (1,1,0)/sqrt2
+// (1.5: the contact opposite opens; back: it closes again), then returns the exact
+// stiffness at the new configuration (evaluated twice: the first may take the secant of
+// the contacts whose overlap halved), after checking it against finite differences.
+Eigen::MatrixXd move_and_check(NetworkModel& m, Packing& p, int grain, double shift, double fd_step) {
+  p.position[grain] += shift * overlap_of(p) * Vec3(1.0, 1.0, 0.0).normalized();
+  m.evaluate(p, false);
+  m.update_statuses();
+  m.evaluate(p, true);
+  m.evaluate(p, true);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+  const Eigen::MatrixXd Kfd = fd_stiffness(m, p, fd_step * overlap_of(p));
+  std::vector<int> dofs(m.dofs());
+  for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
+  CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
+  return K;
+}
+
+}  // namespace
+
 TEST_CASE("stiffness: the in-place assembly follows a contact that opens and closes again") {
   // K~ is written into a fixed pattern (stiffness_pattern.hpp) rebuilt when the contact
   // set changes: after each change it must equal the finite differences and a fresh
@@ -153,24 +175,16 @@ TEST_CASE("stiffness: the in-place assembly follows a contact that opens and clo
   m.evaluate(p, true);
   const int all = m.touching();
   REQUIRE(all == 6 * p.size());
-  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();  // a nearest-neighbour direction
-  for (double shift : {1.5, 0.0}) {  // open the contact opposite to dir, then close it
+  for (double shift : {1.5, -1.5}) {
     CAPTURE(shift);
-    p.position[0] += (shift == 0.0 ? -1.5 : 1.5) * overlap_of(p) * dir;
-    m.evaluate(p, true);  // may take the secant for contacts whose overlap halved (below)
-    m.evaluate(p, true);  // the same configuration: the exact stiffness
-    CHECK(m.touching() == (shift == 0.0 ? all : all - 1));
-    const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
+    const Eigen::MatrixXd K = move_and_check(m, p, 0, shift, 1e-4);
+    CHECK(m.touching() == (shift < 0.0 ? all : all - 1));
     NetworkModel fresh(p, kPressure, 0.1);
     fresh.begin_increment(p);
     fresh.evaluate(p, true);
     const Eigen::MatrixXd Kfresh = Eigen::MatrixXd(fresh.stiffness());
     REQUIRE(Kfresh.rows() == K.rows());
     CHECK((K - Kfresh).cwiseAbs().maxCoeff() <= 1e-12 * Kfresh.cwiseAbs().maxCoeff());
-    const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-4 * overlap_of(p));
-    std::vector<int> dofs(m.dofs());
-    for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
-    CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
   }
 }
 
@@ -188,20 +202,10 @@ TEST_CASE("stiffness: the in-place assembly with friction (6 unknowns per grain,
   REQUIRE(m.rotation_dof(0) >= 0);
   CHECK(m.translation_dof(0) < 0);  // the pinned grain
   const int all = m.touching();
-  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();
-  for (double shift : {1.5, 0.0}) {
+  for (double shift : {1.5, -1.5}) {
     CAPTURE(shift);
-    p.position[1] += (shift == 0.0 ? -1.5 : 1.5) * overlap_of(p) * dir;
-    m.evaluate(p, false);
-    m.update_statuses();
-    m.evaluate(p, true);
-    m.evaluate(p, true);  // the exact stiffness (no secant) at this configuration
-    CHECK(m.touching() == (shift == 0.0 ? all : all - 1));
-    const Eigen::MatrixXd K = Eigen::MatrixXd(m.stiffness());
-    const Eigen::MatrixXd Kfd = fd_stiffness(m, p, 1e-5 * overlap_of(p));
-    std::vector<int> dofs(m.dofs());
-    for (int q = 0; q < m.dofs(); ++q) dofs[q] = q;
-    CHECK(block_error(K, Kfd, dofs, dofs) < 1e-5);
+    move_and_check(m, p, 1, shift, 1e-5);
+    CHECK(m.touching() == (shift < 0.0 ? all : all - 1));
   }
 }
 
