@@ -354,26 +354,3 @@ TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled
   CHECK(strict.iterations <= 5);
   CHECK(loose.iterations > strict.iterations);
 }
-
-TEST_CASE("newton: auto's speculative attempts must show Newton's rate; the last one need not") {
-  // Every attempt but the last is judged by AutoOptions::speculative_settle_ratio after
-  // settle_iterations. With an impossible ratio (1e-300) and one iteration, the two
-  // speculative attempts are declined as not settled and the last one, after DEM to the
-  // user's criteria, converges.
-  Packing p = prepared(Protocol::D, 150, 1e4);
-  RelaxOptions o;
-  o.solver = SolverKind::Auto;
-  o.dem.pressure = 1e5;
-  o.newton.settle_iterations = 1;
-  o.automatic.speculative_settle_ratio = 1e-300;
-  const RelaxSummary s = relax(p, o);
-  INFO(s.message);
-  CHECK(s.equilibrium());
-  CHECK(s.residual.max_force_residual < 1e-10);
-  CHECK(s.newton_attempts == o.automatic.max_attempts);
-  std::size_t declined = 0;
-  for (std::size_t at = s.message.find("not settled"); at != std::string::npos;
-       at = s.message.find("not settled", at + 1))
-    ++declined;
-  CHECK(declined == static_cast<std::size_t>(o.automatic.max_attempts - 1));
-}

@@ -33,7 +33,6 @@ std::string to_string(SolverKind k) {
 void AutoOptions::validate() const {
   require_range("switch_tol_force", switch_tol_force, 0.0, 1.0, false);
   require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
-  require_range("speculative_settle_ratio", speculative_settle_ratio, 0.0, 1.0 + 1e-12, false);
   require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
   require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
   require_range("minimizer_tol", minimizer_tol, 0.0, 1.0, true);
@@ -150,13 +149,9 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
       bool done = false;
       // One Newton attempt from the current state: true when it ends the run (converged,
       // at the round-off floor, or interrupted); otherwise the state is put back.
-      // `speculative`: DEM goes on to tighter switch tolerances if this attempt fails, so
-      // it must show Newton's rate soon (AutoOptions::speculative_settle_ratio).
-      auto newton_attempt = [&](std::string& text, bool speculative) {
+      auto newton_attempt = [&](std::string& text) {
         const Packing before = packing;
-        NewtonOptions no = newton_options(o);
-        if (speculative) no.settle_ratio = std::min(no.settle_ratio, a.speculative_settle_ratio);
-        NewtonSolver newton(no);
+        NewtonSolver newton(newton_options(o));
         const NewtonSummary ns = newton.run(packing);
         add(r, ns);
         ++r.newton_attempts;
@@ -206,7 +201,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
           return r;
         }
         if (fs.termination == Termination::Converged) {
-          done = newton_attempt(log, false);
+          done = newton_attempt(log);
           if (!done) log += "; ";
         }
         if (!done) {
@@ -264,7 +259,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             break;
           }
         }
-        if (newton_attempt(log, attempt < a.max_attempts)) {
+        if (newton_attempt(log)) {
           done = true;
           break;
         }

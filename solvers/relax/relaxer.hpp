@@ -39,12 +39,6 @@ struct AutoOptions {
   double switch_tol_energy = 1e-5;  // range (0, 1)
   double retry_factor = 10.0;       // range (1, 1e6]
   int max_attempts = 3;             // range [1, 100]
-  // Every attempt but the last: not settled unless Newton has divided the force residual
-  // by 1/this within NewtonOptions::settle_iterations (8) — the rate of a Newton
-  // iteration near its solution; DEM continues otherwise. (D, n = 4000, 31.6 kPa: from
-  // DEM's 1e-3 state Newton went 1e-3 -> 7e-5 in 8 iterations, then stalled for 14 more,
-  // 50 s, on rolling modes.) Range (0, 1].
-  double speculative_settle_ratio = 1e-2;
   double minimizer_tol = 1e-6;      // mu = 0: minimiser to this force residual; [0, 1)
   double minimizer_seconds = 0.0;        // its wall-time budget, s (0: none)
   // mu = 0: first L-BFGS straight from the input state (no DEM), then FIRE to
