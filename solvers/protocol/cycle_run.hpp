@@ -68,5 +68,4 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
 // 64-bit FNV-1a of a file's bytes as 16 hex digits (throws InputError if unreadable).
 std::string file_digest(const std::string& path);
 
-
 }  // namespace granpack
