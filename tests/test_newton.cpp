@@ -196,6 +196,30 @@ TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give th
   CHECK(inexact.solid_fraction() == test::rel(exact.solid_fraction(), 1e-9));
 }
 
+TEST_CASE("newton: the slip-free and completed preconditioners give the state of the symmetric-part one") {
+  // mu = 0.3, a 20 % compression (some contacts slide): GMRES preconditioned by the factor
+  // of sym(K~), of sym(K~ without mu K_N t^ n^T) and of sym(K~) completed per sliding
+  // contact must converge to the same equilibrium (GMRES tests the residual of the true K~).
+  Packing sym = prepared(Protocol::D, 200, 1e4, 2);
+  NewtonOptions o;
+  o.pressure = 1.2e4;
+  o.preconditioner = PreconditionerMatrix::Stiffness;
+  const NewtonSummary ss = NewtonSolver(o).run(sym);
+  INFO(ss.message);
+  CHECK(tight(ss));
+  for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
+    Packing other = prepared(Protocol::D, 200, 1e4, 2);
+    o.preconditioner = kind;
+    const NewtonSummary so = NewtonSolver(o).run(other);
+    INFO(so.message);
+    CHECK(tight(so));
+    CHECK(so.sliding > 0);
+    CHECK(missing_from(backbone_contacts(sym), backbone_contacts(other)) == 0);
+    CHECK(missing_from(backbone_contacts(other), backbone_contacts(sym)) == 0);
+    CHECK(other.solid_fraction() == test::rel(sym.solid_fraction(), 1e-9));
+  }
+}
+
 TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jump of the residual)") {
   // A DEM state at eps_F = 1e-2 after a sqrt(10) step (mu = 0): some grains the backbone
   // count calls rattlers still bear a load on nearly coplanar contacts. Freeing them

@@ -209,6 +209,41 @@ TEST_CASE("stiffness: the in-place assembly with friction (6 unknowns per grain,
   }
 }
 
+TEST_CASE("stiffness: the preconditioner matrix follows a pattern change that keeps the entry count") {
+  // One contact closes while another opens (grain 1 back, grain 2 away): a new pattern with
+  // as many stored entries as the last. The Completed matrix must take K~'s new structure:
+  // its change K~_pre - K~ = sum (mu/2)^2 K_N g_t g_t^T stays symmetric positive semidefinite
+  // (values written into a stale structure would land in the wrong places).
+  Packing p = jittered_lattice(0.3, 7);
+  NetworkModel m(p, kPressure, 0.1);
+  m.set_preconditioner_matrix(PreconditionerMatrix::Completed);
+  m.begin_increment(p);
+  m.evaluate(p, false);
+  m.apply_step(p, random_step(m.dofs(), 2e-3 * overlap_of(p), 11), 1.0);  // tangential loads
+  const Vec3 dir = 1.5 * overlap_of(p) * Vec3(1.0, 1.0, 0.0).normalized();
+  p.position[2] += dir;
+  m.evaluate(p, false);
+  m.update_statuses();
+  m.evaluate(p, true);
+  const Eigen::Index entries = m.stiffness().nonZeros();
+  p.position[2] -= dir;
+  p.position[3] += dir;
+  m.evaluate(p, false);
+  m.update_statuses();
+  m.evaluate(p, true);
+  REQUIRE(m.sliding() > 0);
+  REQUIRE(m.stiffness().nonZeros() == entries);
+  const SparseMatrix& K = m.stiffness();
+  const SparseMatrix& P = m.preconditioner_stiffness();
+  CHECK(std::equal(K.innerIndexPtr(), K.innerIndexPtr() + K.nonZeros(), P.innerIndexPtr()));
+  const Eigen::MatrixXd change = Eigen::MatrixXd(P - K);
+  const double big = change.cwiseAbs().maxCoeff();
+  CHECK(big > 0.0);
+  CHECK((change - change.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * big);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (change + change.transpose()));
+  CHECK(eig.eigenvalues().minCoeff() >= -1e-12 * big);
+}
+
 TEST_CASE("stiffness: a contact whose overlap halved since the last stiffness gets the secant 2/3 K") {
   // An opening contact (network_model.cpp): Newton's tangent step on N ~ h^(3/2) goes to
   // h/3; the Jacobian of such a contact is scaled by 2/3 (secant N/h), for one evaluation.
@@ -308,6 +343,63 @@ TEST_CASE("stiffness: sliding contacts (consistent tangent on the cone) match fi
   CHECK(block_error(K, Kfd, b.theta, b.y) < 1e-5);
   // Sliding makes the stiffness unsymmetric.
   CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-6 * K.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("stiffness: the preconditioner matrices change exactly the sliding contacts' blocks") {
+  // Assembled here from the contact list, on the grains' unknowns (y, theta; scales 1 and
+  // 1/a): a sliding contact with normal n, T = mu N t^, K_N = (3/2) N / h, arms
+  // a_k = R_k - h/2 has the generalised vectors of its normal and t^ displacements
+  //   g_n = [y_i: -n, y_j: n],  g_t = [y_i: -t^, y_j: t^, theta_k: -(a_k / a) n x t^],
+  // and dN = -K_N g_n . dq~ enters T as mu dN t^ (forces and moments: g_t). So
+  //   SlipFree:  K~ - K~_pre = mu K_N g_t g_n^T   (rotation columns untouched),
+  //   Completed: K~_pre - K~ = (mu/2)^2 K_N g_t g_t^T.
+  for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
+    Packing p = jittered_lattice(0.02, 4);
+    NetworkModel m(p, kPressure, 0.1);
+    m.set_preconditioner_matrix(kind);
+    m.begin_increment(p);
+    m.evaluate(p, true);
+    // Before anything slides the two matrices are the same.
+    CHECK(Eigen::MatrixXd(m.stiffness() - m.preconditioner_stiffness()).cwiseAbs().maxCoeff() == 0.0);
+    m.apply_step(p, random_step(m.dofs(), 0.05 * overlap_of(p), 9), 1.0);
+    m.evaluate(p, false);
+    CHECK(m.update_statuses() > 0);
+    m.evaluate(p, true);
+    REQUIRE(m.sliding() > 0);
+    const Eigen::MatrixXd change = Eigen::MatrixXd(m.preconditioner_stiffness() - m.stiffness());
+    Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(m.dofs(), m.dofs());
+    const ContactForces cf = m.contact_forces();
+    const double mu = p.material.friction;
+    int sliding = 0;
+    for (std::size_t c = 0; c < cf.i.size(); ++c) {
+      const Vec3& t = cf.tangential[c];
+      if (t.norm() < (1.0 - 1e-9) * mu * cf.normal_force[c]) continue;
+      ++sliding;
+      const Vec3 n = cf.normal[c], that = t.normalized();
+      const double kn = 1.5 * cf.normal_force[c] / cf.overlap[c];
+      Eigen::VectorXd gn = Eigen::VectorXd::Zero(m.dofs()), gt = gn;
+      const int g[2] = {cf.i[c], cf.j[c]};
+      for (int s = 0; s < 2; ++s) {
+        const double side = s == 1 ? 1.0 : -1.0;
+        const int y = m.translation_dof(g[s]), th = m.rotation_dof(g[s]);
+        if (y >= 0) gn.segment<3>(y) += side * n;
+        if (y >= 0) gt.segment<3>(y) += side * that;
+        const double arm = p.radius[g[s]] - 0.5 * cf.overlap[c];
+        if (th >= 0) gt.segment<3>(th) -= (arm / kDiameter) * n.cross(that);
+      }
+      if (kind == PreconditionerMatrix::SlipFree)
+        expected -= mu * kn * gt * gn.transpose();
+      else
+        expected += 0.25 * mu * mu * kn * gt * gt.transpose();
+    }
+    CHECK(sliding == m.sliding());
+    const Blocks b = dof_blocks(m, p.size());
+    std::vector<int> grains = b.y;
+    grains.insert(grains.end(), b.theta.begin(), b.theta.end());
+    double scale = 0.0;
+    CHECK(block_error(change, expected, grains, grains, &scale) < 1e-9);
+    CHECK(scale > 0.0);
+  }
 }
 
 TEST_CASE("stiffness: one contact's local Jacobian (stick and slip) matches finite differences") {

@@ -82,9 +82,10 @@ BorderedSolver::BorderedSolver(LinearSolverKind kind, double krylov_tolerance)
 BorderedSolver::~BorderedSolver() = default;
 
 bool BorderedSolver::solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
-                           bool symmetric, Eigen::VectorXd& dq) {
+                           bool symmetric, Eigen::VectorXd& dq,
+                           const SparseMatrix* preconditioner) {
   if (!symmetric && kind_ == LinearSolverKind::Auto && have_suitesparse() &&
-      solve_krylov(K, f, lambda, dq))
+      solve_krylov(K, preconditioner ? *preconditioner : K, f, lambda, dq))
     return true;
   return solve_direct(K, f, lambda, symmetric, dq);
 }
@@ -104,8 +105,8 @@ bool BorderedSolver::solve_direct(const SparseMatrix& K, const Eigen::VectorXd& 
   return schur.prepare(direct_, k) && schur.apply(direct_, k, f, dq);
 }
 
-bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f,
-                                  double lambda, Eigen::VectorXd& dq) {
+bool BorderedSolver::solve_krylov(const SparseMatrix& K, const SparseMatrix& Kp,
+                                  const Eigen::VectorXd& f, double lambda, Eigen::VectorXd& dq) {
   const int m = static_cast<int>(K.rows()) - 3;
   auto apply = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
     out.noalias() = K * v;
@@ -134,7 +135,7 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& 
     }
   }
   prepared_size_ = -1;
-  A_ = K.topLeftCorner(m, m);
+  A_ = Kp.topLeftCorner(m, m);
   SparseMatrix S = 0.5 * (A_ + SparseMatrix(A_.transpose()));
   const double dmean = S.diagonal().cwiseAbs().mean();
   // Shift the symmetric part until CHOLMOD accepts it: sliding contacts and the geometric

@@ -36,8 +36,10 @@ class BorderedSolver {
   // dq = (K + lambda diag(1_A, 0_cell))^-1 f. `symmetric`: K is symmetric (mu = 0).
   // Returns false when A (shifted by lambda) is singular, or not positive definite in
   // the symmetric case (CHOLMOD): the caller then raises lambda.
+  // `preconditioner` (unsymmetric GMRES solves; null: K): the matrix whose symmetric part
+  // (of its grain block) is factorised as preconditioner, same size as K.
   bool solve(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda, bool symmetric,
-             Eigen::VectorXd& dq);
+             Eigen::VectorXd& dq, const SparseMatrix* preconditioner = nullptr);
 
   // Unsymmetric solves try the last preconditioner factor first (default true).
   void set_reuse_preconditioner(bool on) { reuse_ = on; }
@@ -55,8 +57,8 @@ class BorderedSolver {
  private:
   bool solve_direct(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
                     bool symmetric, Eigen::VectorXd& dq);
-  bool solve_krylov(const SparseMatrix& K, const Eigen::VectorXd& f, double lambda,
-                    Eigen::VectorXd& dq);
+  bool solve_krylov(const SparseMatrix& K, const SparseMatrix& Kp, const Eigen::VectorXd& f,
+                    double lambda, Eigen::VectorXd& dq);
   template <class F>
   bool timed(F&& factorize);  // runs factorize(), adds its time to factor_seconds_
 

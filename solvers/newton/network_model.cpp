@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdlib>
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/tangential_history.hpp"
@@ -149,17 +150,21 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   bool pattern_ok = with_stiffness && pattern_valid_ && stiffness_.rows() == n_dofs_;
   double* kval = nullptr;
   const int* kouter = nullptr;
+  // Preconditioner matrix (PreconditionerMatrix): the sliding contacts' terms are
+  // collected in K's pattern (slip_coupling_) and subtracted from or added to K~ at the end.
+  const bool slip_free = pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
   if (pattern_ok) {
     kval = stiffness_.valuePtr();
     kouter = stiffness_.outerIndexPtr();
     std::fill(kval, kval + stiffness_.nonZeros(), 0.0);
+    if (slip_free) slip_coupling_.assign(stiffness_.nonZeros(), 0.0);
   }
   const Vec3 inv_len = p.cell.length.cwiseInverse();
   // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
   // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 2 eps) (+ dT, below).
   floor_sq_.assign(n, 0.0);
 
-  ContactJacobian J;
+  ContactJacobian J, Jslip;
   Eigen::Matrix<double, 9, 15> G;
   Eigen::Matrix<double, 15, 15> D;
   int idx[15];
@@ -237,21 +242,26 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     // half its increment start: a quasi-Newton stiffness for that contact only (a contact
     // that stays closed then converges linearly, the line search guarding the step).
     const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
-    if (h_prev > 0.0 && cs.overlap < 0.5 * h_prev && cs.overlap < 0.5 * st.h0) J *= 2.0 / 3.0;
-    // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de.
-    const auto Jr = J.block<9, 3>(0, 0);
-    G.block<9, 3>(0, 0) = -Jr;
-    G.block<9, 3>(0, 3) = Jr;
-    G.block<9, 3>(0, 6) = J.block<9, 3>(0, 3);
-    G.block<9, 3>(0, 9) = J.block<9, 3>(0, 6);
-    G.block<9, 3>(0, 12) = Jr * r.asDiagonal();
-    // d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i (M_i),
-    // theta_j (M_j), e_a (F_a r_a).
-    D.block<3, 15>(0, 0) = -G.topRows<3>();
-    D.block<3, 15>(3, 0) = G.topRows<3>();
-    D.block<3, 15>(6, 0) = G.middleRows<3>(3);
-    D.block<3, 15>(9, 0) = G.bottomRows<3>();
-    D.block<3, 15>(12, 0) = r.asDiagonal() * G.topRows<3>();
+    const double jac_scale =
+        h_prev > 0.0 && cs.overlap < 0.5 * h_prev && cs.overlap < 0.5 * st.h0 ? 2.0 / 3.0 : 1.0;
+    if (jac_scale != 1.0) J *= jac_scale;
+    // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de,
+    // then d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i
+    // (M_i), theta_j (M_j), e_a (F_a r_a).
+    auto generalise = [&](const ContactJacobian& Jc) {
+      const auto Jr = Jc.block<9, 3>(0, 0);
+      G.block<9, 3>(0, 0) = -Jr;
+      G.block<9, 3>(0, 3) = Jr;
+      G.block<9, 3>(0, 6) = Jc.block<9, 3>(0, 3);
+      G.block<9, 3>(0, 9) = Jc.block<9, 3>(0, 6);
+      G.block<9, 3>(0, 12) = Jr * r.asDiagonal();
+      D.block<3, 15>(0, 0) = -G.topRows<3>();
+      D.block<3, 15>(3, 0) = G.topRows<3>();
+      D.block<3, 15>(6, 0) = G.middleRows<3>(3);
+      D.block<3, 15>(9, 0) = G.bottomRows<3>();
+      D.block<3, 15>(12, 0) = r.asDiagonal() * G.topRows<3>();
+    };
+    generalise(J);
     for (int q = 0; q < 3; ++q) {  // + F_a dr_a / d(y_i, y_j, e_a)
       D(12 + q, q) -= cs.force[q];
       D(12 + q, 3 + q) += cs.force[q];
@@ -273,26 +283,48 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     const int owner[15] = {0, 0, 0, gj, gj, gj, 0, 0, 0, gj, gj, gj, 2, 2, 2};
     const int grain[2] = {i, j};
     const auto& off = pattern_.pair_offsets(c);
-    for (int lc = 0; lc < nloc; ++lc) {
-      const int col = local(lc);
-      if (idx[col] < 0) continue;
-      const int base = kouter[idx[col]], gc = owner[col];
-      const int cell_rows = gc == 2 ? 0 : base + pattern_.cell_row_offset(grain[gc]) - edof_;
-      for (int lr = 0; lr < nloc; ++lr) {
-        const int row = local(lr);
-        if (idx[row] < 0) continue;
-        const double v = D(row, col);
-        if (v == 0.0) continue;
-        const int gr = owner[row];
-        int pos;
-        if (gc == 2)
-          pos = base + idx[row];  // dense cell column
-        else if (gr == 2)
-          pos = cell_rows + idx[row];
-        else
-          pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
-        kval[pos] -= v * scale[row] * scale[col];
+    auto write = [&](double* values) {  // values -= S^-1 D S^-1 (K~ = -df~/dq~)
+      for (int lc = 0; lc < nloc; ++lc) {
+        const int col = local(lc);
+        if (idx[col] < 0) continue;
+        const int base = kouter[idx[col]], gc = owner[col];
+        const int cell_rows = gc == 2 ? 0 : base + pattern_.cell_row_offset(grain[gc]) - edof_;
+        for (int lr = 0; lr < nloc; ++lr) {
+          const int row = local(lr);
+          if (idx[row] < 0) continue;
+          const double v = D(row, col);
+          if (v == 0.0) continue;
+          const int gr = owner[row];
+          int pos;
+          if (gc == 2)
+            pos = base + idx[row];  // dense cell column
+          else if (gr == 2)
+            pos = cell_rows + idx[row];
+          else
+            pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
+          values[pos] -= v * scale[row] * scale[col];
+        }
       }
+    };
+    write(kval);
+    if (slip_free && cs.sliding && cs.trial.squaredNorm() > 0.0) {
+      // w: d[F, M_i, M_j] of a unit tangential force along t^ (moments -a n x t^);
+      // SlipFree: the dropped mu dN t^ is J = -mu K_N w [n^T, 0, 0];
+      // Completed: a spring (mu/2)^2 K_N along t^ at the contact point, J = -k w w^T (the
+      // displacement of j's contact point relative to i's along t^ is w . [dr, dth_i, dth_j]).
+      const Vec3 that = cs.trial.normalized();
+      const Vec3 nxt = cs.normal.cross(that);
+      Eigen::Matrix<double, 9, 1> w;
+      w << that, -(p.radius[i] - 0.5 * cs.overlap) * nxt, -(p.radius[j] - 0.5 * cs.overlap) * nxt;
+      const double mk = law_.friction * cs.k_normal * jac_scale;
+      if (pc_kind_ == PreconditionerMatrix::SlipFree) {
+        Jslip.setZero();
+        Jslip.leftCols<3>() = -mk * w * cs.normal.transpose();
+      } else {
+        Jslip = (-0.25 * law_.friction * mk) * w * w.transpose();
+      }
+      generalise(Jslip);
+      write(slip_coupling_.data());
     }
   }
   const double vol = p.cell.volume();
@@ -317,6 +349,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     for (std::size_t c = 0; c < list_.size(); ++c) touching[c] = state_[c].touching;
     pattern_.build(first_, size_, n_dofs_, list_.first(), list_.second(), touching, stiffness_);
     pattern_valid_ = true;
+    preconditioner_pattern_stale_ = true;
     evaluate(p, true);  // the same configuration: the same contacts, now in the pattern
     return;
   }
@@ -333,6 +366,14 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       for (int b = 0; b < 3; ++b)
         kval[kouter[edof_ + b] + edof_ + q] +=
             (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b];
+    if (slip_free) {
+      // Same structure as K: assigned once per pattern, then only the values are copied.
+      if (preconditioner_pattern_stale_) preconditioner_stiffness_ = stiffness_;
+      preconditioner_pattern_stale_ = false;
+      double* pv = preconditioner_stiffness_.valuePtr();
+      const double sign = pc_kind_ == PreconditionerMatrix::SlipFree ? -1.0 : 1.0;
+      for (Eigen::Index q = 0; q < stiffness_.nonZeros(); ++q) pv[q] = kval[q] + sign * slip_coupling_[q];
+    }
   }
   EquilibriumCriteria crit;
   report_ = check_equilibrium(p, force_, moment_, stress_, pressure_, crit);

@@ -34,6 +34,7 @@
 #include "contact/static_forces.hpp"
 #include "model/packing.hpp"
 #include "newton/contact_linearization.hpp"
+#include "newton/preconditioner_matrix.hpp"
 #include "newton/stiffness_pattern.hpp"
 
 namespace granpack {
@@ -75,6 +76,13 @@ class NetworkModel {
   void evaluate(const Packing& packing, bool with_stiffness);
   const Eigen::VectorXd& residual() const { return residual_; }
   const SparseMatrix& stiffness() const { return stiffness_; }
+  // mu > 0: the matrix whose symmetric part is the GMRES preconditioner of
+  // bordered_solver.hpp (PreconditionerMatrix), assembled with the stiffness.
+  void set_preconditioner_matrix(PreconditionerMatrix kind) { pc_kind_ = kind; }
+  const SparseMatrix& preconditioner_stiffness() const {
+    return pc_kind_ != PreconditionerMatrix::Stiffness && frictional_ ? preconditioner_stiffness_
+                                                                        : stiffness_;
+  }
   // Residuals of the paper's criteria over all grains (velocities taken as zero), in
   // P a^2, P a^3 and relative stress; kinetic energy 0.
   const EquilibriumReport& report() const { return report_; }
@@ -162,6 +170,10 @@ class NetworkModel {
   Mat3 stress_ = Mat3::Zero();
   Eigen::VectorXd residual_;
   SparseMatrix stiffness_;  // values written in place into pattern_'s structure
+  PreconditionerMatrix pc_kind_ = PreconditionerMatrix::Stiffness;
+  SparseMatrix preconditioner_stiffness_;  // K~ -+ slip_coupling_ (same structure)
+  bool preconditioner_pattern_stale_ = true;  // pattern_ rebuilt since the structure was copied
+  std::vector<double> slip_coupling_;      // per stored entry of K~
   StiffnessPattern pattern_;
   bool pattern_valid_ = false;  // false after set_active() and a neighbour-list rebuild
   std::vector<int> first_, size_;  // per grain: first unknown and count (0, 3 or 6)

@@ -1,6 +1,7 @@
 #include "newton/newton_solver.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -74,6 +75,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   NetworkModel model(p, P, opt_.skin);
   BorderedSolver solver(opt_.linear_solver);
   solver.set_reuse_preconditioner(opt_.reuse_factors);
+  model.set_preconditioner_matrix(opt_.preconditioner);
   const bool frictional = model.frictional();
   const double mu = p.material.friction;
   const bool symmetric = !frictional;  // mu = 0: enthalpy Hessian
@@ -320,7 +322,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       for (double shift = lm, last = -1.0; last < kMaxShift;
            last = shift, shift = shift == 0.0 ? 1e-10 : std::min(kMaxShift, 100.0 * shift)) {
         const auto tl = clock::now();
-        const bool ok = solver.solve(K, f, shift * diag_scale, symmetric, dq);
+        const bool ok = solver.solve(K, f, shift * diag_scale, symmetric, dq,
+                                     &model.preconditioner_stiffness());
         sum.linear_seconds += std::chrono::duration<double>(clock::now() - tl).count();
         sum.factorization_seconds = solver.factorization_seconds();
         sum.factorizations = solver.factorizations();

@@ -27,6 +27,7 @@
 
 #include "dem/dem_options.hpp"
 #include "model/packing.hpp"
+#include "newton/preconditioner_matrix.hpp"
 #include "newton/sparse_solver.hpp"
 
 namespace granpack {
@@ -86,6 +87,11 @@ struct NewtonOptions {
   // mu > 0 (GMRES): try the previous solve's preconditioner factor first (one restart
   // cycle) and factorise only when it does not converge. false: a fresh factor per solve.
   bool reuse_factors = true;
+  // mu > 0 (GMRES): the matrix whose symmetric part the preconditioner factorises
+  // (preconditioner_matrix.hpp). SlipFree (K~ without the sliding contacts' mu K_N t^ n^T)
+  // halved the factorisations of whole A and D cycles against Stiffness (sym(K~),
+  // indefinite where contacts slide; docs/performance.md, 2026-12-18).
+  PreconditionerMatrix preconditioner = PreconditionerMatrix::SlipFree;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;
   // A grain the backbone count calls a rattler (too few contacts to be held) is freed only

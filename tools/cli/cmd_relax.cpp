@@ -23,6 +23,7 @@ struct RelaxArgs {
   bool json = false, quiet = false, newton_log = false;
   std::string solver = "dem";
   std::string linear_solver = "auto";
+  std::string preconditioner = "slip-free";
   RelaxOptions relax;
 };
 }  // namespace
@@ -70,6 +71,17 @@ Command add_relax(CLI::App& app) {
       "Newton, mu > 0: solve every GMRES system to 1e-10 with a fresh preconditioner factor, "
       "instead of the inexact-Newton forcing terms and the reused factor (same result, for "
       "comparison: more Krylov iterations and factorisations)");
+  sub->add_option("--preconditioner", args->preconditioner,
+                  "Newton, mu > 0: the matrix whose symmetric part CHOLMOD factorises as GMRES "
+                  "preconditioner: slip-free (the stiffness without the sliding contacts' coupling "
+                  "mu K_N t n^T of the tangential force to the normal displacement), sym (the "
+                  "stiffness itself: indefinite where contacts slide) or completed (the stiffness "
+                  "plus (mu/2)^2 K_N t t^T per sliding contact: positive semidefinite blocks)")
+      ->capture_default_str()->check(CLI::IsMember({"slip-free", "sym", "completed"}));
+  sub->add_option("--newton-divergence", args->relax.newton.divergence_ratio,
+                  "Newton: an attempt whose force residual exceeds this times its start value "
+                  "(from the 2nd iteration) is not settled at once (auto hands back to DEM); 0: never")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e300));
   sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
@@ -102,6 +114,9 @@ Command add_relax(CLI::App& app) {
     RelaxOptions o = args->relax;
     o.solver = solver_kind_from_string(args->solver);
     o.newton.linear_solver = linear_solver_from_string(args->linear_solver);
+    o.newton.preconditioner = args->preconditioner == "slip-free"   ? PreconditionerMatrix::SlipFree
+                              : args->preconditioner == "completed" ? PreconditionerMatrix::Completed
+                                                                    : PreconditionerMatrix::Stiffness;
     o.minimize.tol_force = o.newton.tol_force;
     o.dem.pressure = args->pressure;
     ProgressPrinter printer(args->quiet, "relax");

@@ -1,0 +1,17 @@
+#pragma once
+// What the GMRES preconditioner of a frictional network factorises (its symmetric part).
+// A sliding contact's tangent couples T to the normal displacement: dT = mu dN t^
+// (t^ = T_tr / |T_tr|, dN = -K_N n . dr); in the plane (n, t^) of its relative displacement
+// the contact's block is [[K_N, 0], [mu K_N, 0]], whose symmetric part has an eigenvalue
+// ~ -(mu/2)^2 K_N < 0, so that sym(K~) of a network with many sliding contacts is
+// indefinite (CHOLMOD needs a shift) and a poor preconditioner.
+//   Stiffness:  K~ itself.
+//   SlipFree:   K~ without the sliding contacts' mu K_N t^ n^T: per contact [[K_N, 0], [0, 0]].
+//   Completed:  K~ plus (mu/2)^2 K_N t^ t^T on each sliding contact's relative displacement,
+//               so that its symmetric part is K_N (n + (mu/2) t^)(n + (mu/2) t^)^T >= 0:
+//               the smallest positive semidefinite change of sym(K~) per contact.
+namespace granpack {
+
+enum class PreconditionerMatrix { Stiffness, SlipFree, Completed };
+
+}  // namespace granpack
