@@ -12,7 +12,7 @@
 //     iterations, and a supernodal Cholesky costs a fraction of an LU of A. The factor is
 //     kept and tried first on the next solve (one restart cycle), refactorised only when
 //     that does not converge; GMRES's forcing term comes from the caller. When GMRES
-//     stagnates above 1e-6 relative (short of `krylov_tolerance`), the direct LU
+//     stagnates above 1e-3 relative (short of `krylov_tolerance`), the direct LU
 //     (UMFPACK) solve is used instead.
 //   an explicit linear solver kind: that factorisation of A, Schur complement.
 #include <memory>

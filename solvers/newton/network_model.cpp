@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <cstdlib>
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/tangential_history.hpp"
@@ -152,12 +151,12 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   const int* kouter = nullptr;
   // Preconditioner matrix (PreconditionerMatrix): the sliding contacts' terms are
   // collected in K's pattern (slip_coupling_) and subtracted from or added to K~ at the end.
-  const bool slip_free = pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
+  const bool pc_terms = pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
   if (pattern_ok) {
     kval = stiffness_.valuePtr();
     kouter = stiffness_.outerIndexPtr();
     std::fill(kval, kval + stiffness_.nonZeros(), 0.0);
-    if (slip_free) slip_coupling_.assign(stiffness_.nonZeros(), 0.0);
+    if (pc_terms) slip_coupling_.assign(stiffness_.nonZeros(), 0.0);
   }
   const Vec3 inv_len = p.cell.length.cwiseInverse();
   // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
@@ -307,7 +306,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       }
     };
     write(kval);
-    if (slip_free && cs.sliding && cs.trial.squaredNorm() > 0.0) {
+    if (pc_terms && cs.sliding && cs.trial.squaredNorm() > 0.0) {
       // w: d[F, M_i, M_j] of a unit tangential force along t^ (moments -a n x t^);
       // SlipFree: the dropped mu dN t^ is J = -mu K_N w [n^T, 0, 0];
       // Completed: a spring (mu/2)^2 K_N along t^ at the contact point, J = -k w w^T (the
@@ -366,7 +365,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       for (int b = 0; b < 3; ++b)
         kval[kouter[edof_ + b] + edof_ + q] +=
             (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b];
-    if (slip_free) {
+    if (pc_terms) {
       // Same structure as K: assigned once per pattern, then only the values are copied.
       if (preconditioner_pattern_stale_) preconditioner_stiffness_ = stiffness_;
       preconditioner_pattern_stale_ = false;

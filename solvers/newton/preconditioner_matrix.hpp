@@ -5,11 +5,13 @@
 // the contact's block is [[K_N, 0], [mu K_N, 0]], whose symmetric part has an eigenvalue
 // ~ -(mu/2)^2 K_N < 0, so that sym(K~) of a network with many sliding contacts is
 // indefinite (CHOLMOD needs a shift) and a poor preconditioner.
-//   Stiffness:  K~ itself.
-//   SlipFree:   K~ without the sliding contacts' mu K_N t^ n^T: per contact [[K_N, 0], [0, 0]].
+//   Stiffness:  K~ itself (`--preconditioner sym`).
+//   SlipFree:   K~ without the sliding contacts' mu K_N t^ n^T: per contact [[K_N, 0], [0, 0]]
+//               (the symmetric tangent of an associated slip rule). The default: half the
+//               factorisations of Stiffness over whole cycles (docs/performance.md).
 //   Completed:  K~ plus (mu/2)^2 K_N t^ t^T on each sliding contact's relative displacement,
 //               so that its symmetric part is K_N (n + (mu/2) t^)(n + (mu/2) t^)^T >= 0:
-//               the smallest positive semidefinite change of sym(K~) per contact.
+//               the least stiffness along t^ that makes the block positive semidefinite.
 namespace granpack {
 
 enum class PreconditionerMatrix { Stiffness, SlipFree, Completed };
