@@ -200,6 +200,8 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   // mu = 0.3, a 20 % compression (some contacts slide): GMRES preconditioned by the factor
   // of sym(K~), of sym(K~ without mu K_N t^ n^T) and of sym(K~) completed per sliding
   // contact must converge to the same equilibrium (GMRES tests the residual of the true K~).
+  // The whole path with each matrix, not their values (tests/test_stiffness.cpp has those):
+  // a preconditioner that is merely poor costs iterations here, not the state.
   Packing sym = prepared(Protocol::D, 200, 1e4, 2);
   NewtonOptions o;
   o.pressure = 1.2e4;

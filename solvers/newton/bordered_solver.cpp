@@ -116,13 +116,15 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const SparseMatrix& Kp,
     if (!schur_->apply(preconditioner_, schur_->border, v, out)) out.setZero(v.size());
   };
   // Inexact Newton: a GMRES that stagnated short of its tolerance still gives a good step
-  // when it meets the loosest forcing term Newton ever asks for (kStagnatedEnough = 1e-3:
-  // a descent direction of |f|^2, residual divided by ~1000); the line search guards it.
-  // (It was 1e-6: A, n = 4000, 3.16 -> 1 MPa on unloading, the last iteration from
-  // 5.3e-10 P a^2 stagnated at 1e-5 with a fresh factor and fell back to UMFPACK, 14.8 s.)
-  constexpr double kStagnatedEnough = 1e-3;
+  // when it meets stagnation_tolerance_ (set_stagnation_tolerance); the line search guards
+  // it. Newton's inexact mode uses the loosest forcing term, 1e-3 (a descent direction of
+  // |f|^2, the residual divided by ~1000): it was 1e-6, and on A, n = 4000, 3.16 -> 1 MPa
+  // on unloading, the last iteration from 5.3e-10 P a^2 stagnated at 1e-5 with a fresh
+  // factor and fell back to UMFPACK, 14.8 s.
   auto good = [&](const GmresResult& r) {
-    return (r.converged || r.relative_residual <= kStagnatedEnough) && dq.allFinite();
+    const bool ok = (r.converged || r.relative_residual <= stagnation_tolerance_) && dq.allFinite();
+    if (ok && !r.converged) ++stagnated_;
+    return ok;
   };
   // The factor of the last solve first (successive Newton matrices are alike; a
   // factorisation costs ~50 GMRES iterations at n = 4000): one restart cycle with it and

@@ -6,13 +6,14 @@
 //
 //   symmetric K (mu = 0, the enthalpy Hessian): CHOLMOD LL^T of A, Schur complement.
 //   unsymmetric K (friction), linear solver `auto`: GMRES on the whole K, preconditioned
-//     by the same bordered matrix with A replaced by its symmetric part (A + A^T)/2,
-//     shifted until positive definite (CHOLMOD). The asymmetry (sliding contacts, the
+//     by the same bordered matrix with A replaced by the symmetric part of the caller's
+//     preconditioner matrix (preconditioner_matrix.hpp; K itself by default), shifted
+//     until positive definite (CHOLMOD). The asymmetry (sliding contacts, the
 //     Mindlin stiffness's dependence on N) is a small part of K, so GMRES needs few
 //     iterations, and a supernodal Cholesky costs a fraction of an LU of A. The factor is
 //     kept and tried first on the next solve (one restart cycle), refactorised only when
 //     that does not converge; GMRES's forcing term comes from the caller. When GMRES
-//     stagnates above 1e-3 relative (short of `krylov_tolerance`), the direct LU
+//     stagnates above the stagnation tolerance (short of `krylov_tolerance`), the direct LU
 //     (UMFPACK) solve is used instead.
 //   an explicit linear solver kind: that factorisation of A, Schur complement.
 #include <memory>
@@ -46,6 +47,11 @@ class BorderedSolver {
   // GMRES tolerance of the next solves (inexact Newton: the forcing term). Range (0, 1).
   void set_krylov_tolerance(double tol) { krylov_tolerance_ = tol; }
   double krylov_tolerance() const { return krylov_tolerance_; }
+  // A GMRES solve that stagnates short of krylov_tolerance is accepted when its relative
+  // residual is at most this (default 1e-6), else the direct LU (UMFPACK) solve is used.
+  // Range (0, 1).
+  void set_stagnation_tolerance(double tol) { stagnation_tolerance_ = tol; }
+  long stagnated_solves() const { return stagnated_; }  // accepted short of tolerance
 
   long factorizations() const { return factorizations_; }  // all, since construction
   long krylov_iterations() const { return krylov_; }       // all, since construction
@@ -64,6 +70,8 @@ class BorderedSolver {
 
   LinearSolverKind kind_;
   double krylov_tolerance_;
+  double stagnation_tolerance_ = 1e-6;
+  long stagnated_ = 0;
   SparseSolver direct_;
   SparseSolver preconditioner_;
   SparseMatrix A_;

@@ -89,7 +89,7 @@ struct NewtonOptions {
   bool reuse_factors = true;
   // mu > 0 (GMRES): the matrix whose symmetric part the preconditioner factorises
   // (preconditioner_matrix.hpp). SlipFree (K~ without the sliding contacts' mu K_N t^ n^T)
-  // halved the factorisations of whole A and D cycles against Stiffness (sym(K~),
+  // made 37-51 % fewer factorisations over whole A and D cycles than Stiffness (sym(K~),
   // indefinite where contacts slide; docs/performance.md, 2026-12-18).
   PreconditionerMatrix preconditioner = PreconditionerMatrix::SlipFree;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].

@@ -7,8 +7,8 @@
 // indefinite (CHOLMOD needs a shift) and a poor preconditioner.
 //   Stiffness:  K~ itself (`--preconditioner sym`).
 //   SlipFree:   K~ without the sliding contacts' mu K_N t^ n^T: per contact [[K_N, 0], [0, 0]]
-//               (the symmetric tangent of an associated slip rule). The default: half the
-//               factorisations of Stiffness over whole cycles (docs/performance.md).
+//               (the symmetric tangent of an associated slip rule). The default: 37-51 %
+//               fewer factorisations than Stiffness over whole cycles (docs/performance.md).
 //   Completed:  K~ plus (mu/2)^2 K_N t^ t^T on each sliding contact's relative displacement,
 //               so that its symmetric part is K_N (n + (mu/2) t^)(n + (mu/2) t^)^T >= 0:
 //               the least stiffness along t^ that makes the block positive semidefinite.

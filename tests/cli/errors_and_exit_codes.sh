@@ -40,4 +40,13 @@ grep -qi "missing.gps" "$tmp/err.txt" || fail "error must name the missing file"
 "$gp" relax "$tmp/s.gps" --pressure -5 -o "$tmp/x.gps" 2> "$tmp/err.txt"
 [ $? -ne 0 ] || fail "a negative pressure must be refused"
 grep -qi "pressure" "$tmp/err.txt" || fail "error must name --pressure"
+# --newton-divergence: 0 (off) or a ratio above 1; anything else refused at the command line.
+for bad in 0.5 abc; do
+  "$gp" relax "$tmp/s.gps" --pressure 1e4 --newton-divergence "$bad" -o "$tmp/x.gps" 2> "$tmp/err.txt"
+  [ $? -ne 0 ] || fail "--newton-divergence $bad must be refused"
+  grep -q -- "--newton-divergence" "$tmp/err.txt" || fail "error must name --newton-divergence, got: $(cat "$tmp/err.txt")"
+done
+"$gp" relax "$tmp/s.gps" --pressure 1e4 --max-steps 10 --newton-divergence 0 --preconditioner completed \
+  -o "$tmp/x.gps" --quiet > /dev/null 2> "$tmp/err.txt"
+[ $? -eq 3 ] || fail "--newton-divergence 0 --preconditioner completed must be accepted: $(cat "$tmp/err.txt")"
 echo "errors_and_exit_codes: ok"

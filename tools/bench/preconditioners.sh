@@ -5,7 +5,8 @@
 # auto` to the next level's pressure, once per preconditioner; one CSV row per run with
 # Newton iterations, factorisations, GMRES iterations, final force residual and seconds.
 # Usage: tools/bench/preconditioners.sh GRANPACK CYCLE_DIR OUT.csv [extra relax options]
-#   PCS="sym slip-free completed" (default) picks the preconditioners.
+#   PCS="sym slip-free completed" (default) picks the preconditioners; PYTHON the
+#   interpreter (default /usr/bin/python3, Debian's, which setup.sh equips).
 set -euo pipefail
 GP=$1; C=$2; OUT=$3; shift 3
 tmp=$(mktemp -d)
@@ -17,11 +18,15 @@ for ((i = 0; i < ${#P[@]} - 1; i++)); do
   for pc in ${PCS:-sym slip-free completed}; do
     "$GP" relax "$s" -p "${P[$((i + 1))]}" --solver auto --preconditioner "$pc" -o "$tmp/out.gps" \
       --json -q "$@" > "$tmp/out.json" 2> /dev/null || true
-    /usr/bin/python3 - "$tmp/out.json" "$i" "${P[$i]}" "${P[$((i + 1))]}" "$pc" >> "$OUT" <<'PY'
+    "${PYTHON:-/usr/bin/python3}" - "$tmp/out.json" "$i" "${P[$i]}" "${P[$((i + 1))]}" "$pc" >> "$OUT" <<'PY'
 import json, sys
-j = json.load(open(sys.argv[1]))
+try:
+    j = json.load(open(sys.argv[1]))
+except (OSError, ValueError):  # the run failed before writing its result
+    print(f"{sys.argv[2]},{sys.argv[3]},{sys.argv[4]},{sys.argv[5]},,,,,,,,\"no result\"")
+    sys.exit(0)
 s = j["seconds"]
-msg = j["message"][:150].replace('"', "'")
+msg = j["message"][:400].replace('"', "'")
 print(f"{sys.argv[2]},{sys.argv[3]},{sys.argv[4]},{sys.argv[5]},{j['iterations']},{j['factorizations']},"
       f"{j['krylov_iterations']},{j['max_force_residual']:.2e},{s['newton']:.2f},"
       f"{s['newton_factorizations']:.2f},{j['solver_seconds']:.2f},\"{msg}\"")

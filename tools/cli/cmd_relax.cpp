@@ -2,6 +2,7 @@
 // (solvers/relax): DEM, Newton, DEM then Newton (auto), or an enthalpy minimiser (mu = 0).
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -55,7 +56,8 @@ Command add_relax(CLI::App& app) {
                   "|sigma_aa - P|/P < tol")
       ->capture_default_str()->check(CLI::Range(1e-300, 1.0));
   sub->add_option("--linear-solver", args->linear_solver,
-                  "Newton's sparse solver: auto (CHOLMOD if symmetric, else UMFPACK), cholmod, "
+                  "Newton's sparse solver: auto (mu = 0: CHOLMOD; mu > 0: GMRES preconditioned "
+                  "by a CHOLMOD factor, see --preconditioner, UMFPACK if GMRES fails), cholmod, "
                   "umfpack, eigen-ldlt, eigen-lu")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "cholmod", "umfpack", "eigen-ldlt", "eigen-lu"}));
@@ -76,12 +78,22 @@ Command add_relax(CLI::App& app) {
                   "preconditioner: slip-free (the stiffness without the sliding contacts' coupling "
                   "mu K_N t n^T of the tangential force to the normal displacement), sym (the "
                   "stiffness itself: indefinite where contacts slide) or completed (the stiffness "
-                  "plus (mu/2)^2 K_N t t^T per sliding contact: positive semidefinite blocks)")
+                  "plus (mu/2)^2 K_N t t^T per sliding contact: positive semidefinite blocks). "
+                  "Only with --linear-solver auto")
       ->capture_default_str()->check(CLI::IsMember({"slip-free", "sym", "completed"}));
   sub->add_option("--newton-divergence", args->relax.newton.divergence_ratio,
-                  "Newton: an attempt whose force residual exceeds this times its start value "
-                  "(from the 2nd iteration) is not settled at once (auto hands back to DEM); 0: never")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e300));
+                  "Newton: an attempt whose force residual exceeds this times its value at the "
+                  "increment's start (at least --newton-tol and 100x the round-off floor), from the "
+                  "2nd iteration, is not settled at once (auto hands back to DEM); > 1, or 0: never")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (end == v.c_str() || *end != '\0') return std::string("not a number: " + v);
+            return x == 0.0 || x > 1.0 ? std::string() : std::string("must be 0 or greater than 1");
+          },
+          "0 or > 1"));
   sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
