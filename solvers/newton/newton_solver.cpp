@@ -331,6 +331,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         sum.factorization_seconds = solver.factorization_seconds();
         sum.factorizations = solver.factorizations();
         sum.krylov_iterations = solver.krylov_iterations();
+        sum.stagnated_solves = solver.stagnated_solves();
         sum.linear_solver = solver.backend();
         if (!ok) {
           // mu = 0 from a state that has not settled at this pressure (first iteration of

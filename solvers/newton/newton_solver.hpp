@@ -123,6 +123,9 @@ struct NewtonSummary {
   long iterations = 0;         // Newton iterations (linear solves accepted or not)
   long factorizations = 0;     // sparse Cholesky / LU factorisations (all attempts)
   long krylov_iterations = 0;  // GMRES iterations (mu > 0, linear solver auto)
+  // GMRES solves that stagnated short of their tolerance and were accepted as inexact
+  // Newton steps (relative residual <= 1e-3; BorderedSolver::set_stagnation_tolerance).
+  long stagnated_solves = 0;
   long residual_evaluations = 0;
   int increments = 0;
   long status_passes = 0;      // return-mapping updates that changed some status

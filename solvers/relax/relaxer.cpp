@@ -76,6 +76,7 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
   r.iterations += s.iterations;
   r.factorizations += s.factorizations;
   r.krylov_iterations += s.krylov_iterations;
+  r.stagnated_solves += s.stagnated_solves;
   r.newton_seconds += s.wall_seconds;
   r.assembly_seconds += s.assembly_seconds;
   r.linear_seconds += s.linear_seconds;

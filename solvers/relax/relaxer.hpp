@@ -75,6 +75,7 @@ struct RelaxSummary {
   long minimizer_steps = 0;  // auto, mu = 0: L-BFGS evaluations + FIRE steps before Newton
   long factorizations = 0;   // sparse factorizations
   long krylov_iterations = 0;  // GMRES iterations of Newton's solves (mu > 0)
+  long stagnated_solves = 0;   // of them, accepted short of their tolerance (NewtonSummary)
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   double wall_seconds = 0.0;
   // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,

@@ -152,6 +152,7 @@ Command add_relax(CLI::App& app) {
       j["iterations"] = s.iterations;
       j["factorizations"] = s.factorizations;
       j["krylov_iterations"] = s.krylov_iterations;
+      j["stagnated_solves"] = s.stagnated_solves;
       j["dem_steps"] = s.dem_steps;
       j["minimizer_steps"] = s.minimizer_steps;
       j["steps"] = s.dem_steps;
