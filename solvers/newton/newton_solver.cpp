@@ -1,7 +1,6 @@
 #include "newton/newton_solver.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
