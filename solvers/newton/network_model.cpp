@@ -150,13 +150,14 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
   double* kval = nullptr;
   const int* kouter = nullptr;
   // Preconditioner matrix (PreconditionerMatrix): the sliding contacts' terms are
-  // collected in K's pattern (slip_coupling_) and subtracted from or added to K~ at the end.
+  // collected as (entry of K~'s pattern, value) pairs (slip_terms_) and subtracted from or
+  // added to a copy of K~ at the end.
   const bool pc_terms = pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
   if (pattern_ok) {
     kval = stiffness_.valuePtr();
     kouter = stiffness_.outerIndexPtr();
     std::fill(kval, kval + stiffness_.nonZeros(), 0.0);
-    if (pc_terms) slip_coupling_.assign(stiffness_.nonZeros(), 0.0);
+    if (pc_terms) slip_terms_.clear();
   }
   const Vec3 inv_len = p.cell.length.cwiseInverse();
   // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
@@ -282,7 +283,8 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     const int owner[15] = {0, 0, 0, gj, gj, gj, 0, 0, 0, gj, gj, gj, 2, 2, 2};
     const int grain[2] = {i, j};
     const auto& off = pattern_.pair_offsets(c);
-    auto write = [&](double* values) {  // values -= S^-1 D S^-1 (K~ = -df~/dq~)
+    // add(pos, x) for each entry x of -S^-1 D S^-1 (K~ = -df~/dq~), pos its place in K~.
+    auto write = [&](auto&& add) {
       for (int lc = 0; lc < nloc; ++lc) {
         const int col = local(lc);
         if (idx[col] < 0) continue;
@@ -301,11 +303,11 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
             pos = cell_rows + idx[row];
           else
             pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
-          values[pos] -= v * scale[row] * scale[col];
+          add(pos, -v * scale[row] * scale[col]);
         }
       }
     };
-    write(kval);
+    write([kval](int pos, double x) { kval[pos] += x; });
     if (pc_terms && cs.sliding && cs.trial.squaredNorm() > 0.0) {
       // w: d[F, M_i, M_j] of a unit tangential force along t^ (moments -a n x t^);
       // SlipFree: the dropped mu dN t^ is J = -mu K_N w [n^T, 0, 0];
@@ -323,7 +325,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
         Jslip = (-0.25 * law_.friction * mk) * w * w.transpose();
       }
       generalise(Jslip);
-      write(slip_coupling_.data());
+      write([this](int pos, double x) { slip_terms_.emplace_back(pos, x); });
     }
   }
   const double vol = p.cell.volume();
@@ -371,7 +373,8 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
       preconditioner_pattern_stale_ = false;
       double* pv = preconditioner_stiffness_.valuePtr();
       const double sign = pc_kind_ == PreconditionerMatrix::SlipFree ? -1.0 : 1.0;
-      for (Eigen::Index q = 0; q < stiffness_.nonZeros(); ++q) pv[q] = kval[q] + sign * slip_coupling_[q];
+      std::copy(kval, kval + stiffness_.nonZeros(), pv);
+      for (const auto& [pos, x] : slip_terms_) pv[pos] += sign * x;
     }
   }
   EquilibriumCriteria crit;

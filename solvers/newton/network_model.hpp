@@ -27,6 +27,7 @@
 #include <Eigen/Sparse>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "analysis/equilibrium.hpp"
@@ -171,9 +172,9 @@ class NetworkModel {
   Eigen::VectorXd residual_;
   SparseMatrix stiffness_;  // values written in place into pattern_'s structure
   PreconditionerMatrix pc_kind_ = PreconditionerMatrix::Stiffness;
-  SparseMatrix preconditioner_stiffness_;  // K~ -+ slip_coupling_ (same structure)
+  SparseMatrix preconditioner_stiffness_;  // K~ -+ slip_terms_ (same structure)
   bool preconditioner_pattern_stale_ = true;  // pattern_ rebuilt since the structure was copied
-  std::vector<double> slip_coupling_;      // per stored entry of K~
+  std::vector<std::pair<int, double>> slip_terms_;  // (stored entry of K~, value)
   StiffnessPattern pattern_;
   bool pattern_valid_ = false;  // false after set_active() and a neighbour-list rebuild
   std::vector<int> first_, size_;  // per grain: first unknown and count (0, 3 or 6)
