@@ -345,14 +345,57 @@ TEST_CASE("stiffness: sliding contacts (consistent tangent on the cone) match fi
   CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-6 * K.cwiseAbs().maxCoeff());
 }
 
+namespace {
+
+// K~_pre - K~ assembled from the contact list, on the grains' unknowns (y, theta; scales 1
+// and 1/a): a sliding contact with normal n, T = mu N t^, K_N = (3/2) N / h, arms
+// a_k = R_k - h/2 has the generalised vectors of its normal and t^ displacements
+//   g_n = [y_i: -n, y_j: n],  g_t = [y_i: -t^, y_j: t^, theta_k: -(a_k / a) n x t^],
+// and dN = -K_N g_n . dq~ enters T as mu dN t^ (forces and moments: g_t). So
+//   SlipFree:  K~ - K~_pre = mu K_N g_t g_n^T   (rotation columns untouched),
+//   Completed: K~_pre - K~ = (mu/2)^2 K_N g_t g_t^T,
+// each times the contact's Jacobian scale (`secant(c)`: 2/3 for an opening contact).
+template <class Secant>
+Eigen::MatrixXd expected_change(const NetworkModel& m, const Packing& p, PreconditionerMatrix kind,
+                                int& sliding, Secant secant) {
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(m.dofs(), m.dofs());
+  const ContactForces cf = m.contact_forces();
+  const double mu = p.material.friction;
+  sliding = 0;
+  for (std::size_t c = 0; c < cf.i.size(); ++c) {
+    const Vec3& t = cf.tangential[c];
+    if (t.norm() < (1.0 - 1e-9) * mu * cf.normal_force[c]) continue;
+    ++sliding;
+    const Vec3 n = cf.normal[c], that = t.normalized();
+    const double kn = 1.5 * cf.normal_force[c] / cf.overlap[c] * secant(c);
+    Eigen::VectorXd gn = Eigen::VectorXd::Zero(m.dofs()), gt = gn;
+    const int g[2] = {cf.i[c], cf.j[c]};
+    for (int s = 0; s < 2; ++s) {
+      const double side = s == 1 ? 1.0 : -1.0;
+      const int y = m.translation_dof(g[s]), th = m.rotation_dof(g[s]);
+      if (y >= 0) gn.segment<3>(y) += side * n;
+      if (y >= 0) gt.segment<3>(y) += side * that;
+      const double arm = p.radius[g[s]] - 0.5 * cf.overlap[c];
+      if (th >= 0) gt.segment<3>(th) -= (arm / kDiameter) * n.cross(that);
+    }
+    if (kind == PreconditionerMatrix::SlipFree)
+      expected -= mu * kn * gt * gn.transpose();
+    else
+      expected += 0.25 * mu * mu * kn * gt * gt.transpose();
+  }
+  return expected;
+}
+
+std::vector<int> grain_dofs(const NetworkModel& m, int n) {
+  const Blocks b = dof_blocks(m, n);
+  std::vector<int> grains = b.y;
+  grains.insert(grains.end(), b.theta.begin(), b.theta.end());
+  return grains;
+}
+
+}  // namespace
+
 TEST_CASE("stiffness: the preconditioner matrices change exactly the sliding contacts' blocks") {
-  // Assembled here from the contact list, on the grains' unknowns (y, theta; scales 1 and
-  // 1/a): a sliding contact with normal n, T = mu N t^, K_N = (3/2) N / h, arms
-  // a_k = R_k - h/2 has the generalised vectors of its normal and t^ displacements
-  //   g_n = [y_i: -n, y_j: n],  g_t = [y_i: -t^, y_j: t^, theta_k: -(a_k / a) n x t^],
-  // and dN = -K_N g_n . dq~ enters T as mu dN t^ (forces and moments: g_t). So
-  //   SlipFree:  K~ - K~_pre = mu K_N g_t g_n^T   (rotation columns untouched),
-  //   Completed: K~_pre - K~ = (mu/2)^2 K_N g_t g_t^T.
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
     Packing p = jittered_lattice(0.02, 4);
     NetworkModel m(p, kPressure, 0.1);
@@ -367,38 +410,52 @@ TEST_CASE("stiffness: the preconditioner matrices change exactly the sliding con
     m.evaluate(p, true);
     REQUIRE(m.sliding() > 0);
     const Eigen::MatrixXd change = Eigen::MatrixXd(m.preconditioner_stiffness() - m.stiffness());
-    Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(m.dofs(), m.dofs());
-    const ContactForces cf = m.contact_forces();
-    const double mu = p.material.friction;
     int sliding = 0;
-    for (std::size_t c = 0; c < cf.i.size(); ++c) {
-      const Vec3& t = cf.tangential[c];
-      if (t.norm() < (1.0 - 1e-9) * mu * cf.normal_force[c]) continue;
-      ++sliding;
-      const Vec3 n = cf.normal[c], that = t.normalized();
-      const double kn = 1.5 * cf.normal_force[c] / cf.overlap[c];
-      Eigen::VectorXd gn = Eigen::VectorXd::Zero(m.dofs()), gt = gn;
-      const int g[2] = {cf.i[c], cf.j[c]};
-      for (int s = 0; s < 2; ++s) {
-        const double side = s == 1 ? 1.0 : -1.0;
-        const int y = m.translation_dof(g[s]), th = m.rotation_dof(g[s]);
-        if (y >= 0) gn.segment<3>(y) += side * n;
-        if (y >= 0) gt.segment<3>(y) += side * that;
-        const double arm = p.radius[g[s]] - 0.5 * cf.overlap[c];
-        if (th >= 0) gt.segment<3>(th) -= (arm / kDiameter) * n.cross(that);
-      }
-      if (kind == PreconditionerMatrix::SlipFree)
-        expected -= mu * kn * gt * gn.transpose();
-      else
-        expected += 0.25 * mu * mu * kn * gt * gt.transpose();
-    }
+    const Eigen::MatrixXd expected = expected_change(m, p, kind, sliding, [](std::size_t) { return 1.0; });
     CHECK(sliding == m.sliding());
-    const Blocks b = dof_blocks(m, p.size());
-    std::vector<int> grains = b.y;
-    grains.insert(grains.end(), b.theta.begin(), b.theta.end());
+    const std::vector<int> grains = grain_dofs(m, p.size());
     double scale = 0.0;
     CHECK(block_error(change, expected, grains, grains, &scale) < 1e-9);
     CHECK(scale > 0.0);
+  }
+}
+
+TEST_CASE("stiffness: an opening sliding contact's preconditioner terms take the secant 2/3 too") {
+  // Grain 1 moved 0.6 mean overlaps away from its neighbour along (1,1,0): that contact's
+  // overlap falls below half its value at the last stiffness and below half its increment
+  // start (network_model.cpp: Jacobian scaled by 2/3), and with mu = 0.02 and its normal
+  // force cut the contact slides. Its preconditioner terms must carry the same 2/3.
+  for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
+    Packing p = jittered_lattice(0.02, 4);
+    NetworkModel m(p, kPressure, 0.1);
+    m.set_preconditioner_matrix(kind);
+    m.begin_increment(p);
+    m.apply_step(p, random_step(m.dofs(), 0.05 * overlap_of(p), 9), 1.0);
+    m.evaluate(p, true);
+    const ContactForces before = m.contact_forces();
+    p.position[1] += 0.6 * overlap_of(p) * Vec3(1.0, 1.0, 0.0).normalized();
+    m.evaluate(p, false);
+    m.update_statuses();
+    m.evaluate(p, true);
+    const ContactForces after = m.contact_forces();
+    REQUIRE(after.i.size() == before.i.size());  // the same contacts, in the same order
+    // The contacts whose overlap more than halved (their increment start is the lattice's
+    // uniform overlap, which they also fell below half of).
+    std::vector<double> secant(after.i.size(), 1.0);
+    int opening = 0;
+    for (std::size_t c = 0; c < after.i.size(); ++c)
+      if (after.overlap[c] < 0.5 * before.overlap[c] && after.overlap[c] < 0.5 * overlap_of(p)) {
+        secant[c] = 2.0 / 3.0;
+        ++opening;
+      }
+    REQUIRE(opening > 0);
+    int sliding = 0;
+    const Eigen::MatrixXd expected =
+        expected_change(m, p, kind, sliding, [&](std::size_t c) { return secant[c]; });
+    REQUIRE(sliding > 0);
+    const Eigen::MatrixXd change = Eigen::MatrixXd(m.preconditioner_stiffness() - m.stiffness());
+    const std::vector<int> grains = grain_dofs(m, p.size());
+    CHECK(block_error(change, expected, grains, grains) < 1e-9);
   }
 }
 

@@ -78,7 +78,8 @@ class NetworkModel {
   const Eigen::VectorXd& residual() const { return residual_; }
   const SparseMatrix& stiffness() const { return stiffness_; }
   // mu > 0: the matrix whose symmetric part is the GMRES preconditioner of
-  // bordered_solver.hpp (PreconditionerMatrix), assembled with the stiffness.
+  // bordered_solver.hpp (PreconditionerMatrix), assembled with the stiffness: set it before
+  // the first evaluate(p, true) (a change takes effect at the next one).
   void set_preconditioner_matrix(PreconditionerMatrix kind) { pc_kind_ = kind; }
   const SparseMatrix& preconditioner_stiffness() const {
     return pc_kind_ != PreconditionerMatrix::Stiffness && frictional_ ? preconditioner_stiffness_

@@ -124,7 +124,8 @@ struct NewtonSummary {
   long factorizations = 0;     // sparse Cholesky / LU factorisations (all attempts)
   long krylov_iterations = 0;  // GMRES iterations (mu > 0, linear solver auto)
   // GMRES solves that stagnated short of their tolerance and were accepted as inexact
-  // Newton steps (relative residual <= 1e-3; BorderedSolver::set_stagnation_tolerance).
+  // Newton steps (relative residual <= 1e-3 in inexact mode, 1e-6 with exact solves;
+  // BorderedSolver::set_stagnation_tolerance).
   long stagnated_solves = 0;
   long residual_evaluations = 0;
   int increments = 0;
