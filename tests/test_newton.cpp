@@ -359,6 +359,24 @@ TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") 
   CHECK(s.residual.stress_error < 1e-10);
 }
 
+TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") {
+  // The case above with one iteration allowed per attempt: attempts 1 and 2 (from DEM at
+  // 1e-2 and 1e-3) cannot converge in one and hand back to DEM; the last (from 1e-4) has
+  // NewtonOptions::max_iterations and converges.
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  RelaxOptions o;
+  o.solver = SolverKind::Auto;
+  o.dem.pressure = 1e5;
+  o.automatic.attempt_iterations = 1;
+  const RelaxSummary s = relax(p, o);
+  INFO(s.message);
+  CHECK(s.newton_attempts == o.automatic.max_attempts);
+  CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
+  CHECK(s.equilibrium());
+  CHECK(s.residual.max_force_residual < 1e-10);
+  CHECK(s.iterations > 2);  // the last attempt's own iterations
+}
+
 TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {
   // D, n = 150, sqrt(10) decompression from the prepared state, Newton alone: contacts
   // open and the network rearranges; the residual climbs from 1.09 to 1.99 P a^2 by the

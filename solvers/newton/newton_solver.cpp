@@ -387,12 +387,15 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         lm = accepted_t >= 0.5 ? (accepted_shift * 0.1 < 1e-11 ? 0.0 : accepted_shift * 0.1)
                                : std::min(kMaxShift, 10.0 * std::max(accepted_shift, 1e-10));
       if (opt_.log && last_step < 1e-3) {
-        // Directional check of the stiffness along the Newton step (diagnostics only).
+        // Directional check of the stiffness along the Newton step (diagnostics only), at
+        // the accepted iterate (within t < 1e-3 steps of where K was assembled): a finite
+        // difference from its residual, not from f (that would count the step t itself).
         model.save(p, snap);
+        const Eigen::VectorXd here = model.residual();
         const double eps = 1e-6 * hbar / std::max(dq.cwiseAbs().maxCoeff(), 1e-300);
         model.apply_step(p, dq, eps);
         model.evaluate(p, false);
-        Eigen::VectorXd fd = (model.residual() - f) / eps;
+        Eigen::VectorXd fd = (model.residual() - here) / eps;
         model.restore(p, snap);
         model.evaluate(p, false);
         const Eigen::VectorXd kd = -(K * dq);

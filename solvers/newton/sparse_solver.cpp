@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "model/errors.hpp"
+#include "newton/huge_page_allocator.hpp"
 
 #ifdef GRANPACK_HAVE_SUITESPARSE
 #include <Eigen/CholmodSupport>
@@ -84,6 +85,7 @@ struct SparseSolver::Impl {
 
 SparseSolver::SparseSolver(LinearSolverKind kind) : kind_(kind), impl_(new Impl) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
+  use_huge_pages_for_sparse_factors();  // the factors' first touch: huge_page_allocator.hpp
   impl_->cholmod.cholmod().print = 0;  // "not positive definite" is a status here, not news
 #endif
   if (!have_suitesparse() &&

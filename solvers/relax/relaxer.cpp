@@ -35,6 +35,7 @@ void AutoOptions::validate() const {
   require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
   require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
   require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
+  require_range("attempt_iterations", attempt_iterations, 1.0, 1e6 + 1e-9, true);
   require_range("minimizer_tol", minimizer_tol, 0.0, 1.0, true);
   require_range("minimizer_seconds", minimizer_seconds, 0.0, INFINITY, true);
 }
@@ -149,10 +150,13 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
       std::string log;
       bool done = false;
       // One Newton attempt from the current state: true when it ends the run (converged,
-      // at the round-off floor, or interrupted); otherwise the state is put back.
-      auto newton_attempt = [&](std::string& text) {
+      // at the round-off floor, or interrupted); otherwise the state is put back. `last`:
+      // no DEM retry follows, so the attempt keeps NewtonOptions::max_iterations.
+      auto newton_attempt = [&](std::string& text, bool last) {
         const Packing before = packing;
-        NewtonSolver newton(newton_options(o));
+        NewtonOptions no = newton_options(o);
+        if (!last) no.max_iterations = std::min(no.max_iterations, a.attempt_iterations);
+        NewtonSolver newton(no);
         const NewtonSummary ns = newton.run(packing);
         add(r, ns);
         ++r.newton_attempts;
@@ -202,7 +206,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
           return r;
         }
         if (fs.termination == Termination::Converged) {
-          done = newton_attempt(log);
+          done = newton_attempt(log, false);
           if (!done) log += "; ";
         }
         if (!done) {
@@ -260,7 +264,7 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             break;
           }
         }
-        if (newton_attempt(log)) {
+        if (newton_attempt(log, attempt == a.max_attempts)) {
           done = true;
           break;
         }
