@@ -11,6 +11,7 @@
 #include "approx.hpp"
 #include "lattice.hpp"
 #include "newton/gmres.hpp"
+#include "newton/sparse_solver.hpp"
 
 using namespace granpack;
 
@@ -171,4 +172,57 @@ TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 u
     CHECK(m.round_off_floor() < 1e-2 * std::sqrt(12.0) * 1.5 * N *
                                     (std::nextafter(L, INFINITY) - L) / h / (1e4 * a * a));
   }
+}
+
+TEST_CASE("sparse solver: the single-precision copy of a CHOLMOD factor solves to float accuracy") {
+  if (!have_suitesparse()) return;
+  // 3 unknowns per node of a 14^3 grid, 7-point coupling with random 3x3 blocks made SPD
+  // by diagonal dominance: supernodes of every width (the kernels' four-column groups and
+  // their remainders), rows below them, and a fill-reducing permutation.
+  const int g = 14, nn = g * g * g, n = 3 * nn;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  std::vector<double> rowsum(n, 0.0);
+  auto node = [&](int i, int j, int k) { return (i * g + j) * g + k; };
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j)
+      for (int k = 0; k < g; ++k) {
+        const int a = node(i, j, k);
+        const int nb[3] = {i + 1 < g ? node(i + 1, j, k) : -1, j + 1 < g ? node(i, j + 1, k) : -1,
+                           k + 1 < g ? node(i, j, k + 1) : -1};
+        for (int b : nb) {
+          if (b < 0) continue;
+          for (int p = 0; p < 3; ++p)
+            for (int q = 0; q < 3; ++q) {
+              const double v = u(rng);
+              t.emplace_back(3 * a + p, 3 * b + q, v);
+              t.emplace_back(3 * b + q, 3 * a + p, v);
+              rowsum[3 * a + p] += std::abs(v);
+              rowsum[3 * b + q] += std::abs(v);
+            }
+        }
+      }
+  for (int q = 0; q < n; ++q) t.emplace_back(q, q, rowsum[q] + 1e-3);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+  SparseSolver twice(LinearSolverKind::Cholmod), once(LinearSolverKind::Cholmod);
+  once.set_single_precision_solves(true);
+  REQUIRE(twice.factorize(A, true));
+  REQUIRE(once.factorize(A, true));
+  Eigen::VectorXd xd, xs;
+  REQUIRE(twice.solve(b, xd));
+  REQUIRE(once.solve(b, xs));
+  const double diff = (xs - xd).norm() / xd.norm();
+  CHECK(diff < 1e-5);    // L rounded to float: ~1e-7 relative, times the conditioning
+  CHECK(diff > 1e-12);   // and it is the single-precision path
+  CHECK((A * xs - b).norm() / b.norm() < 1e-5);
+  CHECK((A * xd - b).norm() / b.norm() < 1e-12);
+  // A new factorisation replaces the copy.
+  Eigen::SparseMatrix<double> A2 = A;
+  for (int q = 0; q < n; ++q) A2.coeffRef(q, q) *= 2.0;
+  REQUIRE(once.factorize(A2, true));
+  REQUIRE(once.solve(b, xs));
+  CHECK((A2 * xs - b).norm() / b.norm() < 1e-5);
 }

@@ -74,6 +74,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   NetworkModel model(p, P, opt_.skin);
   BorderedSolver solver(opt_.linear_solver);
   solver.set_reuse_preconditioner(opt_.reuse_factors);
+  solver.set_single_precision_preconditioner(opt_.single_precision_preconditioner);
   // Inexact Newton accepts a stagnated GMRES solve that meets its loosest forcing term;
   // exact solves (NewtonOptions::inexact false) keep the strict bound.
   solver.set_stagnation_tolerance(opt_.inexact ? kMaxForcing : 1e-6);

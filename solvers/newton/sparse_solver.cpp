@@ -9,6 +9,7 @@
 
 #include "model/errors.hpp"
 #include "newton/huge_page_allocator.hpp"
+#include "newton/single_precision_factor.hpp"
 
 #ifdef GRANPACK_HAVE_SUITESPARSE
 #include <Eigen/CholmodSupport>
@@ -48,10 +49,32 @@ bool have_suitesparse() {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+#ifdef GRANPACK_HAVE_SUITESPARSE
+// Eigen's wrapper with its cholmod_factor in reach (a protected member).
+struct CholmodLLT : Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> {
+  SupernodalFactorView view() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    SupernodalFactorView v;
+    if (!L || !L->is_super || !L->is_ll || L->xtype != CHOLMOD_REAL || L->itype != CHOLMOD_INT)
+      return v;  // n = 0: not a layout SinglePrecisionFactor reads
+    v.n = static_cast<int>(L->n);
+    v.nsuper = static_cast<int>(L->nsuper);
+    v.super = static_cast<const int*>(L->super);
+    v.pi = static_cast<const int*>(L->pi);
+    v.px = static_cast<const int*>(L->px);
+    v.s = static_cast<const int*>(L->s);
+    v.x = static_cast<const double*>(L->x);
+    v.perm = static_cast<const int*>(L->Perm);
+    return v;
+  }
+};
+#endif
+
 struct SparseSolver::Impl {
   LinearSolverKind active = LinearSolverKind::Auto;
+  SinglePrecisionFactor single;  // empty unless single-precision solves are on
 #ifdef GRANPACK_HAVE_SUITESPARSE
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod;
+  CholmodLLT cholmod;
   Eigen::UmfPackLU<SpMat> umfpack;
 #endif
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
@@ -112,10 +135,17 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
   backend_ = to_string(k);
   switch (k) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
-    case LinearSolverKind::Cholmod:
+    case LinearSolverKind::Cholmod: {
+      impl_->single.clear();
       if (!impl_->same_pattern(K, k)) impl_->cholmod.analyzePattern(K);
       impl_->cholmod.factorize(K);
-      return impl_->cholmod.info() == Eigen::Success;
+      if (impl_->cholmod.info() != Eigen::Success) return false;
+      if (single_) {
+        const SupernodalFactorView v = impl_->cholmod.view();
+        if (v.n == K.rows()) impl_->single.set(v);
+      }
+      return true;
+    }
     case LinearSolverKind::Umfpack:
       if (!impl_->same_pattern(K, k)) impl_->umfpack.analyzePattern(K);
       impl_->umfpack.factorize(K);
@@ -139,7 +169,12 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
 bool SparseSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   switch (impl_->active) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
-    case LinearSolverKind::Cholmod: x = impl_->cholmod.solve(b); break;
+    case LinearSolverKind::Cholmod:
+      if (!impl_->single.empty())
+        impl_->single.solve(b, x);
+      else
+        x = impl_->cholmod.solve(b);
+      break;
     case LinearSolverKind::Umfpack: x = impl_->umfpack.solve(b); break;
 #endif
     case LinearSolverKind::EigenLdlt: x = impl_->ldlt.solve(b); break;

@@ -32,6 +32,10 @@ class SparseSolver {
   bool factorize(const Eigen::SparseMatrix<double>& K, bool symmetric);
   // x = K^-1 b with the last successful factorisation; false on failure or non-finite x.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  // CHOLMOD: solve() with a single-precision copy of the factor, made at each
+  // factorisation (single_precision_factor.hpp: for preconditioners; about half the time
+  // of a double solve at n = 4000). Takes effect at the next factorize(). Default off.
+  void set_single_precision_solves(bool on) { single_ = on; }
   // Back-end of the last factorisation ("cholmod", "umfpack", "eigen-ldlt", "eigen-lu").
   const std::string& backend() const { return backend_; }
 
@@ -40,6 +44,7 @@ class SparseSolver {
   LinearSolverKind kind_;
   std::unique_ptr<Impl> impl_;
   std::string backend_;
+  bool single_ = false;
 };
 
 }  // namespace granpack

@@ -1,5 +1,8 @@
-// Kernel benchmarks: one Hertz-Mindlin contact step, the neighbour-list build, and a DEM
-// step on a dense state. Run: build/granpack_bench_kernels [GRANPACK_BENCH_STATE=file.gps]
+// Kernel benchmarks: one Hertz-Mindlin contact step, the neighbour-list build, a DEM
+// step on a dense state, and one preconditioner solve of Newton's frictional systems
+// (double and single-precision factor). Run:
+//   GRANPACK_BENCH_STATE=file.gps build/granpack_bench_kernels
+// (the preconditioner solve needs a packing with contacts: a .gps state).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -9,6 +12,8 @@
 #include "contact/neighbor_list.hpp"
 #include "dem/dem_solver.hpp"
 #include "io/state_io.hpp"
+#include "newton/network_model.hpp"
+#include "newton/sparse_solver.hpp"
 #include "protocol/granular_gas.hpp"
 
 using namespace granpack;
@@ -56,5 +61,35 @@ static void BM_DemStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * o.max_steps * p.size());  // particle-steps
 }
 BENCHMARK(BM_DemStep)->Unit(benchmark::kMillisecond);
+
+// One application of GMRES's preconditioner (bordered_solver.hpp): x = S^-1 b with the
+// CHOLMOD factor of S = sym(grain block of the preconditioner matrix) + 1e-6 mean|diag|,
+// at the state's own pressure. Arg 0: CHOLMOD's double solve; 1: the single-precision
+// copy of the factor (single_precision_factor.hpp).
+static void BM_PreconditionerSolve(benchmark::State& state) {
+  Packing p = bench_state();
+  NetworkModel m(p, p.pressure > 0 ? p.pressure : 1e4, 0.05);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  const int na = m.dofs() - 3;
+  const SparseMatrix A = m.preconditioner_stiffness().topLeftCorner(na, na);
+  SparseMatrix S = 0.5 * (A + SparseMatrix(A.transpose()));
+  const double shift = 1e-6 * S.diagonal().cwiseAbs().mean();
+  for (int q = 0; q < na; ++q) S.coeffRef(q, q) += shift;
+  SparseSolver solver(LinearSolverKind::Cholmod);
+  solver.set_single_precision_solves(state.range(0) == 1);
+  if (!solver.factorize(S, true)) {
+    state.SkipWithError("the shifted matrix is not positive definite");
+    return;
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(na);
+  Eigen::VectorXd x;
+  for (auto _ : state) {
+    solver.solve(b, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["unknowns"] = na;
+}
+BENCHMARK(BM_PreconditionerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

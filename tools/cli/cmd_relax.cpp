@@ -81,6 +81,9 @@ Command add_relax(CLI::App& app) {
                   "plus (mu/2)^2 K_N t t^T per sliding contact: positive semidefinite blocks). "
                   "Only with --linear-solver auto")
       ->capture_default_str()->check(CLI::IsMember({"slip-free", "sym", "completed"}));
+  sub->add_flag("!--double-precision-preconditioner", args->relax.newton.single_precision_preconditioner,
+                "Newton, mu > 0: apply GMRES's preconditioner with CHOLMOD's double-precision factor "
+                "instead of its single-precision copy (same result to the tolerance; for comparison)");
   sub->add_option("--newton-divergence", args->relax.newton.divergence_ratio,
                   "Newton: an attempt whose force residual exceeds this times its value at the "
                   "increment's start (at least --newton-tol and 100x the round-off floor), from the "

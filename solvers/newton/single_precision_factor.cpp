@@ -1,0 +1,172 @@
+#include "newton/single_precision_factor.hpp"
+
+#include <algorithm>
+
+// The kernels below are compiled twice, for x86-64-v3 (AVX2, FMA) and for the baseline
+// ISA, and the loader picks one by the CPU's features (GCC's target_clones): OpenBLAS,
+// which does the double solves, picks its kernels per CPU in the same way. The sums are
+// split over vector lanes (`omp simd`): a fixed order for a given clone, the same bits
+// on every run of one machine.
+#ifdef _OPENMP
+#define GRANPACK_PRAGMA(x) _Pragma(#x)
+#define GRANPACK_SIMD_SUM(...) GRANPACK_PRAGMA(omp simd reduction(+ : __VA_ARGS__))
+#else
+#define GRANPACK_SIMD_SUM(...)
+#endif
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define GRANPACK_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define GRANPACK_CLONES
+#endif
+
+namespace granpack {
+
+namespace {
+
+// Forward solve of one supernode, column-major block of ld = nscol + nbelow rows: y1 =
+// L1^-1 y1 (L1: the nscol x nscol lower-triangular diagonal block), g = L2 y1 (L2: the
+// nbelow rows under it). Columns four at a time: the small triangle of the four, then
+// one pass over the rows below it, which updates y (rows < nscol) and g (the rest) with
+// all four columns, so that y and g are read once per four columns of L.
+GRANPACK_CLONES
+void forward_block(const float* L, int ld, int nscol, int nbelow, double* y, double* g) {
+  for (int r = 0; r < nbelow; ++r) g[r] = 0.0;
+  int j = 0;
+  for (; j + 4 <= nscol; j += 4) {
+    const float* c0 = L + static_cast<std::size_t>(j) * ld;
+    const float* c1 = c0 + ld;
+    const float* c2 = c1 + ld;
+    const float* c3 = c2 + ld;
+    const double y0 = y[j] / c0[j];
+    const double y1 = (y[j + 1] - c0[j + 1] * y0) / c1[j + 1];
+    const double y2 = (y[j + 2] - c0[j + 2] * y0 - c1[j + 2] * y1) / c2[j + 2];
+    const double y3 = (y[j + 3] - c0[j + 3] * y0 - c1[j + 3] * y1 - c2[j + 3] * y2) / c3[j + 3];
+    y[j] = y0;
+    y[j + 1] = y1;
+    y[j + 2] = y2;
+    y[j + 3] = y3;
+    for (int i = j + 4; i < nscol; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+    const float *o0 = c0 + nscol, *o1 = c1 + nscol, *o2 = c2 + nscol, *o3 = c3 + nscol;
+    for (int r = 0; r < nbelow; ++r) g[r] += o0[r] * y0 + o1[r] * y1 + o2[r] * y2 + o3[r] * y3;
+  }
+  for (; j < nscol; ++j) {
+    const float* c = L + static_cast<std::size_t>(j) * ld;
+    const double yj = y[j] / c[j];
+    y[j] = yj;
+    for (int i = j + 1; i < nscol; ++i) y[i] -= c[i] * yj;
+    const float* o = c + nscol;
+    for (int r = 0; r < nbelow; ++r) g[r] += o[r] * yj;
+  }
+}
+
+// sum_i a[i] b[i] over [from, to) of a column and a vector.
+GRANPACK_CLONES
+double dot(const float* a, const double* b, int from, int to) {
+  double s = 0.0;
+  GRANPACK_SIMD_SUM(s)
+  for (int i = from; i < to; ++i) s += a[i] * b[i];
+  return s;
+}
+
+// Backward solve of one supernode: z1 = L1^-T (z1 - L2^T g), g the gathered rows below.
+// Columns four at a time from the last group: their sums over the rows below the group
+// (z for rows < nscol, g for the rest) in one pass, then the small triangle.
+GRANPACK_CLONES
+void backward_block(const float* L, int ld, int nscol, int nbelow, double* z, const double* g) {
+  const int tail = nscol % 4;
+  for (int j = nscol - 1; j >= nscol - tail; --j) {
+    const float* c = L + static_cast<std::size_t>(j) * ld;
+    z[j] = (z[j] - dot(c, z, j + 1, nscol) - dot(c + nscol, g, 0, nbelow)) / c[j];
+  }
+  for (int j = nscol - tail - 4; j >= 0; j -= 4) {
+    const float* c0 = L + static_cast<std::size_t>(j) * ld;
+    const float* c1 = c0 + ld;
+    const float* c2 = c1 + ld;
+    const float* c3 = c2 + ld;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    GRANPACK_SIMD_SUM(s0, s1, s2, s3)
+    for (int i = j + 4; i < nscol; ++i) {
+      const double zi = z[i];
+      s0 += c0[i] * zi;
+      s1 += c1[i] * zi;
+      s2 += c2[i] * zi;
+      s3 += c3[i] * zi;
+    }
+    const float *o0 = c0 + nscol, *o1 = c1 + nscol, *o2 = c2 + nscol, *o3 = c3 + nscol;
+    GRANPACK_SIMD_SUM(s0, s1, s2, s3)
+    for (int r = 0; r < nbelow; ++r) {
+      const double gr = g[r];
+      s0 += o0[r] * gr;
+      s1 += o1[r] * gr;
+      s2 += o2[r] * gr;
+      s3 += o3[r] * gr;
+    }
+    const double z3 = (z[j + 3] - s3) / c3[j + 3];
+    const double z2 = (z[j + 2] - s2 - c2[j + 3] * z3) / c2[j + 2];
+    const double z1 = (z[j + 1] - s1 - c1[j + 2] * z2 - c1[j + 3] * z3) / c1[j + 1];
+    const double z0 = (z[j] - s0 - c0[j + 1] * z1 - c0[j + 2] * z2 - c0[j + 3] * z3) / c0[j];
+    z[j] = z0;
+    z[j + 1] = z1;
+    z[j + 2] = z2;
+    z[j + 3] = z3;
+  }
+}
+
+}  // namespace
+
+void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
+  n_ = L.n;
+  const int ns = L.nsuper;
+  super_.assign(L.super, L.super + ns + 1);
+  pi_.assign(L.pi, L.pi + ns + 1);
+  px_.assign(L.px, L.px + ns + 1);
+  rows_.assign(L.s, L.s + pi_[ns]);
+  if (L.perm) {
+    perm_.assign(L.perm, L.perm + n_);
+  } else {
+    perm_.resize(n_);
+    for (int k = 0; k < n_; ++k) perm_[k] = k;
+  }
+  // The blocks' own extents (CHOLMOD may leave slack after the last one).
+  std::size_t total = 0;
+  int widest = 0;
+  for (int s = 0; s < ns; ++s) {
+    const int nsrow = pi_[s + 1] - pi_[s], nscol = super_[s + 1] - super_[s];
+    total = std::max(total, static_cast<std::size_t>(px_[s]) + static_cast<std::size_t>(nsrow) * nscol);
+    widest = std::max(widest, nsrow - nscol);
+  }
+  values_.resize(total);
+  for (int s = 0; s < ns; ++s) {
+    const std::size_t len = static_cast<std::size_t>(pi_[s + 1] - pi_[s]) * (super_[s + 1] - super_[s]);
+    std::copy(L.x + px_[s], L.x + px_[s] + len, values_.begin() + px_[s]);  // double -> float
+  }
+  work_.resize(n_);
+  gather_.resize(widest);
+}
+
+void SinglePrecisionFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const int ns = static_cast<int>(super_.size()) - 1;
+  double* w = work_.data();
+  double* g = gather_.data();
+  for (int k = 0; k < n_; ++k) w[k] = b[perm_[k]];
+  // Forward: L y = P b, supernode by supernode, each scattering its L2 y1 into w.
+  for (int s = 0; s < ns; ++s) {
+    const int k1 = super_[s], nscol = super_[s + 1] - k1;
+    const int nsrow = pi_[s + 1] - pi_[s], nbelow = nsrow - nscol;
+    forward_block(values_.data() + px_[s], nsrow, nscol, nbelow, w + k1, g);
+    const int* below = rows_.data() + pi_[s] + nscol;
+    for (int r = 0; r < nbelow; ++r) w[below[r]] -= g[r];
+  }
+  // Backward: L^T z = y, supernodes in reverse order.
+  for (int s = ns - 1; s >= 0; --s) {
+    const int k1 = super_[s], nscol = super_[s + 1] - k1;
+    const int nsrow = pi_[s + 1] - pi_[s], nbelow = nsrow - nscol;
+    const int* below = rows_.data() + pi_[s] + nscol;
+    for (int r = 0; r < nbelow; ++r) g[r] = w[below[r]];
+    backward_block(values_.data() + px_[s], nsrow, nscol, nbelow, w + k1, g);
+  }
+  x.resize(n_);
+  for (int k = 0; k < n_; ++k) x[perm_[k]] = w[k];
+}
+
+}  // namespace granpack
