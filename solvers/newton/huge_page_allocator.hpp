@@ -2,9 +2,9 @@
 // Transparent huge pages for SuiteSparse's large blocks (the Cholesky and LU factors).
 //
 // A fresh 4 KiB page costs a page fault at its first touch (~10 us on the project's VM).
-// The factor of an n = 4000 frictional network (1.5e7 entries of L, ~200 MB with CHOLMOD's
-// workspace) is allocated afresh at every factorisation with a new pattern, so each such
-// factorisation paid ~50 000 faults (0.3-0.5 s: measured, docs/performance.md). Blocks of
+// The factor of an n = 4000 frictional network (2.2e7 stored entries of L, ~180 MB) is
+// allocated afresh at every factorisation with a new pattern, so each such factorisation
+// paid ~45 000 faults (~0.1-0.2 s: measured, docs/performance.md). Blocks of
 // at least kHugeBlockBytes are allocated 2 MiB-aligned and marked MADV_HUGEPAGE, so that
 // the kernel backs them with 2 MiB pages where its THP mode is "madvise" (Debian's
 // default) or "always": 512x fewer faults. Where THP is "never", or off Linux, nothing

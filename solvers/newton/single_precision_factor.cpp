@@ -1,6 +1,9 @@
 #include "newton/single_precision_factor.hpp"
 
 #include <algorithm>
+#include <new>
+
+#include "newton/huge_page_allocator.hpp"
 
 // The kernels below are compiled twice, for x86-64-v3 (AVX2, FMA) and for the baseline
 // ISA, and the loader picks one by the CPU's features (GCC's target_clones): OpenBLAS,
@@ -135,10 +138,14 @@ void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
     total = std::max(total, static_cast<std::size_t>(px_[s]) + static_cast<std::size_t>(nsrow) * nscol);
     widest = std::max(widest, nsrow - nscol);
   }
-  values_.resize(total);
+  if (total > capacity_) {
+    values_.reset(static_cast<float*>(huge_page_malloc(total * sizeof(float))));
+    if (!values_) throw std::bad_alloc();
+    capacity_ = total;
+  }
   for (int s = 0; s < ns; ++s) {
     const std::size_t len = static_cast<std::size_t>(pi_[s + 1] - pi_[s]) * (super_[s + 1] - super_[s]);
-    std::copy(L.x + px_[s], L.x + px_[s] + len, values_.begin() + px_[s]);  // double -> float
+    std::copy(L.x + px_[s], L.x + px_[s] + len, values_.get() + px_[s]);  // double -> float
   }
   work_.resize(n_);
   gather_.resize(widest);
@@ -153,7 +160,7 @@ void SinglePrecisionFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) 
   for (int s = 0; s < ns; ++s) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int nsrow = pi_[s + 1] - pi_[s], nbelow = nsrow - nscol;
-    forward_block(values_.data() + px_[s], nsrow, nscol, nbelow, w + k1, g);
+    forward_block(values_.get() + px_[s], nsrow, nscol, nbelow, w + k1, g);
     const int* below = rows_.data() + pi_[s] + nscol;
     for (int r = 0; r < nbelow; ++r) w[below[r]] -= g[r];
   }
@@ -163,7 +170,7 @@ void SinglePrecisionFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) 
     const int nsrow = pi_[s + 1] - pi_[s], nbelow = nsrow - nscol;
     const int* below = rows_.data() + pi_[s] + nscol;
     for (int r = 0; r < nbelow; ++r) g[r] = w[below[r]];
-    backward_block(values_.data() + px_[s], nsrow, nscol, nbelow, w + k1, g);
+    backward_block(values_.get() + px_[s], nsrow, nscol, nbelow, w + k1, g);
   }
   x.resize(n_);
   for (int k = 0; k < n_; ++k) x[perm_[k]] = w[k];

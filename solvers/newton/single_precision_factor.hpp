@@ -4,8 +4,8 @@
 //
 // Why: GMRES's preconditioner (bordered_solver.hpp) is applied once per Krylov iteration,
 // two triangular solves with L. They are memory-bound (L of an n = 4000 frictional
-// network: 1.5e7 entries, 120 MB read twice, ~20 ms, 40 % of a Newton run's time where
-// contacts slide: docs/performance.md). Floats halve that traffic. The vectors and every
+// network: 1.6e7 entries used, 130 MB read twice, 11-15 ms, ~40 % of a Newton run's time
+// where contacts slide: docs/performance.md). Floats halve that traffic. The vectors and every
 // sum stay in double; only L's entries are rounded (relative 6e-8), far below what a
 // preconditioner that is reused across Newton iterations differs from K by. GMRES checks
 // the true residual of K, so the rounding can cost iterations, never accuracy.
@@ -14,6 +14,8 @@
 // its row indices are s_[pi[s] .. pi[s+1]) (the first ones are those columns), its values
 // a dense column-major block at x[px[s]], leading dimension pi[s+1] - pi[s].
 #include <Eigen/Core>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 namespace granpack {
@@ -43,7 +45,14 @@ class SinglePrecisionFactor {
  private:
   int n_ = 0;
   std::vector<int> super_, pi_, px_, rows_, perm_;
-  std::vector<float> values_;
+  // L's values (px_ offsets), in a block from huge_page_malloc (huge_page_allocator.hpp:
+  // its first touch would otherwise cost ~20 000 page faults at n = 4000), kept and reused
+  // while large enough.
+  struct FreeDeleter {
+    void operator()(float* p) const { std::free(p); }
+  };
+  std::unique_ptr<float[], FreeDeleter> values_;
+  std::size_t capacity_ = 0;
   std::vector<double> work_, gather_;  // permuted vector, one supernode's off-diagonal rows
 };
 
