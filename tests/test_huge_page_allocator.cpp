@@ -12,6 +12,13 @@
 #include <string>
 
 #include "newton/huge_page_allocator.hpp"
+#include "newton/sparse_solver.hpp"
+
+#include <malloc.h>
+
+#ifdef GRANPACK_HAVE_SUITESPARSE
+#include <SuiteSparse_config.h>
+#endif
 
 using namespace granpack;
 
@@ -64,10 +71,15 @@ TEST_CASE("huge page allocator: large blocks are 2 MiB-aligned and keep their co
 }
 
 TEST_CASE("huge page allocator: calloc of a large block returns zeros, also on recycled memory") {
+  // glibc serves 8 MiB from fresh (zero) mmap pages and unmaps them on free: raise its
+  // thresholds so that the block freed below is what the calloc gets back.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   const std::size_t big = 8 * (std::size_t(1) << 20);
   auto* p = static_cast<unsigned char*>(huge_page_malloc(big));
   REQUIRE(p != nullptr);
   std::memset(p, 0xff, big);
+  asm volatile("" : : "r"(p) : "memory");  // the stores are not dead: free() follows
   std::free(p);
   auto* z = static_cast<unsigned char*>(huge_page_calloc(big / 8, 8));
   REQUIRE(z != nullptr);
@@ -77,7 +89,21 @@ TEST_CASE("huge page allocator: calloc of a large block returns zeros, also on r
   CHECK(nonzero == 0);
   std::free(z);
   CHECK(huge_page_calloc(std::size_t(-1) / 2, 4) == nullptr);  // count * size overflows
+  mallopt(M_MMAP_THRESHOLD, 128 << 10);  // glibc's defaults
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);
 }
+
+#ifdef GRANPACK_HAVE_SUITESPARSE
+TEST_CASE("huge page allocator: a sparse solver installs it for CHOLMOD and UMFPACK") {
+  SparseSolver s(LinearSolverKind::Auto);
+  const bool malloc_hook = SuiteSparse_config.malloc_func == &huge_page_malloc;
+  const bool calloc_hook = SuiteSparse_config.calloc_func == &huge_page_calloc;
+  const bool realloc_hook = SuiteSparse_config.realloc_func == &huge_page_realloc;
+  CHECK(malloc_hook);
+  CHECK(calloc_hook);
+  CHECK(realloc_hook);
+}
+#endif
 
 TEST_CASE("huge page allocator: a large block is advised for huge pages where the kernel has them") {
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");

@@ -373,8 +373,7 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   CHECK(s.newton_attempts == o.automatic.max_attempts);
   CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
   CHECK(s.equilibrium());
-  CHECK(s.residual.max_force_residual < 1e-10);
-  CHECK(s.iterations > 2);  // the last attempt's own iterations
+  CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's 1e-4: the last attempt converged
 }
 
 TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {

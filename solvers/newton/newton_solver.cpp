@@ -389,10 +389,11 @@ NewtonSummary NewtonSolver::run(Packing& p) {
                                : std::min(kMaxShift, 10.0 * std::max(accepted_shift, 1e-10));
       if (opt_.log && last_step < 1e-3) {
         // Directional check of the stiffness along the Newton step (diagnostics only), at
-        // the accepted iterate (within t < 1e-3 steps of where K was assembled): a finite
-        // difference from its residual, not from f (that would count the step t itself).
+        // the current iterate: the accepted one (within t < 1e-3 steps of where K was
+        // assembled), differenced from its residual, not from f (that would count the step
+        // t itself); with no step accepted, the restored iterate, whose residual is f.
         model.save(p, snap);
-        const Eigen::VectorXd here = model.residual();
+        const Eigen::VectorXd here = accepted ? model.residual() : f;
         const double eps = 1e-6 * hbar / std::max(dq.cwiseAbs().maxCoeff(), 1e-300);
         model.apply_step(p, dq, eps);
         model.evaluate(p, false);

@@ -118,17 +118,17 @@ void backward_block(const float* L, int ld, int nscol, int nbelow, double* z, co
 }  // namespace
 
 void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
-  n_ = L.n;
+  n_ = 0;  // empty until the copy is complete (a failed allocation leaves it so)
   const int ns = L.nsuper;
   super_.assign(L.super, L.super + ns + 1);
   pi_.assign(L.pi, L.pi + ns + 1);
   px_.assign(L.px, L.px + ns + 1);
   rows_.assign(L.s, L.s + pi_[ns]);
   if (L.perm) {
-    perm_.assign(L.perm, L.perm + n_);
+    perm_.assign(L.perm, L.perm + L.n);
   } else {
-    perm_.resize(n_);
-    for (int k = 0; k < n_; ++k) perm_[k] = k;
+    perm_.resize(L.n);
+    for (int k = 0; k < L.n; ++k) perm_[k] = k;
   }
   // The blocks' own extents (CHOLMOD may leave slack after the last one).
   std::size_t total = 0;
@@ -139,6 +139,8 @@ void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
     widest = std::max(widest, nsrow - nscol);
   }
   if (total > capacity_) {
+    values_.reset();
+    capacity_ = 0;
     values_.reset(static_cast<float*>(huge_page_malloc(total * sizeof(float))));
     if (!values_) throw std::bad_alloc();
     capacity_ = total;
@@ -147,8 +149,9 @@ void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
     const std::size_t len = static_cast<std::size_t>(pi_[s + 1] - pi_[s]) * (super_[s + 1] - super_[s]);
     std::copy(L.x + px_[s], L.x + px_[s] + len, values_.get() + px_[s]);  // double -> float
   }
-  work_.resize(n_);
+  work_.resize(L.n);
   gather_.resize(widest);
+  n_ = L.n;
 }
 
 void SinglePrecisionFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

@@ -34,7 +34,8 @@ struct SupernodalFactorView {
 
 class SinglePrecisionFactor {
  public:
-  // Copies the factor's structure and its values rounded to float.
+  // Copies the factor's structure and its values rounded to float. Throws std::bad_alloc
+  // (and stays empty) when the copy cannot be allocated.
   void set(const SupernodalFactorView& L);
   void clear() { n_ = 0; }
   bool empty() const { return n_ == 0; }

@@ -1,6 +1,7 @@
 #include "newton/sparse_solver.hpp"
 
 #include <algorithm>
+#include <new>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -142,7 +143,11 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
       if (impl_->cholmod.info() != Eigen::Success) return false;
       if (single_) {
         const SupernodalFactorView v = impl_->cholmod.view();
-        if (v.n == K.rows()) impl_->single.set(v);
+        try {
+          if (v.n == K.rows()) impl_->single.set(v);
+        } catch (const std::bad_alloc&) {
+          impl_->single.clear();  // no memory for the copy: CHOLMOD's double solves
+        }
       }
       return true;
     }
@@ -170,10 +175,12 @@ bool SparseSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   switch (impl_->active) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
     case LinearSolverKind::Cholmod:
-      if (!impl_->single.empty())
+      if (!impl_->single.empty()) {
+        if (b.size() != impl_->single.size()) return false;
         impl_->single.solve(b, x);
-      else
+      } else {
         x = impl_->cholmod.solve(b);
+      }
       break;
     case LinearSolverKind::Umfpack: x = impl_->umfpack.solve(b); break;
 #endif

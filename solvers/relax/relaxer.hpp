@@ -39,8 +39,8 @@ struct AutoOptions {
   double switch_tol_energy = 1e-5;  // range (0, 1)
   double retry_factor = 10.0;       // range (1, 1e6]
   int max_attempts = 3;             // range [1, 100]
-  // Newton iterations allowed to every attempt but the last (NewtonOptions::max_iterations
-  // caps the last). Over the A and D cycles at n = 1000 and the A cycle at n = 4000
+  // Newton iterations per increment allowed to every attempt but the last
+  // (NewtonOptions::max_iterations caps the last; after DEM an attempt is one increment). Over the A and D cycles at n = 1000 and the A cycle at n = 4000
   // (mu = 0.3, 2026-12-18) none of the 50 attempts that converged needed more than 19
   // iterations, and the five that ran past 20 all failed after 25-60 iterations (up to 12
   // factorisations at n = 4000) where DEM then did the creep (docs/solvers.md). Range

@@ -52,6 +52,19 @@ assert 0 < t["newton_factorizations"] <= t["newton_linear_solves"] <= t["newton"
 assert 0 < t["newton_assembly"] <= t["newton"], t
 PY
 
+# The same step with CHOLMOD's double-precision preconditioner solves: the same state to
+# the tolerance (the single-precision copy changes GMRES's iterates, not the equilibrium).
+"$gp" relax "$tmp/d.gps" --pressure 31623 --solver auto --double-precision-preconditioner \
+  -o "$tmp/d4.gps" --json --quiet > "$tmp/auto_double.json"
+python3 - "$tmp/auto.json" "$tmp/auto_double.json" <<'PY'
+import json, sys
+s, d = (json.load(open(f)) for f in sys.argv[1:3])
+assert d["equilibrium"] is True and d["max_force_residual"] < 1e-10, d["message"]
+assert s["krylov_iterations"] > 0 and d["krylov_iterations"] > 0, (s, d)  # GMRES ran (mu > 0)
+assert d["contacts"] == s["contacts"], (d["contacts"], s["contacts"])
+assert abs(d["phi"] / s["phi"] - 1) < 1e-9, (d["phi"], s["phi"])
+PY
+
 # The extended XYZ copy analyses to the same Phi (no history: tangential forces lost).
 "$gp" relax "$tmp/d2.gps" --pressure 31623 --max-steps 0 -o "$tmp/d2.xyz" --quiet > /dev/null
 "$gp" analyze "$tmp/d2.xyz" --json > "$tmp/xyz.json"

@@ -108,8 +108,8 @@ Command add_relax(CLI::App& app) {
                   "auto: and the kinetic energy per grain is below this, in P a^3")
       ->capture_default_str()->check(CLI::Range(1e-300, 0.999));
   sub->add_option("--auto-attempt-iterations", args->relax.automatic.attempt_iterations,
-                  "auto: Newton iterations allowed to each attempt but the last (the last has 60); "
-                  "an attempt that needs more hands back to DEM")
+                  "auto: Newton iterations (per increment) allowed to each attempt but the last (the "
+                  "last has 60); an attempt that needs more hands back to DEM")
       ->capture_default_str()->check(CLI::Range(1, 1000000));
   sub->add_option("--auto-minimizer-tol", args->relax.automatic.minimizer_tol,
                   "auto, mu = 0: L-BFGS (FIRE if it fails) finishes the rearrangement to this force residual "
