@@ -386,6 +386,14 @@ Eigen::MatrixXd expected_change(const NetworkModel& m, const Packing& p, Precond
   return expected;
 }
 
+// The network model of `p` with preconditioner matrix `kind`, history frozen at `p`.
+NetworkModel preconditioned_model(const Packing& p, PreconditionerMatrix kind) {
+  NetworkModel m(p, kPressure, 0.1);
+  m.set_preconditioner_matrix(kind);
+  m.begin_increment(p);
+  return m;
+}
+
 std::vector<int> grain_dofs(const NetworkModel& m, int n) {
   const Blocks b = dof_blocks(m, n);
   std::vector<int> grains = b.y;
@@ -398,9 +406,7 @@ std::vector<int> grain_dofs(const NetworkModel& m, int n) {
 TEST_CASE("stiffness: the preconditioner matrices change exactly the sliding contacts' blocks") {
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
     Packing p = jittered_lattice(0.02, 4);
-    NetworkModel m(p, kPressure, 0.1);
-    m.set_preconditioner_matrix(kind);
-    m.begin_increment(p);
+    NetworkModel m = preconditioned_model(p, kind);
     m.evaluate(p, true);
     // Before anything slides the two matrices are the same.
     CHECK(Eigen::MatrixXd(m.stiffness() - m.preconditioner_stiffness()).cwiseAbs().maxCoeff() == 0.0);
@@ -427,9 +433,7 @@ TEST_CASE("stiffness: an opening sliding contact's preconditioner terms take the
   // force cut the contact slides. Its preconditioner terms must carry the same 2/3.
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
     Packing p = jittered_lattice(0.02, 4);
-    NetworkModel m(p, kPressure, 0.1);
-    m.set_preconditioner_matrix(kind);
-    m.begin_increment(p);
+    NetworkModel m = preconditioned_model(p, kind);
     m.apply_step(p, random_step(m.dofs(), 0.05 * overlap_of(p), 9), 1.0);
     m.evaluate(p, true);
     const ContactForces before = m.contact_forces();
