@@ -45,6 +45,10 @@ if(SUITESPARSE_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_LIBRARY)
   target_link_libraries(granpack_solvers PUBLIC ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
                         ${SPQR_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
   target_compile_definitions(granpack_solvers PUBLIC GRANPACK_HAVE_SUITESPARSE=1)
+  # Single-precision BLAS/LAPACK for the preconditioner's float factorisation
+  # (solvers/newton/single_precision_factor.cpp); CHOLMOD uses the same libraries.
+  find_package(LAPACK REQUIRED)
+  target_link_libraries(granpack_solvers PUBLIC LAPACK::LAPACK)
 endif()
 pkg_check_modules(NLOPT IMPORTED_TARGET nlopt)
 if(NLOPT_FOUND)

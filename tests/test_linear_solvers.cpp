@@ -174,7 +174,7 @@ TEST_CASE("network model: the round-off floor of an FCC lattice follows N (3/2 u
   }
 }
 
-TEST_CASE("sparse solver: the single-precision copy of a CHOLMOD factor solves to float accuracy") {
+TEST_CASE("sparse solver: the single-precision factorisation solves to float accuracy") {
   if (!have_suitesparse()) return;
   // 3 unknowns per node of a 14^3 grid, 7-point coupling with random 3x3 blocks made SPD
   // by diagonal dominance: supernodes of every width (the kernels' four-column groups and
@@ -225,4 +225,35 @@ TEST_CASE("sparse solver: the single-precision copy of a CHOLMOD factor solves t
   REQUIRE(once.factorize(A2, true));
   REQUIRE(once.solve(b, xs));
   CHECK((A2 * xs - b).norm() / b.norm() < 1e-5);
+  // A factorisation that fails leaves nothing to solve with.
+  Eigen::SparseMatrix<double> A3 = A;
+  A3.coeffRef(n / 2, n / 2) = -1.0;
+  CHECK_FALSE(once.factorize(A3, true));
+  CHECK_FALSE(once.solve(b, xs));
+  REQUIRE(once.factorize(A, true));
+  REQUIRE(once.solve(b, xs));
+  CHECK((A * xs - b).norm() / b.norm() < 1e-5);
+}
+
+TEST_CASE("sparse solver: a matrix positive definite only in double has no float factor") {
+  if (!have_suitesparse()) return;
+  // [[1, 1], [1, 1 + 1e-10]]: determinant 1e-10 > 0, but 1 + 1e-10 is 1 in floats, whose
+  // Cholesky factorisation then meets a zero pivot (single_precision_factor.hpp: the caller
+  // must shift such a matrix).
+  Eigen::SparseMatrix<double> A(2, 2);
+  A.insert(0, 0) = 1.0;
+  A.insert(1, 0) = 1.0;
+  A.insert(0, 1) = 1.0;
+  A.insert(1, 1) = 1.0 + 1e-10;
+  A.makeCompressed();
+  SparseSolver dbl(LinearSolverKind::Cholmod), flt(LinearSolverKind::Cholmod);
+  flt.set_single_precision_solves(true);
+  CHECK(dbl.factorize(A, true));
+  CHECK_FALSE(flt.factorize(A, true));
+  A.coeffRef(1, 1) = 1.5;
+  REQUIRE(flt.factorize(A, true));
+  Eigen::VectorXd x;
+  REQUIRE(flt.solve(Eigen::Vector2d(1.0, 2.0), x));
+  CHECK(x[0] == doctest::Approx(-1.0).epsilon(1e-6));  // [[1, 1], [1, 1.5]] x = (1, 2)
+  CHECK(x[1] == doctest::Approx(2.0).epsilon(1e-6));
 }

@@ -44,7 +44,7 @@ class BorderedSolver {
 
   // Unsymmetric solves try the last preconditioner factor first (default true).
   void set_reuse_preconditioner(bool on) { reuse_ = on; }
-  // The preconditioner applied with a single-precision copy of its factor (default false;
+  // The preconditioner factorised and applied in single precision (default false;
   // NewtonOptions turns it on). Takes effect at the next factorisation.
   void set_single_precision_preconditioner(bool on) { preconditioner_.set_single_precision_solves(on); }
   // GMRES tolerance of the next solves (inexact Newton: the forcing term). Range (0, 1).

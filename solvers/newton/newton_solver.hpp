@@ -92,9 +92,10 @@ struct NewtonOptions {
   // made 37-51 % fewer factorisations over whole A and D cycles than Stiffness (sym(K~),
   // indefinite where contacts slide; docs/performance.md, 2026-12-18).
   PreconditionerMatrix preconditioner = PreconditionerMatrix::SlipFree;
-  // mu > 0 (GMRES): apply the preconditioner with a single-precision copy of its factor
-  // (single_precision_factor.hpp): the two triangular solves per Krylov iteration read
-  // half the memory. false: CHOLMOD's double solves.
+  // mu > 0 (GMRES): factorise and apply the preconditioner in single precision
+  // (single_precision_factor.hpp): the factorisation takes half of CHOLMOD's double time
+  // and the two triangular solves per Krylov iteration read half the memory. false:
+  // CHOLMOD's double factorisation and solves.
   bool single_precision_preconditioner = true;
   // Rattlers are moved this fraction of the mean overlap beyond contact. Range (0, 1].
   double rattler_margin = 0.01;

@@ -22,9 +22,50 @@
 #define GRANPACK_CLONES
 #endif
 
+// Single-precision BLAS and LAPACK (Fortran interface; the trailing lengths are those of
+// the character arguments, gfortran's convention).
+extern "C" {
+void ssyrk_(const char* uplo, const char* trans, const int* n, const int* k, const float* alpha,
+            const float* a, const int* lda, const float* beta, float* c, const int* ldc,
+            std::size_t, std::size_t);
+void sgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k,
+            const float* alpha, const float* a, const int* lda, const float* b, const int* ldb,
+            const float* beta, float* c, const int* ldc, std::size_t, std::size_t);
+void strsm_(const char* side, const char* uplo, const char* ta, const char* diag, const int* m,
+            const int* n, const float* alpha, const float* a, const int* lda, float* b,
+            const int* ldb, std::size_t, std::size_t, std::size_t, std::size_t);
+void spotrf_(const char* uplo, const int* n, float* a, const int* lda, int* info, std::size_t);
+}
+
 namespace granpack {
 
 namespace {
+
+// C (lower triangle, n x n) = A A^T, A n x k.
+void blas_ssyrk_lower(int n, int k, const float* A, int lda, float* C, int ldc) {
+  const float one = 1.0f, zero = 0.0f;
+  ssyrk_("L", "N", &n, &k, &one, A, &lda, &zero, C, &ldc, 1, 1);
+}
+
+// C (m x n) = A B^T, A m x k, B n x k.
+void blas_sgemm_nt(int m, int n, int k, const float* A, int lda, const float* B, int ldb,
+                   float* C, int ldc) {
+  const float one = 1.0f, zero = 0.0f;
+  sgemm_("N", "T", &m, &n, &k, &one, A, &lda, B, &ldb, &zero, C, &ldc, 1, 1);
+}
+
+// B (m x n) = B L^-T, L n x n lower triangular.
+void blas_strsm_right_lower_t(int m, int n, const float* L, int ldl, float* B, int ldb) {
+  const float one = 1.0f;
+  strsm_("R", "L", "T", "N", &m, &n, &one, L, &ldl, B, &ldb, 1, 1, 1, 1);
+}
+
+// A (n x n, lower) = its Cholesky factor; false when a pivot is not positive.
+bool lapack_spotrf_lower(int n, float* A, int lda) {
+  int info = 0;
+  spotrf_("L", &n, A, &lda, &info, 1);
+  return info == 0;
+}
 
 // Forward solve of one supernode, column-major block of ld = nscol + nbelow rows: y1 =
 // L1^-1 y1 (L1: the nscol x nscol lower-triangular diagonal block), g = L2 y1 (L2: the
@@ -117,8 +158,7 @@ void backward_block(const float* L, int ld, int nscol, int nbelow, double* z, co
 
 }  // namespace
 
-void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
-  n_ = 0;  // empty until the copy is complete (a failed allocation leaves it so)
+std::size_t SinglePrecisionFactor::adopt_structure(const SupernodalFactorView& L) {
   const int ns = L.nsuper;
   super_.assign(L.super, L.super + ns + 1);
   pi_.assign(L.pi, L.pi + ns + 1);
@@ -138,20 +178,98 @@ void SinglePrecisionFactor::set(const SupernodalFactorView& L) {
     total = std::max(total, static_cast<std::size_t>(px_[s]) + static_cast<std::size_t>(nsrow) * nscol);
     widest = std::max(widest, nsrow - nscol);
   }
-  if (total > capacity_) {
-    values_.reset();
-    capacity_ = 0;
-    values_.reset(static_cast<float*>(huge_page_malloc(total * sizeof(float))));
-    if (!values_) throw std::bad_alloc();
-    capacity_ = total;
-  }
-  for (int s = 0; s < ns; ++s) {
-    const std::size_t len = static_cast<std::size_t>(pi_[s + 1] - pi_[s]) * (super_[s + 1] - super_[s]);
-    std::copy(L.x + px_[s], L.x + px_[s] + len, values_.get() + px_[s]);  // double -> float
-  }
   work_.resize(L.n);
   gather_.resize(widest);
-  n_ = L.n;
+  return total;
+}
+
+void SinglePrecisionFactor::reserve_values(std::size_t total) {
+  if (total <= capacity_) return;
+  values_.reset();
+  capacity_ = 0;
+  values_.reset(static_cast<float*>(huge_page_malloc(total * sizeof(float))));
+  if (!values_) throw std::bad_alloc();
+  capacity_ = total;
+}
+
+bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const SymmetricMatrixView& A) {
+  n_ = 0;  // empty until the factorisation is complete
+  const int n = L.n, ns = L.nsuper;
+  reserve_values(adopt_structure(L));
+  float* x = values_.get();
+  iperm_.resize(n);
+  for (int k = 0; k < n; ++k) iperm_[perm_[k]] = k;
+  super_of_.resize(n);
+  std::size_t update_size = 0;
+  for (int s = 0; s < ns; ++s) {
+    for (int k = super_[s]; k < super_[s + 1]; ++k) super_of_[k] = s;
+    const std::size_t below = pi_[s + 1] - pi_[s] - (super_[s + 1] - super_[s]);
+    update_size = std::max(update_size, below * below);  // an update C is at most this
+  }
+  update_.resize(update_size);
+  map_.assign(n, 0);
+  head_.assign(ns, -1);
+  next_.assign(ns, -1);
+  lpos_.assign(ns, 0);
+  relative_.resize(gather_.size());
+  float* C = update_.data();
+
+  for (int s = 0; s < ns; ++s) {
+    const int k1 = super_[s], k2 = super_[s + 1], nscol = k2 - k1;
+    const int psi = pi_[s], nsrow = pi_[s + 1] - psi;
+    float* Ls = x + px_[s];
+    for (int i = 0; i < nsrow; ++i) map_[rows_[psi + i]] = i;
+    // Ls = the columns k1..k2-1 of P A P^T on and below the diagonal: entry (i', k) of
+    // P A P^T is A(perm[i'], perm[k]).
+    std::fill(Ls, Ls + static_cast<std::size_t>(nsrow) * nscol, 0.0f);
+    for (int k = k1; k < k2; ++k) {
+      float* col = Ls + static_cast<std::size_t>(k - k1) * nsrow;
+      const int j = perm_[k];
+      for (int p = A.outer[j]; p < A.outer[j + 1]; ++p) {
+        const int i = iperm_[A.inner[p]];
+        if (i >= k) col[map_[i]] = static_cast<float>(A.values[p]);
+      }
+    }
+    // Ls -= L_d L_d^T over every finished supernode d with rows in k1..k2-1 (left-looking:
+    // d waits in the list of the supernode of its next row; lpos_[d], that row's offset).
+    for (int d = head_[s]; d >= 0;) {
+      const int dnext = next_[d];
+      const int pdi = pi_[d], ndrow = pi_[d + 1] - pdi, ndcol = super_[d + 1] - super_[d];
+      const int pdi1 = pdi + lpos_[d];
+      int pdi2 = pdi1;
+      while (pdi2 < pdi + ndrow && rows_[pdi2] < k2) ++pdi2;
+      const int ndrow1 = pdi2 - pdi1, ndrow2 = pdi + ndrow - pdi1, ndrow3 = ndrow2 - ndrow1;
+      // C (ndrow2 x ndrow1) = L_d[rows pdi1.., :] L_d[rows pdi1..pdi2, :]^T (lower part).
+      const float* Ld = x + px_[d] + (pdi1 - pdi);
+      blas_ssyrk_lower(ndrow1, ndcol, Ld, ndrow, C, ndrow2);
+      if (ndrow3 > 0) blas_sgemm_nt(ndrow3, ndrow1, ndcol, Ld + ndrow1, ndrow, Ld, ndrow, C + ndrow1, ndrow2);
+      for (int i = 0; i < ndrow2; ++i) relative_[i] = map_[rows_[pdi1 + i]];
+      for (int jj = 0; jj < ndrow1; ++jj) {
+        float* col = Ls + static_cast<std::size_t>(rows_[pdi1 + jj] - k1) * nsrow;
+        const float* c = C + static_cast<std::size_t>(jj) * ndrow2;
+        for (int i = jj; i < ndrow2; ++i) col[relative_[i]] -= c[i];
+      }
+      lpos_[d] = pdi2 - pdi;
+      if (lpos_[d] < ndrow) {  // on to the supernode of d's next row
+        const int a = super_of_[rows_[pdi2]];
+        next_[d] = head_[a];
+        head_[a] = d;
+      }
+      d = dnext;
+    }
+    head_[s] = -1;
+    // Ls = [L1; L2]: L1 L1^T = its diagonal block, L2 = (block below) L1^-T.
+    if (!lapack_spotrf_lower(nscol, Ls, nsrow)) return false;
+    if (nsrow > nscol) blas_strsm_right_lower_t(nsrow - nscol, nscol, Ls, nsrow, Ls + nscol, nsrow);
+    if (nsrow > nscol) {
+      lpos_[s] = nscol;
+      const int a = super_of_[rows_[psi + nscol]];
+      next_[s] = head_[a];
+      head_[a] = s;
+    }
+  }
+  n_ = n;
+  return true;
 }
 
 void SinglePrecisionFactor::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

@@ -1,14 +1,25 @@
 #pragma once
-// A single-precision copy of a supernodal Cholesky factor L (P A P^T = L L^T, CHOLMOD's
-// supernodal layout), for preconditioner solves x = A^-1 b.
+// A supernodal Cholesky factor L in single precision (P A P^T = L L^T, CHOLMOD's
+// supernodal layout), factorised here on CHOLMOD's symbolic analysis, for the
+// preconditioner solves x = A^-1 b of GMRES (bordered_solver.hpp).
 //
-// Why: GMRES's preconditioner (bordered_solver.hpp) is applied once per Krylov iteration,
-// two triangular solves with L. They are memory-bound (L of an n = 4000 frictional
-// network: 1.6e7 entries used, 130 MB read twice, 11-15 ms, ~40 % of a Newton run's time
-// where contacts slide: docs/performance.md). Floats halve that traffic. The vectors and every
-// sum stay in double; only L's entries are rounded (relative 6e-8), far below what a
-// preconditioner that is reused across Newton iterations differs from K by. GMRES checks
-// the true residual of K, so the rounding can cost iterations, never accuracy.
+// Why floats:
+// - The solves: two triangular solves with L per Krylov iteration, memory-bound (L of an
+//   n = 4000 frictional network: 1.6e7 entries, 130 MB in doubles read twice, 11-15 ms,
+//   ~40 % of a Newton run where contacts slide). Floats halve that traffic; the vectors and
+//   every sum stay in double (docs/performance.md, "single-precision preconditioner").
+// - The factorisation: CHOLMOD 3 factorises in double only. One factorisation of that
+//   network (2.6e10 flops, two thirds of them in dgemm) took 0.9-1.0 s, a third of auto's
+//   time for a sqrt(10) step. In floats (left-looking supernodal LL^T as CHOLMOD's, with
+//   ssyrk, sgemm, strsm, spotrf) the vector width doubles and the traffic halves: 0.42 s
+//   (docs/performance.md, "float factorisation").
+// Accuracy: a backward-stable factorisation in floats is the exact factor of A + E with
+// |E| ~ eps_float |L| |L|^T, the same size of perturbation as rounding a double factor to
+// floats (what 6f13028 did, with the same GMRES iteration counts), far below what a
+// preconditioner reused across Newton iterations differs from K by. GMRES checks the true
+// residual of K, so the rounding can cost iterations, never accuracy. A matrix within that
+// distance of singular has no float factor: factorize() then fails and the caller's shift
+// grows (bordered_solver.hpp).
 //
 // Layout (CHOLMOD, supernodal LL^T): supernode s holds columns super[s] .. super[s+1]-1;
 // its row indices are s_[pi[s] .. pi[s+1]) (the first ones are those columns), its values
@@ -20,7 +31,8 @@
 
 namespace granpack {
 
-// The fields of a supernodal cholmod_factor this class reads (int indices: cholmod_*).
+// The fields of a supernodal cholmod_factor's symbolic analysis this class reads (int
+// indices: cholmod_*).
 struct SupernodalFactorView {
   int n = 0;
   int nsuper = 0;
@@ -28,15 +40,24 @@ struct SupernodalFactorView {
   const int* pi = nullptr;     // nsuper + 1
   const int* px = nullptr;     // nsuper + 1
   const int* s = nullptr;      // row indices
-  const double* x = nullptr;   // values
   const int* perm = nullptr;   // n: row k of L is row perm[k] of A (null: identity)
+};
+
+// CSC view of a symmetric matrix with both triangles stored (int indices).
+struct SymmetricMatrixView {
+  int n = 0;
+  const int* outer = nullptr;  // n + 1
+  const int* inner = nullptr;
+  const double* values = nullptr;
 };
 
 class SinglePrecisionFactor {
  public:
-  // Copies the factor's structure and its values rounded to float. Throws std::bad_alloc
-  // (and stays empty) when the copy cannot be allocated.
-  void set(const SupernodalFactorView& L);
+  // Factorises A (both triangles stored) in floats on the symbolic supernodal analysis L
+  // of its pattern (L.perm: the fill-reducing order). Returns false, and stays empty, when
+  // A is not positive definite in floats (a pivot <= 0). Throws std::bad_alloc (and stays
+  // empty) when the factor cannot be allocated.
+  bool factorize(const SupernodalFactorView& L, const SymmetricMatrixView& A);
   void clear() { n_ = 0; }
   bool empty() const { return n_ == 0; }
   int size() const { return n_; }
@@ -55,6 +76,13 @@ class SinglePrecisionFactor {
   std::unique_ptr<float[], FreeDeleter> values_;
   std::size_t capacity_ = 0;
   std::vector<double> work_, gather_;  // permuted vector, one supernode's off-diagonal rows
+  // Factorisation workspace: inverse permutation, supernode of each column, local row of
+  // each column in the current supernode, descendant lists, update block.
+  std::vector<int> iperm_, super_of_, map_, head_, next_, lpos_, relative_;
+  std::vector<float> update_;
+  // Copies L's structure and sizes the solve workspace; returns the values' extent.
+  std::size_t adopt_structure(const SupernodalFactorView& L);
+  void reserve_values(std::size_t total);
 };
 
 }  // namespace granpack

@@ -16,6 +16,9 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
 #endif
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace granpack {
 
@@ -53,26 +56,44 @@ using SpMat = Eigen::SparseMatrix<double>;
 #ifdef GRANPACK_HAVE_SUITESPARSE
 // Eigen's wrapper with its cholmod_factor in reach (a protected member).
 struct CholmodLLT : Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> {
-  SupernodalFactorView view() const {
+  // The supernodal structure of the last analysis (numeric values or not).
+  SupernodalFactorView symbolic_view() const {
     const cholmod_factor* L = m_cholmodFactor;
     SupernodalFactorView v;
-    if (!L || !L->is_super || !L->is_ll || L->xtype != CHOLMOD_REAL || L->itype != CHOLMOD_INT)
-      return v;  // n = 0: not a layout SinglePrecisionFactor reads
+    if (!L || !L->is_super || L->itype != CHOLMOD_INT || !L->px) return v;
     v.n = static_cast<int>(L->n);
     v.nsuper = static_cast<int>(L->nsuper);
     v.super = static_cast<const int*>(L->super);
     v.pi = static_cast<const int*>(L->pi);
     v.px = static_cast<const int*>(L->px);
     v.s = static_cast<const int*>(L->s);
-    v.x = static_cast<const double*>(L->x);
     v.perm = static_cast<const int*>(L->Perm);
     return v;
   }
 };
 #endif
 
+// CHOLMOD 3's supernodal factorisation runs its zeroing and assembly loops in
+// CHOLMOD_OMP_NUM_THREADS OpenMP threads, a constant of the library's build (4 in Debian's),
+// whatever the machine has. On 2 cores the oversubscribed threads cost 20-25 % of an
+// n = 4000 factorisation (docs/performance.md, "CHOLMOD's threads"). With OpenMP's dynamic
+// adjustment on, the runtime gives a team at most as many threads as there are idle cores;
+// it is turned on for the factorisations only (the DEM pair loop's team must keep its
+// size: dem_options.hpp) and restored after.
+class DynamicOpenMpThreads {
+ public:
+#ifdef _OPENMP
+  DynamicOpenMpThreads() : was_(omp_get_dynamic()) { omp_set_dynamic(1); }
+  ~DynamicOpenMpThreads() { omp_set_dynamic(was_); }
+
+ private:
+  int was_;
+#endif
+};
+
 struct SparseSolver::Impl {
   LinearSolverKind active = LinearSolverKind::Auto;
+  bool ready = false;  // the last factorisation succeeded
   SinglePrecisionFactor single;  // empty unless single-precision solves are on
 #ifdef GRANPACK_HAVE_SUITESPARSE
   CholmodLLT cholmod;
@@ -134,22 +155,32 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
                      "': needs a symmetric matrix (mu = 0); use umfpack or eigen-lu");
   impl_->active = k;
   backend_ = to_string(k);
+  impl_->ready = factorize_with(k, K);
+  return impl_->ready;
+}
+
+bool SparseSolver::factorize_with(LinearSolverKind k, const SpMat& K) {
   switch (k) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
     case LinearSolverKind::Cholmod: {
+      const DynamicOpenMpThreads dynamic;
       impl_->single.clear();
       if (!impl_->same_pattern(K, k)) impl_->cholmod.analyzePattern(K);
-      impl_->cholmod.factorize(K);
-      if (impl_->cholmod.info() != Eigen::Success) return false;
-      if (single_) {
-        const SupernodalFactorView v = impl_->cholmod.view();
-        try {
-          if (v.n == K.rows()) impl_->single.set(v);
-        } catch (const std::bad_alloc&) {
-          impl_->single.clear();  // no memory for the copy: CHOLMOD's double solves
+      if (single_ && K.isCompressed()) {
+        // Factorised in floats on CHOLMOD's analysis (single_precision_factor.hpp).
+        const SupernodalFactorView v = impl_->cholmod.symbolic_view();
+        if (v.n == K.rows()) {
+          const SymmetricMatrixView a{static_cast<int>(K.rows()), K.outerIndexPtr(),
+                                      K.innerIndexPtr(), K.valuePtr()};
+          try {
+            return impl_->single.factorize(v, a);
+          } catch (const std::bad_alloc&) {
+            impl_->single.clear();  // no memory for it: CHOLMOD's double factorisation
+          }
         }
       }
-      return true;
+      impl_->cholmod.factorize(K);
+      return impl_->cholmod.info() == Eigen::Success;
     }
     case LinearSolverKind::Umfpack:
       if (!impl_->same_pattern(K, k)) impl_->umfpack.analyzePattern(K);
@@ -172,6 +203,7 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
 }
 
 bool SparseSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (!impl_->ready) return false;
   switch (impl_->active) {
 #ifdef GRANPACK_HAVE_SUITESPARSE
     case LinearSolverKind::Cholmod:

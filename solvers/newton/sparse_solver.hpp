@@ -30,17 +30,20 @@ class SparseSolver {
   // read only one triangle). Returns false when the factorisation fails: singular, or
   // not positive definite for CHOLMOD's LL^T (the matrix is then indefinite).
   bool factorize(const Eigen::SparseMatrix<double>& K, bool symmetric);
-  // x = K^-1 b with the last successful factorisation; false on failure or non-finite x.
+  // x = K^-1 b with the last factorisation; false when it failed, or x is not finite.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  // CHOLMOD: solve() with a single-precision copy of the factor, made at each
-  // factorisation (single_precision_factor.hpp: for preconditioners; about half the time
-  // of a double solve at n = 4000). Takes effect at the next factorize(). Default off.
+  // CHOLMOD: factorise in single precision on CHOLMOD's symbolic analysis, and solve with
+  // that factor (single_precision_factor.hpp: for preconditioners; at n = 4000 the
+  // factorisation takes 0.42 s against CHOLMOD's 0.91 s, a solve ~75 % of a double one).
+  // K must then store both triangles. Falls back to CHOLMOD's double factorisation when
+  // the float factor cannot be allocated. Takes effect at the next factorize(). Default off.
   void set_single_precision_solves(bool on) { single_ = on; }
   // Back-end of the last factorisation ("cholmod", "umfpack", "eigen-ldlt", "eigen-lu").
   const std::string& backend() const { return backend_; }
 
  private:
   struct Impl;
+  bool factorize_with(LinearSolverKind k, const Eigen::SparseMatrix<double>& K);
   LinearSolverKind kind_;
   std::unique_ptr<Impl> impl_;
   std::string backend_;

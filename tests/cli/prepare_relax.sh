@@ -53,7 +53,7 @@ assert 0 < t["newton_assembly"] <= t["newton"], t
 PY
 
 # The same step with CHOLMOD's double-precision preconditioner solves: the same state to
-# the tolerance (the single-precision copy changes GMRES's iterates, not the equilibrium).
+# the tolerance (the single-precision factor changes GMRES's iterates, not the equilibrium).
 "$gp" relax "$tmp/d.gps" --pressure 31623 --solver auto --double-precision-preconditioner \
   -o "$tmp/d4.gps" --json --quiet > "$tmp/auto_double.json"
 python3 - "$tmp/auto.json" "$tmp/auto_double.json" <<'PY'

@@ -62,11 +62,9 @@ static void BM_DemStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DemStep)->Unit(benchmark::kMillisecond);
 
-// One application of GMRES's preconditioner (bordered_solver.hpp): x = S^-1 b with the
-// CHOLMOD factor of S = sym(grain block of the preconditioner matrix) + 1e-6 mean|diag|,
-// at the state's own pressure. Arg 0: CHOLMOD's double solve; 1: the single-precision
-// copy of the factor (single_precision_factor.hpp).
-static void BM_PreconditionerSolve(benchmark::State& state) {
+// The matrix GMRES's preconditioner factorises (bordered_solver.hpp): S = sym(grain block
+// of the preconditioner matrix) + 1e-6 mean|diag|, at the state's own pressure.
+static SparseMatrix preconditioner_matrix() {
   Packing p = bench_state();
   NetworkModel m(p, p.pressure > 0 ? p.pressure : 1e4, 0.05);
   m.begin_increment(p);
@@ -76,20 +74,43 @@ static void BM_PreconditionerSolve(benchmark::State& state) {
   SparseMatrix S = 0.5 * (A + SparseMatrix(A.transpose()));
   const double shift = 1e-6 * S.diagonal().cwiseAbs().mean();
   for (int q = 0; q < na; ++q) S.coeffRef(q, q) += shift;
+  S.makeCompressed();
+  return S;
+}
+
+// One application of GMRES's preconditioner, x = S^-1 b. Arg 0: CHOLMOD's double solve;
+// 1: the single-precision factor (single_precision_factor.hpp).
+static void BM_PreconditionerSolve(benchmark::State& state) {
+  const SparseMatrix S = preconditioner_matrix();
   SparseSolver solver(LinearSolverKind::Cholmod);
   solver.set_single_precision_solves(state.range(0) == 1);
   if (!solver.factorize(S, true)) {
     state.SkipWithError("the shifted matrix is not positive definite");
     return;
   }
-  const Eigen::VectorXd b = Eigen::VectorXd::Random(na);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(S.rows());
   Eigen::VectorXd x;
   for (auto _ : state) {
     solver.solve(b, x);
     benchmark::DoNotOptimize(x.data());
   }
-  state.counters["unknowns"] = na;
+  state.counters["unknowns"] = S.rows();
 }
 BENCHMARK(BM_PreconditionerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// One numeric factorisation of S with its pattern analysed once (the ordering is not
+// timed). Arg 0: CHOLMOD, double; 1: in single precision (single_precision_factor.hpp).
+static void BM_PreconditionerFactorize(benchmark::State& state) {
+  const SparseMatrix S = preconditioner_matrix();
+  SparseSolver solver(LinearSolverKind::Cholmod);
+  solver.set_single_precision_solves(state.range(0) == 1);
+  if (!solver.factorize(S, true)) {
+    state.SkipWithError("the shifted matrix is not positive definite");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(solver.factorize(S, true));
+  state.counters["unknowns"] = S.rows();
+}
+BENCHMARK(BM_PreconditionerFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -82,8 +82,8 @@ Command add_relax(CLI::App& app) {
                   "Only with --linear-solver auto")
       ->capture_default_str()->check(CLI::IsMember({"slip-free", "sym", "completed"}));
   sub->add_flag("!--double-precision-preconditioner", args->relax.newton.single_precision_preconditioner,
-                "Newton, mu > 0: apply GMRES's preconditioner with CHOLMOD's double-precision factor "
-                "instead of its single-precision copy (same result to the tolerance; for comparison)");
+                "Newton, mu > 0: factorise and apply GMRES's preconditioner in double precision (CHOLMOD) "
+                "instead of single (same result to the tolerance; for comparison)");
   sub->add_option("--newton-divergence", args->relax.newton.divergence_ratio,
                   "Newton: an attempt whose force residual exceeds this times its value at the "
                   "increment's start (at least --newton-tol and 100x the round-off floor), from the "
