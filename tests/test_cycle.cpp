@@ -206,6 +206,9 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
                           "solver", "tol_force", "tol_energy"})
     CHECK_MESSAGE(s["parameters"].contains(key), key);
   CHECK(s["parameters"]["p0"] == 1e4);  // from the input state
+  // Per level, the switch tolerance carried to the next (auto; with DEM: the criteria).
+  REQUIRE(s["switch_tol"].size() == 5);
+  for (const auto& v : s["switch_tol"]) CHECK(v == 1e-9);
 
   // Run again: nothing to do, same table.
   CycleRunResult again = run_cycle(ro);
@@ -226,6 +229,17 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   CHECK(again.levels_resumed == 3);
   CHECK(again.rows_run.size() == 2);
   CHECK(table_without_wall(full / "cycle.csv") == table);
+
+  // A directory from before carry_switch_tol was a parameter: resumed with its default.
+  {
+    nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
+    old["parameters"].erase("carry_switch_tol");
+    std::ofstream(full / "summary.json") << old.dump(2);
+  }
+  CHECK(run_cycle(ro).levels_resumed == 5);
+  CycleRunOptions fixed = ro;
+  fixed.cycle.carry_switch_tolerance = false;
+  CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("carry_switch_tol"), InputError);
 
   // Other parameters: refused, the directory is untouched.
   CycleRunOptions other = ro;

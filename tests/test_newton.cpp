@@ -18,6 +18,7 @@
 #include "lattice.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
+#include "protocol/pressure_cycle.hpp"
 #include "relax/relaxer.hpp"
 
 using namespace granpack;
@@ -374,6 +375,51 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
   CHECK(s.equilibrium());
   CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's 1e-4: the last attempt converged
+  CHECK(s.newton_switch_tol == doctest::Approx(o.dem.criteria.tol_force));  // from DEM's 1e-4
+}
+
+TEST_CASE("newton: auto makes one attempt, uncapped, from a DEM state at the user's criteria") {
+  // Switch tolerance = the user's: DEM cannot go further before a second attempt, which
+  // would start from the same state, so the first is the last and keeps max_iterations.
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  RelaxOptions o;
+  o.solver = SolverKind::Auto;
+  o.dem.pressure = 1e5;
+  o.automatic.attempt_iterations = 1;
+  o.automatic.switch_tol_force = o.dem.criteria.tol_force;
+  const RelaxSummary s = relax(p, o);
+  INFO(s.message);
+  CHECK(s.newton_attempts == 1);
+  CHECK(s.equilibrium());
+  CHECK(s.residual.max_force_residual < 1e-10);
+  CHECK(s.newton_switch_tol == o.dem.criteria.tol_force);
+}
+
+TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the level before") {
+  RelaxSummary s;
+  s.newton_switch_tol = 1e-4;
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-4);
+  s.newton_switch_tol = 1e-3;
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-3);
+  s.newton_switch_tol = 0.0;  // no attempt converged: from DEM at the user's criteria
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-5) == 1e-5);
+  s.newton_switch_tol = 0.1;  // never looser than the default
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-2);
+  // run_level hands it to auto's first DEM stage.
+  Packing p = prepared(Protocol::D, 150, 1e4);
+  CycleOptions c;
+  c.solver = SolverKind::Auto;
+  const CycleLevel level{1, Branch::Up, 1e4 * std::sqrt(10.0)};
+  Packing q = p;
+  const LevelOutcome carried = run_level(q, level, c, 1e-3);
+  INFO(carried.summary.message);
+  CHECK(carried.summary.message.find("to eps_F = 0.001") != std::string::npos);
+  CHECK(carried.summary.message.find("to eps_F = 0.01") == std::string::npos);
+  CHECK(carried.summary.equilibrium());
+  q = p;
+  const LevelOutcome fresh = run_level(q, level, c);
+  INFO(fresh.summary.message);
+  CHECK(fresh.summary.message.find("to eps_F = 0.01") != std::string::npos);
 }
 
 TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {

@@ -119,7 +119,8 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
           {"cell_mass", d.cell_mass_factor},
           {"cell_damping", d.cell_damping},
           {"check_interval", d.check_interval},
-          {"quench_free_grains", d.quench_free_grains}};
+          {"quench_free_grains", d.quench_free_grains},
+          {"carry_switch_tol", o.carry_switch_tolerance}};
 }
 
 std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path) {
@@ -170,8 +171,11 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     const nlohmann::json old = read_json_file(summary_path.string());
     const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
     std::string diff;
+    // Parameters added since a directory was started take their default there.
+    const nlohmann::json added = {{"carry_switch_tol", true}};
     for (auto it = params.begin(); it != params.end(); ++it) {
-      const bool same = was.contains(it.key()) && was[it.key()] == it.value();
+      const bool same = was.contains(it.key()) ? was[it.key()] == it.value()
+                                               : added.contains(it.key()) && added[it.key()] == it.value();
       if (!same)
         diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
                 (was.contains(it.key()) ? was[it.key()].dump() : std::string("(none)")) +
@@ -186,6 +190,16 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   // Finished levels: consecutive rows from level 0 whose state file exists.
   std::vector<std::string> lines;
   std::vector<nlohmann::json> row_objects;
+  // auto: per finished level, the switch tolerance the next level on its branch starts
+  // with (next_switch_tolerance), kept in summary.json so that a resumed run makes the
+  // same choices. Written before the level's table row, so never behind the table.
+  std::vector<double> carried;
+  if (fs::exists(summary_path)) {
+    const nlohmann::json old = read_json_file(summary_path.string());
+    if (old.contains("switch_tol") && old["switch_tol"].is_array())
+      for (const auto& v : old["switch_tol"])
+        if (v.is_number()) carried.push_back(v.get<double>());
+  }
   if (fs::exists(csv)) {
     const auto rows = read_cycle_table(csv.string());
     for (const auto& f : rows) {
@@ -223,6 +237,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     s["complete"] = static_cast<int>(lines.size()) == n_levels;
     s["status"] = status;
     s["message"] = message;
+    s["switch_tol"] = carried;
     nlohmann::json pressures = nlohmann::json::array(), branches = nlohmann::json::array();
     for (const auto& l : levels) {
       pressures.push_back(l.pressure);
@@ -286,7 +301,10 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
       return result;
     }
     if (ro.on_level_start) ro.on_level_start(level, n_levels);
-    LevelOutcome out = run_level(packing, level, o);
+    const bool carry = o.solver == SolverKind::Auto && o.carry_switch_tolerance && k > 0 &&
+                       levels[k - 1].branch == level.branch &&
+                       static_cast<int>(carried.size()) >= k;
+    LevelOutcome out = run_level(packing, level, o, carry ? carried[k - 1] : 0.0);
     if (!out.summary.equilibrium()) {
       write_state(packing, (states / state_name(k, "-unfinished")).string());
       result.termination = out.summary.termination;
@@ -298,6 +316,10 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     const fs::path state = states / state_name(k);
     write_state(packing, state.string());
     fs::remove(states / state_name(k, "-unfinished"), ec);
+    carried.resize(std::min<std::size_t>(carried.size(), k));
+    carried.push_back(next_switch_tolerance(out.summary, AutoOptions().switch_tol_force,
+                                            o.dem.criteria.tol_force));
+    write_summary("running", "");
     lines.push_back(format_cycle_row(out.row));
     row_objects.push_back(fields_json(split_csv(lines.back())));
     write_table();

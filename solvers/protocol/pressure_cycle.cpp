@@ -1,5 +1,6 @@
 #include "protocol/pressure_cycle.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -76,7 +77,13 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   return r;
 }
 
-LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& o) {
+double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol) {
+  const double t = summary.newton_switch_tol > 0.0 ? summary.newton_switch_tol : final_tol;
+  return std::min(base, t);
+}
+
+LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& o,
+                       double switch_tol_force) {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
   packing.material.friction = o.friction;
@@ -86,6 +93,11 @@ LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOpt
   ro.dem.pressure = level.pressure;
   ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
   ro.dem.cell_control = CellControl::Stress;
+  if (switch_tol_force > 0.0) {
+    const double scale = switch_tol_force / ro.automatic.switch_tol_force;
+    ro.automatic.switch_tol_force = switch_tol_force;
+    ro.automatic.switch_tol_energy *= scale;
+  }
   LevelOutcome out;
   out.summary = relax(packing, ro);
   const double wall =

@@ -52,6 +52,10 @@ struct CycleOptions {
   double friction = 0.3;
   // Back-end of the per-level relaxation (relax/relaxer.hpp).
   SolverKind solver = SolverKind::Dem;
+  // auto: each level after the first of a branch starts its DEM stage at the tolerance
+  // from which the level before converged by Newton (next_switch_tolerance); false: at
+  // AutoOptions' switch tolerance at every level.
+  bool carry_switch_tolerance = true;
   // Criteria, step budget, time step, cell parameters, progress and interrupt hooks;
   // pressure, inertia_max and cell_control are set per level.
   DemOptions dem;
@@ -77,7 +81,20 @@ struct LevelOutcome {
 // Sets mu = options.friction on `packing` and relaxes it to equilibrium at the level's
 // pressure, I bounded by the branch's inertia bound. The packing is left in its last
 // state whatever the outcome; the row is filled in every case.
-LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& options);
+// switch_tol_force (auto): the DEM tolerance of the first Newton attempt; <= 0: the
+// default (AutoOptions). The energy tolerance is scaled with it.
+LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& options,
+                       double switch_tol_force = 0.0);
+
+// auto over a cycle: the switch tolerance of the next level on the same branch, after a
+// level that ended with `summary`: the DEM tolerance from which its Newton attempt
+// converged (RelaxSummary::newton_switch_tol), or the user's criteria `final_tol` when no
+// attempt did; never looser than `base` (AutoOptions::switch_tol_force). Why: on
+// unloading the network creeps, more at each lower level; at n = 4000 (A cycle,
+// 2026-12-18) each of the levels from 316 kPa down failed from DEM's 1e-2 and 1e-3
+// states and converged from 1e-4, the failed attempts costing 5-20 s a level
+// (docs/solvers.md, "--solver auto").
+double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol);
 
 // The row of a state already at the level (residuals and cost from `summary`).
 CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSummary& summary,

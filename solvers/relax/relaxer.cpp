@@ -264,11 +264,17 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             break;
           }
         }
-        if (newton_attempt(log, attempt == a.max_attempts)) {
+        // The last attempt: the last allowed, or DEM could not go further before the next.
+        const bool last = attempt == a.max_attempts ||
+                          !(std::max(tol_f / a.retry_factor, o.dem.criteria.tol_force) <
+                            d.criteria.tol_force);
+        if (newton_attempt(log, last)) {
+          r.newton_switch_tol = d.criteria.tol_force;
           done = true;
           break;
         }
         log += ", back to DEM; ";
+        if (last) break;
         tol_f /= a.retry_factor;
         tol_e /= a.retry_factor;
       }

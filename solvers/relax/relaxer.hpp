@@ -25,8 +25,10 @@ std::string to_string(SolverKind k);
 // switch_tol_energy P a^3: the contact network then changes little, and Newton's
 // contact-set updates take care of the rest. If Newton fails (no convergence, lost
 // rigidity), the state before Newton is restored, DEM continues with both switch
-// tolerances divided by retry_factor, and Newton tries again, at most max_attempts
-// times; after that DEM alone finishes with the user's criteria.
+// tolerances divided by retry_factor (never below the user's criteria), and Newton tries
+// again, at most max_attempts times, and not again from a DEM state at the user's
+// criteria (a second attempt from it would repeat the first); after that DEM alone
+// finishes with the user's criteria.
 // mu = 0: between DEM and Newton, an enthalpy minimiser (solvers/minimize) finishes the
 // rearrangement to minimizer_tol: after a pressure step a frictionless network keeps
 // negative curvature (Newton declines: "not settled") long after DEM's residual is below
@@ -40,11 +42,11 @@ struct AutoOptions {
   double retry_factor = 10.0;       // range (1, 1e6]
   int max_attempts = 3;             // range [1, 100]
   // Newton iterations per increment allowed to every attempt but the last
-  // (NewtonOptions::max_iterations caps the last; after DEM an attempt is one increment). Over the A and D cycles at n = 1000 and the A cycle at n = 4000
-  // (mu = 0.3, 2026-12-18) none of the 50 attempts that converged needed more than 19
-  // iterations, and the five that ran past 20 all failed after 25-60 iterations (up to 12
-  // factorisations at n = 4000) where DEM then did the creep (docs/solvers.md). Range
-  // [1, 1e6].
+  // (NewtonOptions::max_iterations caps the last; after DEM an attempt is one increment).
+  // Over the A and D cycles at n = 1000 and the A cycle at n = 4000 (mu = 0.3, 2026-12-18)
+  // none of the 50 attempts that converged needed more than 19 iterations, and the five
+  // that ran past 20 all failed after 25-60 iterations (up to 12 factorisations at
+  // n = 4000) where DEM then did the creep (docs/solvers.md). Range [1, 1e6].
   int attempt_iterations = 20;
   double minimizer_tol = 1e-6;      // mu = 0: minimiser to this force residual; [0, 1)
   double minimizer_seconds = 0.0;        // its wall-time budget, s (0: none)
@@ -84,6 +86,9 @@ struct RelaxSummary {
   long krylov_iterations = 0;  // GMRES iterations of Newton's solves (mu > 0)
   long stagnated_solves = 0;   // of them, accepted short of their tolerance (NewtonSummary)
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
+  // auto: the DEM tolerance (force, P a^2) of the state from which the Newton attempt
+  // that ended the run started; 0 when none did (DEM finished, or the minimisers' path).
+  double newton_switch_tol = 0.0;
   double wall_seconds = 0.0;
   // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,
   // factorisations), s.
