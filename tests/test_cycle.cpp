@@ -206,9 +206,10 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
                           "solver", "tol_force", "tol_energy"})
     CHECK_MESSAGE(s["parameters"].contains(key), key);
   CHECK(s["parameters"]["p0"] == 1e4);  // from the input state
-  // Per level, the switch tolerance carried to the next (auto; with DEM: the criteria).
+  // Per level, the switch tolerance carried to the next (auto; with DEM: one notch above
+  // the criteria).
   REQUIRE(s["switch_tol"].size() == 5);
-  for (const auto& v : s["switch_tol"]) CHECK(v == 1e-9);
+  for (const auto& v : s["switch_tol"]) CHECK(v.get<double>() == doctest::Approx(1e-8));
 
   // Run again: nothing to do, same table.
   CycleRunResult again = run_cycle(ro);

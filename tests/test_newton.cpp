@@ -396,15 +396,16 @@ TEST_CASE("newton: auto makes one attempt, uncapped, from a DEM state at the use
 }
 
 TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the level before") {
+  // One notch (retry factor 10) looser than where the level before converged.
   RelaxSummary s;
   s.newton_switch_tol = 1e-4;
-  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-4);
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4, 10.0) == doctest::Approx(1e-3));
   s.newton_switch_tol = 1e-3;
-  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-3);
-  s.newton_switch_tol = 0.0;  // no attempt converged: from DEM at the user's criteria
-  CHECK(next_switch_tolerance(s, 1e-2, 1e-5) == 1e-5);
-  s.newton_switch_tol = 0.1;  // never looser than the default
-  CHECK(next_switch_tolerance(s, 1e-2, 1e-4) == 1e-2);
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4, 10.0) == doctest::Approx(1e-2));
+  s.newton_switch_tol = 0.0;  // no attempt converged: one notch above the user's criteria
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-5, 10.0) == doctest::Approx(1e-4));
+  s.newton_switch_tol = 1e-2;  // never looser than the default
+  CHECK(next_switch_tolerance(s, 1e-2, 1e-4, 10.0) == 1e-2);
   // run_level hands it to auto's first DEM stage.
   Packing p = prepared(Protocol::D, 150, 1e4);
   CycleOptions c;

@@ -317,8 +317,9 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     write_state(packing, state.string());
     fs::remove(states / state_name(k, "-unfinished"), ec);
     carried.resize(std::min<std::size_t>(carried.size(), k));
-    carried.push_back(next_switch_tolerance(out.summary, AutoOptions().switch_tol_force,
-                                            o.dem.criteria.tol_force));
+    const AutoOptions automatic;
+    carried.push_back(next_switch_tolerance(out.summary, automatic.switch_tol_force,
+                                            o.dem.criteria.tol_force, automatic.retry_factor));
     write_summary("running", "");
     lines.push_back(format_cycle_row(out.row));
     row_objects.push_back(fields_json(split_csv(lines.back())));
@@ -326,7 +327,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     write_summary(k + 1 == n_levels ? "complete" : "running", "");
     result.rows_run.push_back(out.row);
     result.levels_done = k + 1;
-    if (ro.on_level_done) ro.on_level_done(out.row, n_levels);
+    if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
     // The next level starts from the file, as a resumed run would.
     packing = read_state(state.string());
   }

@@ -39,8 +39,9 @@ struct CycleRunOptions {
   CycleOptions cycle;
   // Called before each level is relaxed (progress output); may be empty.
   std::function<void(const CycleLevel&, int n_levels)> on_level_start;
-  // Called after each finished level with its row; may be empty.
-  std::function<void(const CycleRow&, int n_levels)> on_level_done;
+  // Called after each finished level with its row and what its relaxation did
+  // (RelaxSummary::message); may be empty.
+  std::function<void(const CycleRow&, const std::string& message, int n_levels)> on_level_done;
 };
 
 struct CycleRunResult {

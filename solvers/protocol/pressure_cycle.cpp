@@ -77,9 +77,10 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   return r;
 }
 
-double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol) {
+double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol,
+                             double retry_factor) {
   const double t = summary.newton_switch_tol > 0.0 ? summary.newton_switch_tol : final_tol;
-  return std::min(base, t);
+  return std::min(base, t * retry_factor);
 }
 
 LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOptions& o,

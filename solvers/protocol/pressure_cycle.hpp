@@ -87,14 +87,18 @@ LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOpt
                        double switch_tol_force = 0.0);
 
 // auto over a cycle: the switch tolerance of the next level on the same branch, after a
-// level that ended with `summary`: the DEM tolerance from which its Newton attempt
-// converged (RelaxSummary::newton_switch_tol), or the user's criteria `final_tol` when no
-// attempt did; never looser than `base` (AutoOptions::switch_tol_force). Why: on
-// unloading the network creeps, more at each lower level; at n = 4000 (A cycle,
-// 2026-12-18) each of the levels from 316 kPa down failed from DEM's 1e-2 and 1e-3
-// states and converged from 1e-4, the failed attempts costing 5-20 s a level
-// (docs/solvers.md, "--solver auto").
-double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol);
+// level that ended with `summary`: one retry_factor looser than the DEM tolerance from
+// which its Newton attempt converged (RelaxSummary::newton_switch_tol), or than the
+// user's criteria `final_tol` when no attempt did; never looser than `base`
+// (AutoOptions::switch_tol_force). Why: on unloading the network creeps; at n = 4000 (A
+// cycle, 2026-12-18) each of the levels from 316 kPa down failed from DEM's 1e-2 and
+// 1e-3 states and converged from 1e-4, the failed attempts costing 5-20 s a level. One
+// notch looser, not the tolerance itself: starting at the user's criteria makes auto's
+// DEM stage DEM's whole run, which a creep can make long where the level before needed
+// it and this one does not (D, n = 1000: 51 s for a level whose attempt from 1e-3
+// converges in 4.8 s; docs/solvers.md, "--solver auto").
+double next_switch_tolerance(const RelaxSummary& summary, double base, double final_tol,
+                             double retry_factor);
 
 // The row of a state already at the level (residuals and cost from `summary`).
 CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSummary& summary,

@@ -76,14 +76,15 @@ Command add_cycle(CLI::App& app) {
       if (!quiet) std::fprintf(stderr, "cycle %s relaxing\n", label);
       *printer = std::make_unique<ProgressPrinter>(quiet, label);
     };
-    run.on_level_done = [printer, quiet](const CycleRow& r, int n) {
+    run.on_level_done = [printer, quiet](const CycleRow& r, const std::string& message, int n) {
       printer->reset();
       if (quiet) return;
       std::fprintf(stderr,
                    "cycle level %d/%d %s P %.4g Pa: phi %.6f  z* %.3f  x0 %.2f %%  |F| %.2e  "
-                   "%ld steps  %.1f s\n",
+                   "%ld steps  %.1f s\n  %s\n",
                    r.level.index, n - 1, to_string(r.level.branch).c_str(), r.level.pressure,
-                   r.phi, r.z_star, 100.0 * r.x0, r.max_force_residual, r.steps, r.wall_seconds);
+                   r.phi, r.z_star, 100.0 * r.x0, r.max_force_residual, r.steps, r.wall_seconds,
+                   message.c_str());
     };
     attach_progress(run.cycle.dem, printer);
     const CycleRunResult r = run_cycle(run);

@@ -108,7 +108,7 @@ int run_sample(const EnsembleArgs& a, int k) {
     printer->reset();
     *printer = std::make_unique<ProgressPrinter>(quiet, label);
   };
-  run.on_level_done = [printer](const CycleRow&, int) { printer->reset(); };
+  run.on_level_done = [printer](const CycleRow&, const std::string&, int) { printer->reset(); };
   attach_progress(run.cycle.dem, printer);
   const CycleRunResult r = run_cycle(run);
   printer->reset();
