@@ -361,38 +361,31 @@ TEST_CASE("newton: relax --solver auto from a DEM state at 1e-2 reaches 1e-10") 
 }
 
 TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") {
-  // The case above with one iteration allowed per attempt: attempts 1 and 2 (from DEM at
-  // 1e-2 and 1e-3) cannot converge in one and hand back to DEM; the last (from 1e-4) has
-  // NewtonOptions::max_iterations and converges.
+  // The case above with one iteration allowed per attempt.
   Packing p = prepared(Protocol::D, 150, 1e4);
   RelaxOptions o;
   o.solver = SolverKind::Auto;
   o.dem.pressure = 1e5;
   o.automatic.attempt_iterations = 1;
+  int attempts = 0;
+  SUBCASE("from DEM at 1e-2, 1e-3, 1e-4") {
+    // Attempts 1 and 2 cannot converge in one iteration and hand back to DEM; the last
+    // has NewtonOptions::max_iterations and converges.
+    attempts = o.automatic.max_attempts;
+  }
+  SUBCASE("from a DEM state at the user's criteria") {
+    // DEM cannot go further before a second attempt, which would start from the same
+    // state: the first is the last, keeps max_iterations, and no other is made.
+    o.automatic.switch_tol_force = o.dem.criteria.tol_force;
+    attempts = 1;
+  }
   const RelaxSummary s = relax(p, o);
   INFO(s.message);
-  CHECK(s.newton_attempts == o.automatic.max_attempts);
-  CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
+  CHECK(s.newton_attempts == attempts);
+  if (attempts > 1) CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
   CHECK(s.equilibrium());
   CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's 1e-4: the last attempt converged
   CHECK(s.newton_switch_tol == doctest::Approx(o.dem.criteria.tol_force));  // from DEM's 1e-4
-}
-
-TEST_CASE("newton: auto makes one attempt, uncapped, from a DEM state at the user's criteria") {
-  // Switch tolerance = the user's: DEM cannot go further before a second attempt, which
-  // would start from the same state, so the first is the last and keeps max_iterations.
-  Packing p = prepared(Protocol::D, 150, 1e4);
-  RelaxOptions o;
-  o.solver = SolverKind::Auto;
-  o.dem.pressure = 1e5;
-  o.automatic.attempt_iterations = 1;
-  o.automatic.switch_tol_force = o.dem.criteria.tol_force;
-  const RelaxSummary s = relax(p, o);
-  INFO(s.message);
-  CHECK(s.newton_attempts == 1);
-  CHECK(s.equilibrium());
-  CHECK(s.residual.max_force_residual < 1e-10);
-  CHECK(s.newton_switch_tol == o.dem.criteria.tol_force);
 }
 
 TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the level before") {

@@ -78,16 +78,21 @@ static SparseMatrix preconditioner_matrix() {
   return S;
 }
 
+// Factorises S, in single precision when the benchmark's argument is 1; false (and the
+// benchmark skipped) when S is not positive definite.
+static bool factorize_for(benchmark::State& state, SparseSolver& solver, const SparseMatrix& S) {
+  solver.set_single_precision_solves(state.range(0) == 1);
+  if (solver.factorize(S, true)) return true;
+  state.SkipWithError("the shifted matrix is not positive definite");
+  return false;
+}
+
 // One application of GMRES's preconditioner, x = S^-1 b. Arg 0: CHOLMOD's double solve;
 // 1: the single-precision factor (single_precision_factor.hpp).
 static void BM_PreconditionerSolve(benchmark::State& state) {
   const SparseMatrix S = preconditioner_matrix();
   SparseSolver solver(LinearSolverKind::Cholmod);
-  solver.set_single_precision_solves(state.range(0) == 1);
-  if (!solver.factorize(S, true)) {
-    state.SkipWithError("the shifted matrix is not positive definite");
-    return;
-  }
+  if (!factorize_for(state, solver, S)) return;
   const Eigen::VectorXd b = Eigen::VectorXd::Random(S.rows());
   Eigen::VectorXd x;
   for (auto _ : state) {
@@ -103,11 +108,7 @@ BENCHMARK(BM_PreconditionerSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 static void BM_PreconditionerFactorize(benchmark::State& state) {
   const SparseMatrix S = preconditioner_matrix();
   SparseSolver solver(LinearSolverKind::Cholmod);
-  solver.set_single_precision_solves(state.range(0) == 1);
-  if (!solver.factorize(S, true)) {
-    state.SkipWithError("the shifted matrix is not positive definite");
-    return;
-  }
+  if (!factorize_for(state, solver, S)) return;
   for (auto _ : state) benchmark::DoNotOptimize(solver.factorize(S, true));
   state.counters["unknowns"] = S.rows();
 }
