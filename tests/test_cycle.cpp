@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "lattice.hpp"
 #include "model/errors.hpp"
 #include "protocol/cycle_run.hpp"
+#include "protocol/preparation.hpp"
 
 using namespace granpack;
 using granpack::test::rel;
@@ -247,5 +249,51 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   other.cycle.inertia_down = 1e-5;
   CHECK_THROWS_WITH_AS(run_cycle(other), doctest::Contains("imax_down"), InputError);
   CHECK(table_without_wall(full / "cycle.csv") == table);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and used on resume") {
+  // D, n = 150, 10 -> 100 kPa and back (levels 0-2 up, 3-4 down). The carried values are
+  // edited in summary.json and the last levels redone: a level on the branch of the one
+  // before starts at its value; the first level of a branch does not.
+  const fs::path dir = fresh_dir("carry");
+  PreparationOptions prep;
+  prep.protocol = Protocol::D;
+  prep.gas.n = 150;
+  prep.gas.seed = 3;
+  prep.pressure = 1e4;
+  write_state(prepare(prep).packing, (dir / "init.gps").string());
+  CycleRunOptions ro;
+  ro.input = (dir / "init.gps").string();
+  ro.out_dir = (dir / "run").string();
+  ro.cycle.max_pressure = 1e5;
+  ro.cycle.solver = SolverKind::Auto;
+  std::map<int, std::string> messages;
+  ro.on_level_done = [&](const CycleRow& r, const std::string& m, int) { messages[r.level.index] = m; };
+  REQUIRE(run_cycle(ro).termination == Termination::Converged);
+  const fs::path run = dir / "run";
+  // The first DEM stage of level k, as its message reports it.
+  auto first_stage = [&](int k) {
+    const std::string& m = messages.at(k);
+    const auto at = m.find("to eps_F = ");
+    return at == std::string::npos ? std::string() : m.substr(at + 11, m.find(' ', at + 11) - at - 11);
+  };
+  auto redo_from = [&](int first, const std::vector<double>& carried) {
+    nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
+    REQUIRE(s["switch_tol"].size() == 5);
+    s["switch_tol"] = carried;
+    std::ofstream(run / "summary.json") << s.dump(2);
+    std::ifstream in(run / "cycle.csv");
+    std::string text, line;
+    for (int k = 0; k <= first && std::getline(in, line); ++k) text += line + "\n";  // header + rows < first
+    in.close();
+    std::ofstream(run / "cycle.csv") << text;
+    messages.clear();
+    REQUIRE(run_cycle(ro).levels_resumed == first);
+  };
+  redo_from(4, {0.01, 0.01, 0.01, 1e-3, 0.01});  // level 4 follows level 3 on the down branch
+  CHECK(first_stage(4) == "0.001");
+  redo_from(3, {0.01, 0.01, 1e-3, 1e-3, 0.01});  // level 3 starts the down branch
+  CHECK(first_stage(3) == "0.01");
   fs::remove_all(dir);
 }

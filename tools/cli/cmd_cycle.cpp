@@ -55,8 +55,8 @@ Command add_cycle(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("!--fixed-switch-tol", c.carry_switch_tolerance,
                 "auto: start every level's DEM stage at the default switch tolerance (1e-2), "
-                "instead of at the one from which the level before on the same branch "
-                "converged by Newton (docs/solvers.md; for comparison)");
+                "instead of ten times looser than the one from which the level before on the "
+                "same branch converged by Newton (docs/solvers.md; for comparison)");
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
