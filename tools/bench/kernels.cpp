@@ -1,8 +1,9 @@
 // Kernel benchmarks: one Hertz-Mindlin contact step, the neighbour-list build, a DEM
-// step on a dense state, and one preconditioner solve of Newton's frictional systems
-// (double and single-precision factor). Run:
+// step on a dense state, and the preconditioner of Newton's frictional systems: one solve,
+// one factorisation, a first factorisation (analysis included), each in double (CHOLMOD)
+// and single precision. Run:
 //   GRANPACK_BENCH_STATE=file.gps build/granpack_bench_kernels
-// (the preconditioner solve needs a packing with contacts: a .gps state).
+// (the preconditioner benchmarks need a packing with contacts: a .gps state).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -113,5 +114,18 @@ static void BM_PreconditionerFactorize(benchmark::State& state) {
   state.counters["unknowns"] = S.rows();
 }
 BENCHMARK(BM_PreconditionerFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// What a Newton run's first factorisation costs: a fresh solver, so CHOLMOD's symbolic
+// analysis (fill-reducing ordering, supernodes) and the first touch of fresh memory, then
+// the numeric factorisation. Arg as above.
+static void BM_PreconditionerFirstFactorize(benchmark::State& state) {
+  const SparseMatrix S = preconditioner_matrix();
+  for (auto _ : state) {
+    SparseSolver solver(LinearSolverKind::Cholmod);
+    if (!factorize_for(state, solver, S)) return;
+  }
+  state.counters["unknowns"] = S.rows();
+}
+BENCHMARK(BM_PreconditionerFirstFactorize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
