@@ -240,9 +240,9 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
     std::ofstream(full / "summary.json") << old.dump(2);
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
-  CycleRunOptions fixed = ro;
+  CycleRunOptions fixed = ro;  // a DEM cycle: the flag plays no part, the run resumes
   fixed.cycle.carry_switch_tolerance = false;
-  CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("carry_switch_tol"), InputError);
+  CHECK(run_cycle(fixed).levels_resumed == 5);
 
   // Other parameters: refused, the directory is untouched.
   CycleRunOptions other = ro;
@@ -295,5 +295,9 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   CHECK(first_stage(4) == "0.001");
   redo_from(3, {0.01, 0.01, 1e-3, 1e-3, 0.01});  // level 3 starts the down branch
   CHECK(first_stage(3) == "0.01");
+  // An auto cycle resumed without carrying is another run: refused.
+  CycleRunOptions fixed = ro;
+  fixed.cycle.carry_switch_tolerance = false;
+  CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("carry_switch_tol"), InputError);
   fs::remove_all(dir);
 }

@@ -6,6 +6,7 @@
 #include <cfloat>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "newton/bordered_solver.hpp"
 #include "approx.hpp"
@@ -233,6 +234,16 @@ TEST_CASE("sparse solver: the single-precision factorisation solves to float acc
   REQUIRE(once.factorize(A, true));
   REQUIRE(once.solve(b, xs));
   CHECK((A * xs - b).norm() / b.norm() < 1e-5);
+  // Switched to double, a new factorisation leaves no float factor behind.
+  once.set_single_precision_solves(false);
+  REQUIRE(once.factorize(A2, true));
+  REQUIRE(once.solve(b, xs));
+  CHECK((A2 * xs - b).norm() / b.norm() < 1e-12);
+  // The float path reads both triangles: one triangle alone is refused, not misread.
+  const Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+  SparseSolver flt(LinearSolverKind::Cholmod);
+  flt.set_single_precision_solves(true);
+  CHECK_THROWS_AS(flt.factorize(lower, true), std::invalid_argument);
 }
 
 TEST_CASE("sparse solver: a matrix positive definite only in double has no float factor") {

@@ -368,24 +368,49 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   o.dem.pressure = 1e5;
   o.automatic.attempt_iterations = 1;
   int attempts = 0;
+  bool converges = true;  // by Newton
   SUBCASE("from DEM at 1e-2, 1e-3, 1e-4") {
     // Attempts 1 and 2 cannot converge in one iteration and hand back to DEM; the last
     // has NewtonOptions::max_iterations and converges.
+    attempts = o.automatic.max_attempts;
+  }
+  SUBCASE("from DEM at 1e-2, 1e-3, then the user's 2e-4") {
+    o.dem.criteria.tol_force = 2e-4;  // the third attempt's 1e-4 is clamped to it
     attempts = o.automatic.max_attempts;
   }
   SUBCASE("from a DEM state at the user's criteria") {
     // DEM cannot go further before a second attempt, which would start from the same
     // state: the first is the last, keeps max_iterations, and no other is made.
     o.automatic.switch_tol_force = o.dem.criteria.tol_force;
+    o.automatic.switch_tol_energy = o.dem.criteria.tol_energy;
     attempts = 1;
+  }
+  SUBCASE("from a DEM state a rounding error above the user's criteria") {
+    // As a cycle's carried tolerance can be (10 x 3e-5 / 10 = 3.0000000000000004e-5).
+    o.automatic.switch_tol_force = std::nextafter(o.dem.criteria.tol_force, 1.0);
+    o.automatic.switch_tol_energy = std::nextafter(o.dem.criteria.tol_energy, 1.0);
+    attempts = 1;
+  }
+  SUBCASE("a last attempt that fails is not repeated") {
+    o.automatic.switch_tol_force = o.dem.criteria.tol_force;
+    o.automatic.switch_tol_energy = o.dem.criteria.tol_energy;
+    o.newton.max_iterations = 1;  // the last attempt's budget too
+    attempts = 1;
+    converges = false;
   }
   const RelaxSummary s = relax(p, o);
   INFO(s.message);
   CHECK(s.newton_attempts == attempts);
   if (attempts > 1) CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
   CHECK(s.equilibrium());
-  CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's 1e-4: the last attempt converged
-  CHECK(s.newton_switch_tol == doctest::Approx(o.dem.criteria.tol_force));  // from DEM's 1e-4
+  if (converges) {
+    CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's: the last attempt converged
+    // The DEM tolerance that attempt started from (clamped to the user's criteria).
+    CHECK(s.newton_switch_tol == doctest::Approx(o.dem.criteria.tol_force).epsilon(1e-12));
+  } else {
+    CHECK(s.newton_switch_tol == 0.0);  // DEM finished
+    CHECK(s.message.find("to the final criteria") != std::string::npos);
+  }
 }
 
 TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the level before") {

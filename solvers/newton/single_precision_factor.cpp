@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <new>
+#include <stdexcept>
 
 #include "newton/huge_page_allocator.hpp"
 
@@ -213,6 +214,10 @@ bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const Symme
   lpos_.assign(ns, 0);
   relative_.resize(gather_.size());
   float* C = update_.data();
+  long lower = 0, upper = 0;  // off-diagonal entries of P A P^T below / above the diagonal
+  const char* const not_analysed =
+      "single-precision factorisation: the matrix is not the symmetric one analysed (both "
+      "triangles stored, the pattern of the analysis)";
 
   for (int s = 0; s < ns; ++s) {
     const int k1 = super_[s], k2 = super_[s + 1], nscol = k2 - k1;
@@ -227,7 +232,14 @@ bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const Symme
       const int j = perm_[k];
       for (int p = A.outer[j]; p < A.outer[j + 1]; ++p) {
         const int i = iperm_[A.inner[p]];
-        if (i >= k) col[map_[i]] = static_cast<float>(A.values[p]);
+        if (i < k) {
+          ++upper;
+          continue;
+        }
+        lower += i > k;
+        const int local = map_[i];
+        if (rows_[psi + local] != i) throw std::invalid_argument(not_analysed);
+        col[local] = static_cast<float>(A.values[p]);
       }
     }
     // Ls -= L_d L_d^T over every finished supernode d with rows in k1..k2-1 (left-looking:
@@ -268,6 +280,7 @@ bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const Symme
       head_[a] = s;
     }
   }
+  if (lower != upper) throw std::invalid_argument(not_analysed);
   n_ = n;
   return true;
 }

@@ -56,7 +56,9 @@ class SinglePrecisionFactor {
   // Factorises A (both triangles stored) in floats on the symbolic supernodal analysis L
   // of its pattern (L.perm: the fill-reducing order). Returns false, and stays empty, when
   // A is not positive definite in floats (a pivot <= 0). Throws std::bad_alloc (and stays
-  // empty) when the factor cannot be allocated.
+  // empty) when the factor cannot be allocated, std::invalid_argument when A does not
+  // store both triangles or has entries outside the analysed pattern. Values: the lower
+  // triangle of P A P^T is read, which for an unsymmetric A mixes its two triangles.
   bool factorize(const SupernodalFactorView& L, const SymmetricMatrixView& A);
   void clear() { n_ = 0; }
   bool empty() const { return n_ == 0; }

@@ -75,11 +75,12 @@ struct CholmodLLT : Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> {
 
 // CHOLMOD 3's supernodal factorisation runs its zeroing and assembly loops in
 // CHOLMOD_OMP_NUM_THREADS OpenMP threads, a constant of the library's build (4 in Debian's),
-// whatever the machine has. On 2 cores the oversubscribed threads cost 20-25 % of an
-// n = 4000 factorisation (docs/performance.md, "CHOLMOD's threads"). With OpenMP's dynamic
-// adjustment on, the runtime gives a team at most as many threads as there are idle cores;
-// it is turned on for the factorisations only (the DEM pair loop's team must keep its
-// size: dem_options.hpp) and restored after.
+// whatever the machine has. On 2 cores the oversubscribed threads cost ~15 % of an
+// n = 4000 factorisation (docs/performance.md, "CHOLMOD's OpenMP threads"). With OpenMP's
+// dynamic adjustment on, libgomp gives a team at most the number of CPUs minus the
+// rounded load average (at least 1); it is turned on for the factorisations only (the DEM
+// pair loop's team must keep its size: dem_options.hpp) and restored after. The results
+// do not depend on it: those loops write disjoint entries.
 class DynamicOpenMpThreads {
  public:
 #ifdef _OPENMP
@@ -155,6 +156,7 @@ bool SparseSolver::factorize(const SpMat& K, bool symmetric) {
                      "': needs a symmetric matrix (mu = 0); use umfpack or eigen-lu");
   impl_->active = k;
   backend_ = to_string(k);
+  impl_->ready = false;  // until factorize_with returns true (it may throw)
   impl_->ready = factorize_with(k, K);
   return impl_->ready;
 }
@@ -169,7 +171,7 @@ bool SparseSolver::factorize_with(LinearSolverKind k, const SpMat& K) {
       if (single_ && K.isCompressed()) {
         // Factorised in floats on CHOLMOD's analysis (single_precision_factor.hpp).
         const SupernodalFactorView v = impl_->cholmod.symbolic_view();
-        if (v.n == K.rows()) {
+        if (v.n > 0 && v.n == K.rows()) {
           const SymmetricMatrixView a{static_cast<int>(K.rows()), K.outerIndexPtr(),
                                       K.innerIndexPtr(), K.valuePtr()};
           try {

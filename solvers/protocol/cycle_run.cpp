@@ -120,7 +120,8 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
           {"cell_damping", d.cell_damping},
           {"check_interval", d.check_interval},
           {"quench_free_grains", d.quench_free_grains},
-          {"carry_switch_tol", o.carry_switch_tolerance}};
+          // Only auto reads it: DEM directories resume whatever the flag.
+          {"carry_switch_tol", o.solver != SolverKind::Auto || o.carry_switch_tolerance}};
 }
 
 std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path) {
@@ -316,7 +317,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     const fs::path state = states / state_name(k);
     write_state(packing, state.string());
     fs::remove(states / state_name(k, "-unfinished"), ec);
-    carried.resize(std::min<std::size_t>(carried.size(), k));
+    carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
     const AutoOptions automatic;
     carried.push_back(next_switch_tolerance(out.summary, automatic.switch_tol_force,
                                             o.dem.criteria.tol_force, automatic.retry_factor));

@@ -207,6 +207,8 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
         }
         if (fs.termination == Termination::Converged) {
           done = newton_attempt(log, false);
+          // The next level of a cycle starts its DEM path (if needed) at the default.
+          if (done) r.newton_switch_tol = a.switch_tol_force;
           if (!done) log += "; ";
         }
         if (!done) {
@@ -264,10 +266,16 @@ RelaxSummary relax(Packing& packing, const RelaxOptions& o) {
             break;
           }
         }
-        // The last attempt: the last allowed, or DEM could not go further before the next.
-        const bool last = attempt == a.max_attempts ||
-                          !(std::max(tol_f / a.retry_factor, o.dem.criteria.tol_force) <
-                            d.criteria.tol_force);
+        // The last attempt: the last allowed, or DEM could not go further before the next
+        // (neither tolerance would tighten; a relative margin, since the tolerances are
+        // products of powers of retry_factor that round a few ulp off the user's).
+        auto tightens = [&](double next, double user, double now) {
+          return std::max(next, user) < now * (1.0 - 1e-9);
+        };
+        const bool last =
+            attempt == a.max_attempts ||
+            (!tightens(tol_f / a.retry_factor, o.dem.criteria.tol_force, d.criteria.tol_force) &&
+             !tightens(tol_e / a.retry_factor, o.dem.criteria.tol_energy, d.criteria.tol_energy));
         if (newton_attempt(log, last)) {
           r.newton_switch_tol = d.criteria.tol_force;
           done = true;

@@ -26,9 +26,9 @@ std::string to_string(SolverKind k);
 // contact-set updates take care of the rest. If Newton fails (no convergence, lost
 // rigidity), the state before Newton is restored, DEM continues with both switch
 // tolerances divided by retry_factor (never below the user's criteria), and Newton tries
-// again, at most max_attempts times, and not again from a DEM state at the user's
-// criteria (a second attempt from it would repeat the first); after that DEM alone
-// finishes with the user's criteria.
+// again, at most max_attempts times, and not again from a DEM state at the user's force
+// and energy criteria (a second attempt from it would repeat the first); after that DEM
+// alone finishes with the user's criteria.
 // mu = 0: between DEM and Newton, an enthalpy minimiser (solvers/minimize) finishes the
 // rearrangement to minimizer_tol: after a pressure step a frictionless network keeps
 // negative curvature (Newton declines: "not settled") long after DEM's residual is below
@@ -87,7 +87,8 @@ struct RelaxSummary {
   long stagnated_solves = 0;   // of them, accepted short of their tolerance (NewtonSummary)
   int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
   // auto: the DEM tolerance (force, P a^2) of the state from which the Newton attempt
-  // that ended the run started; 0 when none did (DEM finished, or the minimisers' path).
+  // that ended the run started (the switch tolerance when the minimisers' path, mu = 0,
+  // ended it); 0 when none did (DEM finished).
   double newton_switch_tol = 0.0;
   double wall_seconds = 0.0;
   // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,
