@@ -121,6 +121,36 @@ TEST_CASE("bordered solver: the next unsymmetric solve reuses the factor, and st
   CHECK((dq - exact3).norm() <= 1e-9 * exact3.norm());
 }
 
+TEST_CASE("bordered solver: a reused factor that costs many iterations is refreshed at the next solve") {
+  if (!have_suitesparse()) return;
+  const int m = 200;
+  const SparseMatrix K = bordered_matrix(m, 0.4, 7);
+  SparseMatrix K2 = K;  // far enough that the old factor needs several iterations
+  for (int q = 0; q < m; ++q) K2.coeffRef(q, q) *= 1.0 + 0.3 * std::sin(q);
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(m + 3, -1.0, 2.0);
+  BorderedSolver s(LinearSolverKind::Auto, 1e-11);
+  Eigen::VectorXd dq;
+  int refresh = 0;
+  long factorizations = 0;
+  SUBCASE("refresh after more than 3 iterations") {
+    refresh = 3;
+    factorizations = 2;
+  }
+  SUBCASE("never") { factorizations = 1; }
+  s.set_refresh_iterations(refresh);
+  REQUIRE(s.solve(K, f, 0.0, false, dq));
+  const long k0 = s.krylov_iterations();
+  REQUIRE(s.solve(K2, f, 0.0, false, dq));  // reused: converges, in more than 3 iterations
+  CHECK(s.reused_preconditioners() == 1);
+  CHECK(s.krylov_iterations() - k0 > 3);
+  CHECK(s.factorizations() == 1);
+  REQUIRE(s.solve(K2, f, 0.0, false, dq));  // refreshed, or reused again
+  CHECK(s.factorizations() == factorizations);
+  CHECK(s.reused_preconditioners() == 3 - factorizations);
+  const Eigen::VectorXd exact = Eigen::MatrixXd(K2).fullPivLu().solve(f);
+  CHECK((dq - exact).norm() <= 1e-9 * exact.norm());
+}
+
 TEST_CASE("bordered solver: a symmetric system by Cholesky and the Schur complement on the cell") {
   const int m = 150;
   SparseMatrix K = bordered_matrix(m, 0.0, 5);

@@ -137,6 +137,8 @@ bool BorderedSolver::solve_krylov(const SparseMatrix& K, const SparseMatrix& Kp,
     if (r.converged && dq.allFinite()) {
       ++reused_;
       backend_ = "gmres+cholmod";
+      // Converged, but at a cost that a fresh factor would cut: refactorise next time.
+      if (refresh_iterations_ > 0 && r.iterations > refresh_iterations_) prepared_size_ = -1;
       return true;
     }
   }

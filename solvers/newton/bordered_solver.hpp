@@ -44,6 +44,9 @@ class BorderedSolver {
 
   // Unsymmetric solves try the last preconditioner factor first (default true).
   void set_reuse_preconditioner(bool on) { reuse_ = on; }
+  // A solve with the reused factor that takes more GMRES iterations than this leaves the
+  // factor stale: the next solve factorises afresh (0, the default: never).
+  void set_refresh_iterations(int n) { refresh_iterations_ = n; }
   // The preconditioner factorised and applied in single precision (default false;
   // NewtonOptions turns it on). Takes effect at the next factorisation.
   void set_single_precision_preconditioner(bool on) { preconditioner_.set_single_precision_solves(on); }
@@ -88,6 +91,7 @@ class BorderedSolver {
   std::unique_ptr<Schur> schur_;
   int prepared_size_ = -1;        // size of A that preconditioner_ factorised (-1: none)
   bool reuse_ = true;
+  int refresh_iterations_ = 0;
   GmresWorkspace workspace_;
   long factorizations_ = 0;
   long krylov_ = 0;

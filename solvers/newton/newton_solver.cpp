@@ -16,6 +16,7 @@ void NewtonOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
   require_range("tol_force", tol_force, 0.0, 1.0, false);
   require_range("max_iterations", max_iterations, 1.0, 1e6 + 1, true);
+  require_range("refresh_krylov_iterations", refresh_krylov_iterations, 0.0, 1e6 + 1e-9, true);
   require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
   require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
@@ -74,6 +75,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   NetworkModel model(p, P, opt_.skin);
   BorderedSolver solver(opt_.linear_solver);
   solver.set_reuse_preconditioner(opt_.reuse_factors);
+  solver.set_refresh_iterations(opt_.refresh_krylov_iterations);
   solver.set_single_precision_preconditioner(opt_.single_precision_preconditioner);
   // Inexact Newton accepts a stagnated GMRES solve that meets its loosest forcing term;
   // exact solves (NewtonOptions::inexact false) keep the strict bound.
