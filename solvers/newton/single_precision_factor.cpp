@@ -238,7 +238,8 @@ bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const Symme
         }
         lower += i > k;
         const int local = map_[i];
-        if (rows_[psi + local] != i) throw std::invalid_argument(not_analysed);
+        // map_ holds stale entries for rows outside s: refuse those, never write through.
+        if (local >= nsrow || rows_[psi + local] != i) throw std::invalid_argument(not_analysed);
         col[local] = static_cast<float>(A.values[p]);
       }
     }
@@ -272,8 +273,8 @@ bool SinglePrecisionFactor::factorize(const SupernodalFactorView& L, const Symme
     head_[s] = -1;
     // Ls = [L1; L2]: L1 L1^T = its diagonal block, L2 = (block below) L1^-T.
     if (!lapack_spotrf_lower(nscol, Ls, nsrow)) return false;
-    if (nsrow > nscol) blas_strsm_right_lower_t(nsrow - nscol, nscol, Ls, nsrow, Ls + nscol, nsrow);
     if (nsrow > nscol) {
+      blas_strsm_right_lower_t(nsrow - nscol, nscol, Ls, nsrow, Ls + nscol, nsrow);
       lpos_[s] = nscol;
       const int a = super_of_[rows_[psi + nscol]];
       next_[s] = head_[a];

@@ -89,6 +89,8 @@ class DynamicOpenMpThreads {
 
  private:
   int was_;
+#else
+  DynamicOpenMpThreads() {}  // nothing to adjust without OpenMP
 #endif
 };
 

@@ -52,9 +52,9 @@ struct CycleOptions {
   double friction = 0.3;
   // Back-end of the per-level relaxation (relax/relaxer.hpp).
   SolverKind solver = SolverKind::Dem;
-  // auto: each level after the first of a branch starts its DEM stage at the tolerance
-  // from which the level before converged by Newton (next_switch_tolerance); false: at
-  // AutoOptions' switch tolerance at every level.
+  // auto: each level after the first of a branch starts its DEM stage one retry factor
+  // looser than the tolerance from which the level before converged by Newton
+  // (next_switch_tolerance); false: at AutoOptions' switch tolerance at every level.
   bool carry_switch_tolerance = true;
   // Criteria, step budget, time step, cell parameters, progress and interrupt hooks;
   // pressure, inertia_max and cell_control are set per level.
