@@ -88,15 +88,15 @@ struct NewtonOptions {
   // cycle) and factorise only when it does not converge. false: a fresh factor per solve.
   bool reuse_factors = true;
   // mu > 0 (GMRES): a solve with a reused factor that needs more GMRES iterations than
-  // this marks the factor stale, and the next solve factorises afresh (0: never, the
-  // default). A factor made before contacts start sliding stays "good enough" (it
-  // converges within its restart cycle) while costing 2-3x the iterations of a fresh
-  // one; a float factorisation costs ~40 GMRES iterations at n = 4000. With 20, A at
-  // 10 MPa, n = 4000: 7 Newton iterations instead of 9, 86 GMRES iterations instead of
-  // 218, 2 factorisations instead of 1, 28 % less time; but over the whole A cycle the
-  // unloading levels from 316 kPa down, where attempts fail while the network creeps,
-  // took 17 s more (docs/solvers.md): off until a rule serves both. Range [0, 1e6].
-  int refresh_krylov_iterations = 0;
+  // this marks the factor stale, and the next solve factorises afresh (0: never). A
+  // factor made before contacts start sliding stays "good enough" (it converges within
+  // its restart cycle) while costing 2-3x the iterations of a fresh one; a float
+  // factorisation costs ~40 GMRES iterations at n = 4000. A at 10 MPa, n = 4000: 7 Newton
+  // iterations instead of 9, 86 GMRES iterations instead of 218, 2 factorisations
+  // instead of 1, 10-15 % less time; the unloading levels of the A cycle relaxed alone
+  // from the same states take the same time, whole cycles within the box's noise
+  // (docs/solvers.md). Range [0, 1e6].
+  int refresh_krylov_iterations = 20;
   // mu > 0 (GMRES): the matrix whose symmetric part the preconditioner factorises
   // (preconditioner_matrix.hpp). SlipFree (K~ without the sliding contacts' mu K_N t^ n^T)
   // made 37-51 % fewer factorisations over whole A and D cycles than Stiffness (sym(K~),

@@ -83,8 +83,8 @@ Command add_relax(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"slip-free", "sym", "completed"}));
   sub->add_option("--preconditioner-refresh", args->relax.newton.refresh_krylov_iterations,
                   "Newton, mu > 0: a GMRES solve with the reused preconditioner factor that needs "
-                  "more iterations than this makes the next solve factorise afresh (0: never; 20 "
-                  "helps steps where contacts start sliding, see docs/solvers.md)")
+                  "more iterations than this makes the next solve factorise afresh (0: never; see "
+                  "docs/solvers.md)")
       ->capture_default_str();
   sub->add_flag("!--double-precision-preconditioner", args->relax.newton.single_precision_preconditioner,
                 "Newton, mu > 0: factorise and apply GMRES's preconditioner in double precision (CHOLMOD) "
