@@ -11,7 +11,7 @@
 // - The factorisation: CHOLMOD 3 factorises in double only. One factorisation of that
 //   network (2.6e10 flops, two thirds of them in dgemm) took 0.9-1.0 s, a third of auto's
 //   time for a sqrt(10) step. In floats (left-looking supernodal LL^T as CHOLMOD's, with
-//   ssyrk, sgemm, strsm, spotrf) the vector width doubles and the traffic halves: 0.42 s
+//   ssyrk, sgemm, strsm, spotrf) the vector width doubles and the traffic halves: 0.45 s
 //   (docs/performance.md, "float factorisation").
 // Accuracy: a backward-stable factorisation in floats is the exact factor of A + E with
 // |E| ~ eps_float |L| |L|^T, the same size of perturbation as rounding a double factor to

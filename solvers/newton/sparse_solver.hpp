@@ -34,7 +34,7 @@ class SparseSolver {
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   // CHOLMOD: factorise in single precision on CHOLMOD's symbolic analysis, and solve with
   // that factor (single_precision_factor.hpp: for preconditioners; at n = 4000 the
-  // factorisation takes 0.42 s against CHOLMOD's 0.91 s, a solve ~75 % of a double one).
+  // factorisation takes 0.45 s against CHOLMOD's 0.94 s, a solve ~60 % of a double one).
   // K must then store both triangles. Falls back to CHOLMOD's double factorisation when
   // the float factor cannot be allocated. Takes effect at the next factorize(). Default off.
   void set_single_precision_solves(bool on) { single_ = on; }
