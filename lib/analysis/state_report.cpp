@@ -113,6 +113,7 @@ nlohmann::json to_json(const StateReport& r) {
   j["z_star"] = number_or_null(r.z_star);
   j["x0"] = number_or_null(r.x0);
   j["contacts"] = r.contacts;
+  j["touching"] = r.touching;
   j["Z2"] = number_or_null(r.forces.Z2);
   j["M1"] = number_or_null(r.forces.M1);
   j["M2"] = number_or_null(r.forces.M2);

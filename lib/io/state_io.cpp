@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/lammps_data.hpp"
+#include "io/lammps_dump.hpp"
 #include "io/native_state.hpp"
 #include "io/text_fields.hpp"
 #include "io/xyz_state.hpp"
@@ -49,6 +51,8 @@ int write_synced(const std::string& tmp, const std::string& text, bool* created)
 StateFormat state_format_for_path(const std::string& path) {
   const std::string ext = detail::to_lower(std::filesystem::path(path).extension().string());
   if (ext == ".xyz" || ext == ".extxyz") return StateFormat::kExtendedXyz;
+  if (ext == ".data" || ext == ".lmpdata") return StateFormat::kLammpsData;
+  if (ext == ".dump" || ext == ".lammpstrj" || ext == ".lammpsdump") return StateFormat::kLammpsDump;
   return StateFormat::kNative;
 }
 
@@ -58,17 +62,24 @@ Packing read_state(const std::string& path) {
     throw InputError("cannot open " + path + ": is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open " + path + ": " + errno_text(errno));
-  if (state_format_for_path(path) == StateFormat::kExtendedXyz) return read_xyz_state(in, path);
+  switch (state_format_for_path(path)) {
+    case StateFormat::kExtendedXyz: return read_xyz_state(in, path);
+    case StateFormat::kLammpsData: return read_lammps_data(in, path);
+    case StateFormat::kLammpsDump: return read_lammps_dump(in, path);
+    case StateFormat::kNative: break;
+  }
   return read_native_state(in, path);
 }
 
 void write_state(const Packing& packing, const std::string& path) {
   std::ostringstream text;
   try {
-    if (state_format_for_path(path) == StateFormat::kExtendedXyz)
-      write_xyz_state(packing, text);
-    else
-      write_native_state(packing, text);
+    switch (state_format_for_path(path)) {
+      case StateFormat::kExtendedXyz: write_xyz_state(packing, text); break;
+      case StateFormat::kLammpsData: write_lammps_data(packing, text); break;
+      case StateFormat::kLammpsDump: write_lammps_dump(packing, text); break;
+      case StateFormat::kNative: write_native_state(packing, text); break;
+    }
   } catch (const std::invalid_argument& e) {
     throw InputError("cannot write " + path + ": " + e.what());
   }

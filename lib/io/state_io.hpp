@@ -1,6 +1,10 @@
 #pragma once
 // Reading and writing packings by file name; the format follows the extension:
 //   .xyz, .extxyz (any case)   extended XYZ (io/xyz_state.hpp): no contact history
+//   .data, .lmpdata            LAMMPS data file, units si, atom_style sphere
+//                              (io/lammps_data.hpp): no contact history
+//   .dump, .lammpstrj,         LAMMPS dump, units si (io/lammps_dump.hpp): the last frame
+//   .lammpsdump                is read; no contact history, no material but the density
 //   anything else              native granpack state (io/native_state.hpp): exact
 #include <string>
 
@@ -8,7 +12,7 @@
 
 namespace granpack {
 
-enum class StateFormat { kNative, kExtendedXyz };
+enum class StateFormat { kNative, kExtendedXyz, kLammpsData, kLammpsDump };
 
 // The format read_state / write_state use for `path` (decided by its extension only).
 StateFormat state_format_for_path(const std::string& path);

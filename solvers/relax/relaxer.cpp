@@ -68,6 +68,8 @@ void judge(RelaxSummary& r, const EquilibriumCriteria& c) {
 
 void add(RelaxSummary& r, const DemSummary& s) {
   r.dem_steps += s.steps;
+  r.dem_rebuilds += s.rebuilds;
+  r.dem_simulated_time += s.simulated_time;
   r.dem_seconds += s.wall_seconds;
   r.residual = s.residual;
   r.termination = s.termination;

@@ -80,6 +80,8 @@ struct RelaxSummary {
   std::string message;
   EquilibriumReport residual;  // of the final state
   long dem_steps = 0;
+  long dem_rebuilds = 0;            // Verlet-list rebuilds of the DEM
+  double dem_simulated_time = 0.0;  // DEM's simulated time, in sqrt(m/(aP)) (DemSummary)
   long iterations = 0;       // Newton / minimiser iterations
   long minimizer_steps = 0;  // auto, mu = 0: L-BFGS evaluations + FIRE steps before Newton
   long factorizations = 0;   // sparse factorizations

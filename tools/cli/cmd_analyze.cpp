@@ -52,7 +52,7 @@ Command add_analyze(CLI::App& app) {
       "Measure a state: Phi, z, z*, x0 (rattlers), Z(2), M1, M2, w~ and Z~(5/3) "
       "(eqs. 12-13), stress and the equilibrium residuals of its elastic contact forces; "
       "optionally P(f), g(r), z^I(h) and z^II(h) as CSV tables.");
-  sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ)")
+  sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ, .data LAMMPS data, .dump LAMMPS dump)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--pressure,-p", args->pressure,
                   "Reference P of the equilibrium test, Pa (default: the state's target "

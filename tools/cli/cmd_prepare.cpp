@@ -99,7 +99,7 @@ Command add_prepare(CLI::App& app) {
   sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str();
   sub->add_option("--damping", m.damping, "zeta, fraction of critical normal damping")
       ->capture_default_str();
-  sub->add_option("-o,--output", args->output, "Output state file (.gps or .xyz)")->required();
+  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
   add_dem_options(sub, args->prep.dem, 1e-2);

@@ -38,13 +38,13 @@ Command add_relax(CLI::App& app) {
       "DEM until the network is settled then Newton (auto), or, for mu = 0, enthalpy "
       "minimisation (lbfgs, fire). Writes OUT in every case; exits 3 if equilibrium was not "
       "reached, 130 if interrupted.");
-  sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ)")
+  sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ, .data LAMMPS data, .dump LAMMPS dump)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--pressure,-p", args->pressure, "Target pressure P, Pa")
       ->required()->check(CLI::PositiveNumber);
   sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("-o,--output", args->output, "Output state file (.gps or .xyz)")->required();
+  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
   sub->add_option("--solver", args->solver,
                   "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
                   "--auto-minimizer-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
@@ -166,6 +166,8 @@ Command add_relax(CLI::App& app) {
       j["krylov_iterations"] = s.krylov_iterations;
       j["stagnated_solves"] = s.stagnated_solves;
       j["dem_steps"] = s.dem_steps;
+      j["dem_rebuilds"] = s.dem_rebuilds;
+      j["dem_simulated_time"] = s.dem_simulated_time;
       j["minimizer_steps"] = s.minimizer_steps;
       j["steps"] = s.dem_steps;
       j["newton_attempts"] = s.newton_attempts;

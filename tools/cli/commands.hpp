@@ -17,5 +17,6 @@ Command add_prepare(CLI::App& app);
 Command add_cycle(CLI::App& app);
 Command add_ensemble(CLI::App& app);
 Command add_aggregate(CLI::App& app);
+Command add_convert(CLI::App& app);
 
 }  // namespace granpack::cli

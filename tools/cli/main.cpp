@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
       "periodic cell (Hertz-Mindlin contacts, Agnolin & Roux 2007). SI units in and out."};
   app.require_subcommand(1);
   std::map<CLI::App*, Command> commands;
-  for (auto add : {add_prepare, add_relax, add_analyze, add_cycle, add_ensemble, add_aggregate}) {
+  for (auto add : {add_prepare, add_relax, add_analyze, add_cycle, add_ensemble, add_aggregate,
+                    add_convert}) {
     const std::size_t before = app.get_subcommands({}).size();
     Command run = add(app);
     commands[app.get_subcommands({})[before]] = run;
