@@ -327,6 +327,7 @@ TEST_CASE("analysis: JSON report has exactly the listed keys") {
                                           "z_star",
                                           "x0",
                                           "contacts",
+                                          "touching",
                                           "Z2",
                                           "M1",
                                           "M2",
@@ -341,6 +342,7 @@ TEST_CASE("analysis: JSON report has exactly the listed keys") {
   CHECK(j["n"].is_number_integer());
   CHECK(j["n"] == 27);
   CHECK(j["contacts"] == 81);
+  CHECK(j["touching"] == 81);
   REQUIRE(j["stress"].is_array());
   CHECK(j["stress"].size() == 3);
   CHECK(j["equilibrium"].is_boolean());

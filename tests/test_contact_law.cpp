@@ -115,3 +115,19 @@ TEST_CASE("contact: the rotation of T alone preserves |T| to round-off") {
   CHECK(r.norm() == rel(t.norm(), 1e-15));
   CHECK(std::abs(r.dot(n_new)) < 1e-15 * t.norm());
 }
+
+TEST_CASE("contact: the rotation of T follows the exact rotation of the normal, also for tiny turns") {
+  // The normal turned by angle phi about an axis e in the tangent plane: T (also in the
+  // plane) must turn with it, R t = t cos(phi) + (e x t) sin(phi) + e (e.t)(1 - cos(phi)).
+  const Vec3 n_old = Vec3(1, 2, 3).normalized();
+  const Vec3 e = n_old.cross(Vec3(0, 0, 1)).normalized();
+  Vec3 t = Vec3(3, 0, -1);
+  t -= n_old * n_old.dot(t);
+  for (double phi : {1e-9, 3e-6, 1e-3, 0.2}) {
+    CAPTURE(phi);
+    const Vec3 n_new = n_old * std::cos(phi) + e.cross(n_old) * std::sin(phi);
+    const Vec3 expected = t * std::cos(phi) + e.cross(t) * std::sin(phi) + e * (e.dot(t) * (1.0 - std::cos(phi)));
+    const Vec3 r = rotate_tangential(t, n_old, n_new, 0.0);
+    CHECK((r - expected).norm() < 4e-16 * t.norm() * std::max(1.0, phi / 1e-3));
+  }
+}
