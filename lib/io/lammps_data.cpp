@@ -15,10 +15,6 @@ namespace {
 
 using detail::format_double;
 
-std::string join3(const Vec3& v) {
-  return format_double(v[0]) + ' ' + format_double(v[1]) + ' ' + format_double(v[2]);
-}
-
 // The LAMMPS unit style a title names ("... units = real"), lower case; "" if none.
 std::string title_units(const std::string& title) {
   const std::string t = detail::to_lower(title);
@@ -88,17 +84,11 @@ class DataParser {
   }
 
   double number(std::string_view token, const std::string& field) const {
-    double v;
-    if (!detail::parse_double(token, &v))
-      fail(field + ": '" + std::string(token) + "' is not a number");
-    return v;
+    return detail::number_field(token, field, name_, reader_.line_number());
   }
 
   long integer(std::string_view token, const std::string& field) const {
-    long v;
-    if (!detail::parse_long(token, &v))
-      fail(field + ": '" + std::string(token) + "' is not an integer");
-    return v;
+    return detail::integer_field(token, field, name_, reader_.line_number());
   }
 
   void read_title(Packing* p) {
@@ -330,15 +320,15 @@ void write_lammps_data(const Packing& p, std::ostream& out) {
   for (std::size_t k = 0; k < n; ++k) {
     const double density = p.material.density;
     out << (k + 1) << " 1 " << format_double(2.0 * p.radius[k]) << ' ' << format_double(density)
-        << ' ' << join3(p.position[k]) << '\n';
+        << ' ' << detail::format_vec3(p.position[k]) << '\n';
     moving = moving || !(p.velocity[k].array() == 0.0).all() ||
              !(p.angular_velocity[k].array() == 0.0).all();
   }
   if (!moving && (p.cell.strain_rate.array() == 0.0).all()) return;
   out << "\nVelocities\n\n";
   for (std::size_t k = 0; k < n; ++k)
-    out << (k + 1) << ' ' << join3(detail::lab_velocity(p, static_cast<int>(k))) << ' '
-        << join3(p.angular_velocity[k]) << '\n';
+    out << (k + 1) << ' ' << detail::format_vec3(detail::lab_velocity(p, static_cast<int>(k))) << ' '
+        << detail::format_vec3(p.angular_velocity[k]) << '\n';
 }
 
 Packing read_lammps_data(std::istream& in, const std::string& name) {

@@ -15,10 +15,6 @@ namespace {
 
 using detail::format_double;
 
-std::string join3(const Vec3& v) {
-  return format_double(v[0]) + ' ' + format_double(v[1]) + ' ' + format_double(v[2]);
-}
-
 // Column indices of an ATOMS line (-1: absent).
 struct Columns {
   int id = -1, x[3] = {-1, -1, -1}, radius = -1, diameter = -1, mass = -1;
@@ -84,17 +80,11 @@ class DumpParser {
   }
 
   double number(std::string_view token, const std::string& field) const {
-    double v;
-    if (!detail::parse_double(token, &v))
-      fail(field + ": '" + std::string(token) + "' is not a number");
-    return v;
+    return detail::number_field(token, field, name_, reader_.line_number());
   }
 
   long integer(std::string_view token, const std::string& field) const {
-    long v;
-    if (!detail::parse_long(token, &v))
-      fail(field + ": '" + std::string(token) + "' is not an integer");
-    return v;
+    return detail::integer_field(token, field, name_, reader_.line_number());
   }
 
   // ITEM: UNITS (must be si) or ITEM: TIME (skipped) with its value line; false for
@@ -253,9 +243,9 @@ void write_lammps_dump(const Packing& p, std::ostream& out) {
       << "\nITEM: ATOMS id type x y z radius mass vx vy vz omegax omegay omegaz\n";
   for (std::size_t k = 0; k < n; ++k) {
     const int g = static_cast<int>(k);
-    out << (k + 1) << " 1 " << join3(p.position[k]) << ' ' << format_double(p.radius[k]) << ' '
-        << format_double(p.mass(g)) << ' ' << join3(detail::lab_velocity(p, g)) << ' '
-        << join3(p.angular_velocity[k]) << '\n';
+    out << (k + 1) << " 1 " << detail::format_vec3(p.position[k]) << ' ' << format_double(p.radius[k]) << ' '
+        << format_double(p.mass(g)) << ' ' << detail::format_vec3(detail::lab_velocity(p, g)) << ' '
+        << detail::format_vec3(p.angular_velocity[k]) << '\n';
   }
 }
 

@@ -26,6 +26,26 @@ std::string format_double(double value) {
   return std::string(buf, res.ptr);
 }
 
+std::string format_vec3(const Vec3& v) {
+  return format_double(v[0]) + ' ' + format_double(v[1]) + ' ' + format_double(v[2]);
+}
+
+double number_field(std::string_view token, const std::string& field, const std::string& file,
+                    long line) {
+  double v;
+  if (!parse_double(token, &v))
+    throw FileError(file, line, field + ": '" + std::string(token) + "' is not a number");
+  return v;
+}
+
+long integer_field(std::string_view token, const std::string& field, const std::string& file,
+                   long line) {
+  long v;
+  if (!parse_long(token, &v))
+    throw FileError(file, line, field + ": '" + std::string(token) + "' is not an integer");
+  return v;
+}
+
 bool parse_double(std::string_view token, double* value) {
   if (!strip_plus(&token)) return false;
   const char* end = token.data() + token.size();

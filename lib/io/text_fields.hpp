@@ -16,6 +16,16 @@ namespace granpack::detail {
 // Shortest decimal text that parses back to exactly `value` ("0.1", "-0", "7e+10", "inf").
 std::string format_double(double value);
 
+// "x y z", each as format_double.
+std::string format_vec3(const Vec3& v);
+
+// The token as a number / an integer, or FileError "FILE:LINE: FIELD: 'TOKEN' is not a
+// number" ("an integer").
+double number_field(std::string_view token, const std::string& field, const std::string& file,
+                    long line);
+long integer_field(std::string_view token, const std::string& field, const std::string& file,
+                   long line);
+
 // True and *value set when the whole token is a decimal floating-point number (an optional
 // leading '+' is accepted, as are "inf" and "nan"). Out-of-range tokens ("1e999") fail.
 bool parse_double(std::string_view token, double* value);

@@ -15,10 +15,6 @@ namespace {
 
 using detail::format_double;
 
-std::string join3(const Vec3& v) {
-  return format_double(v[0]) + ' ' + format_double(v[1]) + ' ' + format_double(v[2]);
-}
-
 bool any_nonzero(const std::vector<Vec3>& v) {
   return std::any_of(v.begin(), v.end(), [](const Vec3& x) { return !(x.array() == 0.0).all(); });
 }
@@ -291,7 +287,7 @@ void write_xyz_state(const Packing& p, std::ostream& out) {
                      "\" Properties=species:S:1:pos:R:3:radius:R:1";
   if (velo) line += ":velo:R:3";
   if (omega) line += ":omega:R:3";
-  line += " pbc=\"T T T\" strain_rate=\"" + join3(p.cell.strain_rate) + "\"";
+  line += " pbc=\"T T T\" strain_rate=\"" + detail::format_vec3(p.cell.strain_rate) + "\"";
   line += " pressure=" + format_double(p.pressure);
   line += " young=" + format_double(p.material.young);
   line += " poisson=" + format_double(p.material.poisson);
@@ -301,9 +297,9 @@ void write_xyz_state(const Packing& p, std::ostream& out) {
   line += '\n';
   out << line;
   for (std::size_t k = 0; k < n; ++k) {
-    line = "G " + join3(p.position[k]) + ' ' + format_double(p.radius[k]);
-    if (velo) line += ' ' + join3(p.velocity[k]);
-    if (omega) line += ' ' + join3(p.angular_velocity[k]);
+    line = "G " + detail::format_vec3(p.position[k]) + ' ' + format_double(p.radius[k]);
+    if (velo) line += ' ' + detail::format_vec3(p.velocity[k]);
+    if (omega) line += ' ' + detail::format_vec3(p.angular_velocity[k]);
     line += '\n';
     out << line;
   }
