@@ -97,12 +97,7 @@ bool read_granpack_lammps_title(const std::string& title, const std::string& nam
     const std::string key = to_lower(trim(item.substr(0, eq)));
     const std::string value = trim(item.substr(eq + 1));
     const auto tokens = split_tokens(value);
-    auto number = [&](std::string_view token) {
-      double v;
-      if (!parse_double(token, &v))
-        throw FileError(name, line, "title: " + key + ": '" + std::string(token) + "' is not a number");
-      return v;
-    };
+    auto number = [&](std::string_view token) { return number_field(token, "title: " + key, name, line); };
     if (key == "units") {
       // Checked by the readers (they also read LAMMPS's own titles).
     } else if (key == "strain_rate") {
