@@ -29,7 +29,7 @@ Command add_cycle(CLI::App& app) {
       "DIR/states/level-NNN.gps and DIR/summary.json. Run again with the same command, it "
       "resumes after the last finished level. Exits 3 if a level does not reach "
       "equilibrium, 130 if interrupted (finished levels are kept).");
-  sub->add_option("input", args->run.input, "Initial state file (.gps native, .xyz)")
+  sub->add_option("input", args->run.input, "Initial state file (.gps native, .xyz extended XYZ, .data LAMMPS data, .dump LAMMPS dump; only .gps carries a contact history)")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--pmax", c.max_pressure, "Highest pressure Pmax, Pa (paper: 1e8)")
       ->capture_default_str()->check(CLI::PositiveNumber);
