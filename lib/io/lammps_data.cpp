@@ -28,9 +28,9 @@ std::string title_units(const std::string& title) {
   return word;
 }
 
-class DataParser {
+class DataParser : detail::TextParser {
  public:
-  DataParser(std::istream& in, const std::string& name) : reader_(in), name_(name) {}
+  DataParser(std::istream& in, const std::string& name) : TextParser(in, name) {}
 
   Packing parse() {
     Packing p;
@@ -66,29 +66,14 @@ class DataParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw FileError(name_, reader_.line_number(), what);
-  }
-
   // The next line with its comment ('#' onwards) cut off into comment_; false at the end.
   bool next_line() {
-    if (!reader_.next(&line_)) {
-      if (reader_.bad()) fail("read error");
-      return false;
-    }
+    if (!read_line(&line_)) return false;
     const std::size_t hash = line_.find('#');
     comment_ = hash == std::string::npos ? std::string() : line_.substr(hash + 1);
     if (hash != std::string::npos) line_.erase(hash);
     tokens_ = detail::split_tokens(line_);
     return true;
-  }
-
-  double number(std::string_view token, const std::string& field) const {
-    return detail::number_field(token, field, name_, reader_.line_number());
-  }
-
-  long integer(std::string_view token, const std::string& field) const {
-    return detail::integer_field(token, field, name_, reader_.line_number());
   }
 
   void read_title(Packing* p) {
@@ -295,8 +280,6 @@ class DataParser {
     return "";
   }
 
-  detail::LineReader reader_;
-  const std::string& name_;
   std::string line_, comment_, section_comment_;
   std::vector<std::string_view> tokens_;
   long atom_count_ = 0;

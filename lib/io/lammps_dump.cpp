@@ -23,9 +23,9 @@ struct Columns {
   int count = 0;
 };
 
-class DumpParser {
+class DumpParser : detail::TextParser {
  public:
-  DumpParser(std::istream& in, const std::string& name) : reader_(in), name_(name) {}
+  DumpParser(std::istream& in, const std::string& name) : TextParser(in, name) {}
 
   Packing parse() {
     bool any_frame = false;
@@ -45,17 +45,10 @@ class DumpParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw FileError(name_, reader_.line_number(), what);
-  }
-
   bool next_line() {
-    if (reader_.next(&line_)) {
-      tokens_ = detail::split_tokens(line_);
-      return true;
-    }
-    if (reader_.bad()) fail("read error");
-    return false;
+    if (!read_line(&line_)) return false;
+    tokens_ = detail::split_tokens(line_);
+    return true;
   }
 
   // The next "ITEM: NAME rest" line (blank lines skipped): item_ = NAME's words before any
@@ -77,14 +70,6 @@ class DumpParser {
 
   void expect_line(const std::string& what) {
     if (!next_line()) fail("unexpected end of file: expected " + what);
-  }
-
-  double number(std::string_view token, const std::string& field) const {
-    return detail::number_field(token, field, name_, reader_.line_number());
-  }
-
-  long integer(std::string_view token, const std::string& field) const {
-    return detail::integer_field(token, field, name_, reader_.line_number());
   }
 
   // ITEM: UNITS (must be si) or ITEM: TIME (skipped) with its value line; false for
@@ -223,8 +208,6 @@ class DumpParser {
     }
   }
 
-  detail::LineReader reader_;
-  const std::string& name_;
   std::string line_, item_;
   std::vector<std::string_view> tokens_, rest_;
   std::vector<detail::LammpsAtom> atoms_;

@@ -46,6 +46,16 @@ long integer_field(std::string_view token, const std::string& field, const std::
   return v;
 }
 
+void TextParser::fail(const std::string& what) const {
+  throw FileError(name_, reader_.line_number(), what);
+}
+
+bool TextParser::read_line(std::string* line) {
+  if (reader_.next(line)) return true;
+  if (reader_.bad()) fail("read error");
+  return false;
+}
+
 bool parse_double(std::string_view token, double* value) {
   if (!strip_plus(&token)) return false;
   const char* end = token.data() + token.size();

@@ -53,6 +53,25 @@ class LineReader {
   long line_number_ = 0;
 };
 
+// What every line-based state parser shares: the reader, the file name, and errors and
+// numbers reported at the current line ("NAME:LINE: what").
+class TextParser {
+ protected:
+  TextParser(std::istream& in, const std::string& name) : reader_(in), name_(name) {}
+  [[noreturn]] void fail(const std::string& what) const;
+  // The next line into *line; false at the end of the file; "read error" on a failure.
+  bool read_line(std::string* line);
+  double number(std::string_view token, const std::string& field) const {
+    return number_field(token, field, name_, reader_.line_number());
+  }
+  long integer(std::string_view token, const std::string& field) const {
+    return integer_field(token, field, name_, reader_.line_number());
+  }
+
+  LineReader reader_;
+  const std::string& name_;
+};
+
 // Packing::validate(), its InputError rethrown as FileError "NAME: what".
 void validate_read_packing(const Packing& packing, const std::string& name);
 

@@ -32,9 +32,9 @@ struct Column {
   int offset;  // first field of the group on an atom line
 };
 
-class XyzParser {
+class XyzParser : detail::TextParser {
  public:
-  XyzParser(std::istream& in, const std::string& name) : reader_(in), name_(name) {}
+  XyzParser(std::istream& in, const std::string& name) : TextParser(in, name) {}
 
   Packing parse() {
     Packing p;
@@ -46,22 +46,7 @@ class XyzParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw FileError(name_, reader_.line_number(), what);
-  }
-
-  bool next_line() {
-    if (reader_.next(&line_)) return true;
-    if (reader_.bad()) throw FileError(name_, reader_.line_number(), "read error");
-    return false;
-  }
-
-  double number(std::string_view token, const std::string& field) const {
-    double v;
-    if (!detail::parse_double(token, &v))
-      fail(field + ": '" + std::string(token) + "' is not a number");
-    return v;
-  }
+  bool next_line() { return read_line(&line_); }
 
   Vec3 vec3(const std::string& value, const std::string& field) const {
     const auto tokens = detail::split_tokens(value);
@@ -260,8 +245,6 @@ class XyzParser {
              " grains (multi-frame files are not supported)");
   }
 
-  detail::LineReader reader_;
-  const std::string& name_;
   std::string line_;
   std::vector<Column> columns_;
   std::string properties_;
