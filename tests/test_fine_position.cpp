@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "model/fine_position.hpp"
 #include "model/packing.hpp"
@@ -153,4 +154,27 @@ TEST_CASE("fine positions: wrap uses the sub-ulp part of the cell length") {
     CHECK(hi[a] < L[a]);
     CHECK(std::fabs(static_cast<double>((static_cast<Quad>(hi[a]) + lo[a]) - expect[a])) < 1e-21);
   }
+}
+
+TEST_CASE("nearest_integer is std::nearbyint for |x| < 2^51 (the minimum image's rounding)") {
+  auto same = [](double x) {
+    const double a = nearest_integer(x), b = std::nearbyint(x);
+    CAPTURE(x);
+    CHECK((a == b || (std::isnan(a) && std::isnan(b))));
+    if (a != 0.0) CHECK(std::signbit(a) == std::signbit(b));  // zeros: +0 (see vec.hpp)
+  };
+  // Ties go to even; the ends of the range; NaN and infinities pass through.
+  for (double x : {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.4,
+                   1e-300, -1e-300, 3.0, 2251799813685247.5, -2251799813685247.5,
+                   2251799813685246.5, double(INFINITY), -double(INFINITY), double(NAN)})
+    same(x);
+  // Separations over a cell length: |x| of order 1, where the minimum image calls it.
+  std::uint64_t state = 12345;
+  for (int k = 0; k < 100000; ++k) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double u = static_cast<double>(state >> 11) * 0x1.0p-53;  // [0, 1)
+    same(4.0 * u - 2.0);
+    same((u - 0.5) * 1e6);
+  }
+  CHECK(Cell{Vec3(2.0, 3.0, 4.0)}.minimum_image(Vec3(1.5, -1.6, 2.0)).isApprox(Vec3(-0.5, 1.4, 2.0)));
 }

@@ -24,7 +24,7 @@ struct Cell {
   // Minimum-image separation vector x_j - x_i.
   Vec3 minimum_image(const Vec3& d) const {
     Vec3 r = d;
-    for (int a = 0; a < 3; ++a) r[a] -= length[a] * std::nearbyint(r[a] / length[a]);
+    for (int a = 0; a < 3; ++a) r[a] -= length[a] * nearest_integer(r[a] / length[a]);
     return r;
   }
 

@@ -51,7 +51,7 @@ inline double separation(double xi, double li, double xj, double lj, double leng
                          double length_lo, double& low) {
   double s, e;
   two_sum(xj, -xi, s, e);
-  const double k = std::nearbyint(s / length);
+  const double k = nearest_integer(s / length);
   const double shift = k * length;
   // k (L + L_lo) = shift + shift_err (exactly up to k L_lo's rounding)
   const double shift_err = std::fma(k, length, -shift) + k * length_lo;

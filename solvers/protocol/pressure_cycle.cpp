@@ -94,6 +94,7 @@ LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOpt
   ro.dem.pressure = level.pressure;
   ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
   ro.dem.cell_control = CellControl::Stress;
+  ro.newton.log = o.newton_log;
   if (switch_tol_force > 0.0) {
     const double scale = switch_tol_force / ro.automatic.switch_tol_force;
     ro.automatic.switch_tol_force = switch_tol_force;

@@ -15,6 +15,7 @@
 //                  (eq. (14)) compares states at equal P.
 // This file does one level in memory; protocol/cycle_run.hpp runs a whole cycle into a
 // directory (table, states, resume).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,8 @@ struct CycleOptions {
   // Criteria, step budget, time step, cell parameters, progress and interrupt hooks;
   // pressure, inertia_max and cell_control are set per level.
   DemOptions dem;
+  // Trace of every Newton iteration of every level (NewtonOptions::log); empty: none.
+  std::function<void(const std::string&)> newton_log;
   void validate() const;  // throws InputError
 };
 

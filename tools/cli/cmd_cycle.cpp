@@ -14,7 +14,7 @@ namespace granpack::cli {
 namespace {
 struct CycleArgs {
   std::string solver = "dem";
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, newton_log = false;
   CycleRunOptions run;
 };
 }  // namespace
@@ -60,12 +60,16 @@ Command add_cycle(CLI::App& app) {
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
+  sub->add_flag("--newton-log", args->newton_log,
+                "Trace every Newton iteration of every level on stderr (--solver newton or auto)");
   add_dem_options(sub, c.dem, 1e-3);
   sub->remove_option(sub->get_option("--imax"));  // --imax-up / --imax-down instead
 
   return [args]() {
     CycleRunOptions run = args->run;
     run.cycle.solver = solver_kind_from_string(args->solver);
+    if (args->newton_log)
+      run.cycle.newton_log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
     const bool quiet = args->quiet;
     run.on_level_start = [printer, quiet](const CycleLevel& l, int n) {
