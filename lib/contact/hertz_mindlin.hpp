@@ -127,8 +127,12 @@ inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKine
     } else {
       t.setZero();  // a new contact starts with no tangential force
     }
-    const double kt_old = p.tangential_ratio * hertz_normal_stiffness(p.modulus, p.eff_radius, h_old);
     const double kt_new = p.tangential_ratio * out.k_normal;
+    // K_T(h_old) matters only when unloading: K_T is monotone in h also in rounded
+    // arithmetic, so kt_new < kt_old implies h < h_old (the square root saved otherwise).
+    const double kt_old = k.overlap < h_old
+                              ? p.tangential_ratio * hertz_normal_stiffness(p.modulus, p.eff_radius, h_old)
+                              : kt_new;
     const Vec3 du_t = (k.rel_velocity - vn * k.normal) * dt;
     out.sliding = update_tangential_force(t, kt_old, kt_new, du_t, p.friction * out.normal_elastic);
     out.force += t;

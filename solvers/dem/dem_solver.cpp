@@ -73,8 +73,8 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
       kin.twist_rate = 0.5 * (w[a] + w[b]).dot(kin.normal);
     }
     PairParams q = pp;
-    q.eff_radius = R[a] * R[b] / rs;
-    q.eff_mass = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
+    q.eff_radius = pair_eff_radius_[k];
+    q.eff_mass = pair_eff_mass_[k];
     const ContactResponse c = hertz_mindlin_step(q, kin, dt, pairs_.tangential_force[k],
                                                  pairs_.normal[k], pairs_.overlap[k]);
     out.force = c.force;
@@ -188,6 +188,18 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   touching_ = touching;
 }
 
+void DemSolver::rebuild_pairs(const Packing& p, double skin) {
+  pairs_.rebuild(p, skin);
+  const std::size_t np = pairs_.size();
+  pair_eff_radius_.resize(np);
+  pair_eff_mass_.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    pair_eff_radius_[k] = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
+    pair_eff_mass_[k] = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
+  }
+}
+
 void DemSolver::export_state(Packing& p) const {
   for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
   pairs_.store_history(p.contacts);
@@ -266,7 +278,7 @@ DemSummary DemSolver::run(Packing& p) {
     return opt_.time_step_fraction * std::sqrt(m_min / std::max(k_normal_max_, k_floor));
   };
 
-  pairs_.rebuild(p, skin);
+  rebuild_pairs(p, skin);
   pairs_.load_history(p.contacts);
   Vec3 build_length = p.cell.length;
   double travel = 0.0;  // upper bound of any grain's displacement since the last build
@@ -341,7 +353,7 @@ DemSummary DemSolver::run(Packing& p) {
     const double strain = (p.cell.length.cwiseQuotient(build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
     if (2.0 * travel + (2.0 * rmax + skin) * strain >= skin) {
       for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
-      pairs_.rebuild(p, skin);
+      rebuild_pairs(p, skin);
       build_length = p.cell.length;
       travel = 0.0;
       ++sum.rebuilds;

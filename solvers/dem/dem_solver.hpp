@@ -37,11 +37,16 @@ class DemSolver {
   // What run() leaves in a packing: positions wrapped, contact history stored, the
   // target pressure set (the final state and every checkpoint copy).
   void export_state(Packing& p) const;
+  // pairs_.rebuild, then the per-pair constants R* and m* of the new pairs.
+  void rebuild_pairs(const Packing& p, double skin);
 
   DemOptions opt_;
   PairList pairs_;
   std::vector<Vec3> force_, moment_, elastic_force_;
   std::vector<double> inv_mass_, inv_inertia_, mass_;
+  // Per pair of pairs_: R* = R_i R_j / (R_i + R_j), m, and m* = m_i m_j / (m_i + m_j), kg
+  // (two divisions a touching pair would otherwise pay at every step).
+  std::vector<double> pair_eff_radius_, pair_eff_mass_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
   Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
