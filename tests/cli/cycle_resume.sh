@@ -70,4 +70,12 @@ rc=0
 [ "$rc" -eq 1 ] || fail "other parameters: exit $rc, expected 1"
 grep -q "imax_down" "$T/refused.err" || fail "refusal does not name imax_down: $(cat "$T/refused.err")"
 diff <(table "$T/full/cycle.csv") <(table "$T/cut/cycle.csv") > /dev/null || fail "table changed"
+# --newton-log with auto: every level's Newton iterations on stderr, after its start line;
+# the trace changes nothing (the same table as a run without it).
+"$GP" cycle "$T/init.gps" --pmax 1e5 --solver auto --out "$T/auto" -q > /dev/null
+"$GP" cycle "$T/init.gps" --pmax 1e5 --solver auto --newton-log --out "$T/auto-log" > /dev/null 2> "$T/auto-log.err"
+[ "$(grep -c 'relaxing' "$T/auto-log.err")" -eq 5 ] || fail "--newton-log: not 5 level lines"
+grep -q "^newton inc 1/1 it 0: |F| " "$T/auto-log.err" || fail "--newton-log: no Newton trace"
+diff <(table "$T/auto/cycle.csv") <(table "$T/auto-log/cycle.csv") > /dev/null \
+  || fail "--newton-log changed the table"
 echo "cycle_resume: ok"
