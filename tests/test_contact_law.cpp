@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Geometry>
 
@@ -130,4 +131,53 @@ TEST_CASE("contact: the rotation of T follows the exact rotation of the normal, 
     const Vec3 r = rotate_tangential(t, n_old, n_new, 0.0);
     CHECK((r - expected).norm() < 4e-16 * t.norm() * std::max(1.0, phi / 1e-3));
   }
+}
+
+TEST_CASE("contact: small_angle_cos_sin is the library's cos and sin to an ulp") {
+  auto ulps = [](double a, double b) {
+    return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b));
+  };
+  std::uint64_t state = 7;
+  double worst_c = 0.0, worst_s = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double u = static_cast<double>(state >> 11) * 0x1.0p-53;  // [0, 1)
+    // log-uniform magnitudes from 1e-12 to 1e-2 rad, both signs: the series below 1e-3
+    const double phi = (k % 2 ? 1.0 : -1.0) * std::pow(10.0, -12.0 + 10.0 * u);
+    double c, s;
+    small_angle_cos_sin(phi, c, s);
+    worst_c = std::max(worst_c, ulps(c, std::cos(phi)));
+    worst_s = std::max(worst_s, ulps(s, std::sin(phi)));
+  }
+  CAPTURE(worst_c);
+  CAPTURE(worst_s);
+  CHECK(worst_c <= 1.0);
+  CHECK(worst_s <= 1.0);
+}
+
+TEST_CASE("contact: the twist of T is the exact rotation about the new normal") {
+  // No change of the normal; T turns by the twist angle about n, with |T| kept, for a
+  // DEM step's tiny twists (series) and a large one (the library's cos and sin).
+  const Vec3 n = Vec3(1, -2, 2).normalized();
+  Vec3 t = Vec3(0.3, 1.0, -0.2);
+  t -= n * n.dot(t);
+  for (double phi : {1e-9, 2e-6, 5e-4, 0.3, -0.7}) {
+    CAPTURE(phi);
+    const Vec3 expected = Eigen::AngleAxisd(phi, n) * t;
+    const Vec3 r = rotate_tangential(t, n, n, phi);
+    CHECK((r - expected).norm() < 4e-16 * t.norm());
+    CHECK(r.norm() == rel(t.norm(), 1e-15));
+  }
+}
+
+TEST_CASE("contact: a T off the tangent plane is put into the new plane with |T| kept") {
+  // A history read from a file may carry a T with a normal component (eps > 1e-6 in
+  // rotate_tangential: the exact rescaling, not its series).
+  const Vec3 n_old = Vec3(0, 0, 1), n_new = Vec3(0.01, 0, 1).normalized();
+  const Vec3 t = Vec3(1.0, 0.5, 0.2);
+  const Vec3 r = rotate_tangential(t, n_old, n_new, 1e-6);
+  CHECK(std::abs(r.dot(n_new)) < 1e-15 * t.norm());
+  CHECK(r.norm() == rel(t.norm(), 1e-15));
+  // T along the new normal has no tangential part left: zero, not NaN.
+  CHECK(rotate_tangential(Vec3(0, 0, 2.0), n_old, n_old, 0.0).norm() == 0.0);
 }

@@ -148,7 +148,9 @@ TEST_CASE("newton: Newton and DEM reach the same state on a small frictionless p
 }
 
 TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history for DEM") {
-  Packing p = prepared(Protocol::D, 200, 1e4, 2);
+  // Seed 9: x0 = 10.5 % (D at n = 200 has 4.5-10.5 % over seeds 1-16; seed 2, 12.5 %
+  // with the DEM's earlier round-off, has 9.5 % since 2026-12-18).
+  Packing p = prepared(Protocol::D, 200, 1e4, 9);
   const StateReport before = analyze_state(p, 1e4);
   CHECK(before.x0 > 0.10);
   const NewtonSummary s = newton(p, 1e4);
@@ -176,7 +178,7 @@ TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history f
 TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give the exact-solve state") {
   // mu = 0.3, a 20 % compression: GMRES to eta ~ (|f_k|/|f_k-1|)^2 <= 1e-3
   // with the last factor reused, against every system solved to 1e-10 with a fresh one.
-  Packing exact = prepared(Protocol::D, 200, 1e4, 2);
+  Packing exact = prepared(Protocol::D, 200, 1e4, 9);
   Packing inexact = exact;
   NewtonOptions o;
   o.pressure = 1.2e4;
@@ -203,7 +205,7 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   // contact must converge to the same equilibrium (GMRES tests the residual of the true K~).
   // The whole path with each matrix, not their values (tests/test_stiffness.cpp has those):
   // a preconditioner that is merely poor costs iterations here, not the state.
-  Packing sym = prepared(Protocol::D, 200, 1e4, 2);
+  Packing sym = prepared(Protocol::D, 200, 1e4, 9);
   NewtonOptions o;
   o.pressure = 1.2e4;
   o.preconditioner = PreconditionerMatrix::Stiffness;
@@ -211,7 +213,7 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   INFO(ss.message);
   CHECK(tight(ss));
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
-    Packing other = prepared(Protocol::D, 200, 1e4, 2);
+    Packing other = prepared(Protocol::D, 200, 1e4, 9);
     o.preconditioner = kind;
     const NewtonSummary so = NewtonSolver(o).run(other);
     INFO(so.message);
@@ -442,11 +444,12 @@ TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the
 }
 
 TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {
-  // D, n = 150, sqrt(10) decompression from the prepared state, Newton alone: contacts
-  // open and the network rearranges; the residual climbs from 1.09 to 1.99 P a^2 by the
-  // fifth iteration. divergence_ratio 1.5 says "not settled" there; the default (10) lets
-  // it go on to the other limits.
-  Packing p = prepared(Protocol::D, 150, 1e4);
+  // D, n = 150 (seed 4), sqrt(10) decompression from the prepared state, Newton alone:
+  // contacts open and the network rearranges; the residual climbs from 0.80 to 1.24 P a^2
+  // at the fifth iteration. divergence_ratio 1.5 says "not settled" there; the default
+  // (10) lets it go on to the other limits. (Seed 1 until the DEM's rotation of T changed
+  // its round-off, 2026-12-18: its new state does not climb so.)
+  Packing p = prepared(Protocol::D, 150, 1e4, 4);
   NewtonOptions o;
   o.pressure = 1e4 / std::sqrt(10.0);
   Packing q = p;

@@ -188,16 +188,26 @@ TEST_CASE("protocol: a preparation stopped by its step budget resumes from its s
     REQUIRE(last.packing.cell.wrap(last.packing.position[k]) == last.packing.position[k]);
 
   o.dem.max_steps = DemOptions{}.max_steps;
-  o.checkpoint = nullptr;
   const PreparationResume from_state{part.packing, part.stage, part.summary.steps,
                                      part.summary.wall_seconds};
   for (const PreparationResume* from : {&from_state, &last}) {
+    // The first checkpoint of the resumed run: it went on from the state, in its stage.
+    // (Not its step count to the end: that of a loose packing's creep varies by 3x from
+    // one round-off to another, 2026-12-18.)
+    std::vector<PreparationResume> first;
+    o.checkpoint = [&](const PreparationResume& c) {
+      if (first.empty()) first.push_back(c);
+    };
     const PreparationResult r = prepare(o, from);
     REQUIRE(r.summary.equilibrium());
     CHECK(r.stages == 1);
     CHECK(r.summary.steps > from->steps);  // the steps before the resume are counted
-    // It went on from the state: its own steps are those a whole run has left (~2/3).
-    CHECK(r.summary.steps - from->steps < 0.9 * whole.summary.steps);
+    REQUIRE(first.size() == 1);
+    CHECK(first[0].steps > from->steps);
+    CHECK(first[0].steps <= from->steps + o.dem.check_interval);
+    CHECK(first[0].stage.phase == from->stage.phase);
+    CHECK(first[0].stage.tap == from->stage.tap);
+    CHECK(first[0].packing.solid_fraction() == test::rel(from->packing.solid_fraction(), 1e-3));
     // Same trajectory up to round-off (summation order after the list rebuild): the
     // same loose packing, not the same bits.
     const StateReport a = analyze_state(whole.packing, 1e4), b = analyze_state(r.packing, 1e4);

@@ -54,40 +54,69 @@ inline double normal_damping_coefficient(double damping, double eff_mass, double
   return 2.0 * damping * std::sqrt(eff_mass * k_normal);
 }
 
+// cos and sin of an angle, rad. Below 1e-3 rad (a DEM step's twist is ~1e-6) by their
+// Taylor series to phi^4 and phi^5, whose first dropped terms (phi^6/720, phi^7/5040,
+// relative) are below 2e-21: the library's values to the last bit or one ulp apart,
+// without its call (5 % of a frictional DEM step, 2026-12-18).
+inline void small_angle_cos_sin(double phi, double& c, double& s) {
+  if (std::abs(phi) < 1e-3) {
+    const double p2 = phi * phi;
+    c = 1.0 - p2 * (0.5 - p2 * (1.0 / 24.0));
+    s = phi * (1.0 - p2 * (1.0 / 6.0 - p2 * (1.0 / 120.0)));
+  } else {
+    c = std::cos(phi);
+    s = std::sin(phi);
+  }
+}
+
 // Objectivity: carry T with the pair's rigid rotation. First the rotation that takes the
-// old normal onto the new one (Rodrigues), then the twist by `twist_angle` (rad) about the
-// new normal (the mean spin of the two grains about n, times dt). |T| is preserved
-// exactly and T ends in the new tangent plane.
+// old normal onto the new one (Rodrigues: R t = c t + k x t + k (k.t) / (1 + c), with
+// k = n_old x n_new, c = n_old . n_new; 1/(1 + c) = (1 - c)/|k|^2 without the
+// cancellation, and by its series 1/2 + d/4 + d^2/8, d = 1 - c, when d < 1e-5), then the
+// twist by `twist_angle` (rad) about the new normal (the mean spin of the two grains
+// about n, times dt). Both are exact rotations; T ends in the new tangent plane with |T|
+// kept to round-off: the last factor is (1 + eps)^(-1/2) = 1 - eps/2 + 3 eps^2/8 with
+// eps = |r|^2/|T|^2 - 1 (round-off after exact rotations, so its error 5 eps^3/16 is nil).
+// This keeps square roots and divisions off the contact's dependency chain (1/|T|^2 is
+// formed from the stored T, in parallel with the rotation): with the rescaling
+// r |T|/|r|, two square roots and a division in series, and the library's sincos, this
+// function was 30 % of a frictional DEM step (perf, 2026-12-18). A T far from the new
+// plane (|eps| > 1e-6, e.g. a history read from a file) is rescaled exactly.
 inline Vec3 rotate_tangential(const Vec3& t, const Vec3& n_old, const Vec3& n_new,
                               double twist_angle) {
-  const double t_norm = t.norm();
-  if (t_norm == 0.0) return t;
+  const double tt = t.squaredNorm();
+  if (tt == 0.0) return t;
+  const double inv_tt = 1.0 / tt;
   const Vec3 k = n_old.cross(n_new);
   const double c = n_old.dot(n_new);
-  const double s2 = k.squaredNorm();
-  Vec3 r = t;
-  if (s2 > 0.0) r = t * c + k.cross(t) + k * (k.dot(t) * (1.0 - c) / s2);
+  const double d = 1.0 - c;
+  const double inv_1pc = d < 1e-5 ? 0.5 + d * (0.25 + d * 0.125) : 1.0 / (1.0 + c);
+  Vec3 r = t * c + k.cross(t) + k * (k.dot(t) * inv_1pc);
   if (twist_angle != 0.0) {
-    const double ct = std::cos(twist_angle), st = std::sin(twist_angle);
+    double ct, st;
+    small_angle_cos_sin(twist_angle, ct, st);
     r = r * ct + n_new.cross(r) * st;  // r is (nearly) orthogonal to n_new
   }
   r -= n_new * n_new.dot(r);
-  const double r_norm = r.norm();
-  return r_norm > 0.0 ? Vec3(r * (t_norm / r_norm)) : Vec3(Vec3::Zero());
+  const double rr = r.squaredNorm();
+  const double eps = rr * inv_tt - 1.0;
+  if (std::abs(eps) <= 1e-6) return r * (1.0 - eps * (0.5 - 0.375 * eps));
+  return rr > 0.0 ? Vec3(r * std::sqrt(tt / rr)) : Vec3(Vec3::Zero());
 }
 
 // Incremental tangential elasticity with Coulomb projection, eq. (2):
 //   T <- T * K_T(h)/K_T(h_old)   if h < h_old (N decreased: no spurious elastic energy),
 //   T <- T - K_T(h) du_T          du_T: tangential displacement of j relative to i, m,
 //   T <- T * mu N / |T|          if |T| > mu N (N: elastic normal force only).
-// K_T = alpha_T K_N. Returns true when the contact slides (projection applied).
+// K_T = alpha_T K_N. Returns true when the contact slides (projection applied). The
+// Coulomb test compares squares: only a sliding contact pays the square root.
 inline bool update_tangential_force(Vec3& t, double kt_old, double kt_new, const Vec3& du_t,
                                     double coulomb_limit) {
   if (kt_new < kt_old) t *= (kt_old > 0.0 ? kt_new / kt_old : 0.0);
   t -= kt_new * du_t;
-  const double t_norm = t.norm();
-  if (t_norm > coulomb_limit) {
-    t *= (t_norm > 0.0 ? coulomb_limit / t_norm : 0.0);
+  const double tt = t.squaredNorm();
+  if (tt > coulomb_limit * coulomb_limit) {
+    t *= coulomb_limit / std::sqrt(tt);
     return true;
   }
   return false;
