@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string>
 #include <tuple>
 
 #include "analysis/backbone.hpp"
@@ -15,6 +16,7 @@
 #include "contact/static_forces.hpp"
 #include "dem/dem_solver.hpp"
 #include "io/native_state.hpp"
+#include "io/state_io.hpp"
 #include "lattice.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
@@ -37,6 +39,18 @@ const Packing& prepared(Protocol protocol, int n, double pressure, unsigned seed
   o.gas.seed = seed;
   o.pressure = pressure;
   return cache.emplace(key, prepare(o).packing).first->second;
+}
+
+// States of tests/data, prepared once by `prepare` (D, mu = 0.3, 10 kPa) and kept as files:
+// the Newton cases below need a state with a given property (x0 > 10 %, a residual that
+// climbs), which a preparation by DEM has or loses with the DEM's round-off (2026-12-18:
+// a faster rotation of T changed four of them). Written with
+//   granpack prepare --protocol D --n N --seed S --pressure 1e4 -o tests/data/D-nN-seedS-10kPa.gps
+const Packing& fixture(const std::string& name) {
+  static std::map<std::string, Packing> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  return cache.emplace(name, read_state(std::string(GRANPACK_TEST_DATA) + "/" + name)).first->second;
 }
 
 NewtonSummary newton(Packing& p, double pressure, double tol = 1e-10) {
@@ -148,9 +162,8 @@ TEST_CASE("newton: Newton and DEM reach the same state on a small frictionless p
 }
 
 TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history for DEM") {
-  // Seed 9: x0 = 10.5 % (D at n = 200 has 4.5-10.5 % over seeds 1-16; seed 2, 12.5 %
-  // with the DEM's earlier round-off, has 9.5 % since 2026-12-18).
-  Packing p = prepared(Protocol::D, 200, 1e4, 9);
+  // x0 = 10.5 % (D at n = 200 has 4.5-13 % over seeds 1-16).
+  Packing p = fixture("D-n200-seed9-10kPa.gps");
   const StateReport before = analyze_state(p, 1e4);
   CHECK(before.x0 > 0.10);
   const NewtonSummary s = newton(p, 1e4);
@@ -178,7 +191,7 @@ TEST_CASE("newton: a rattler-rich mu = 0.3 packing (x0 > 10 %) and its history f
 TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give the exact-solve state") {
   // mu = 0.3, a 20 % compression: GMRES to eta ~ (|f_k|/|f_k-1|)^2 <= 1e-3
   // with the last factor reused, against every system solved to 1e-10 with a fresh one.
-  Packing exact = prepared(Protocol::D, 200, 1e4, 9);
+  Packing exact = fixture("D-n200-seed9-10kPa.gps");
   Packing inexact = exact;
   NewtonOptions o;
   o.pressure = 1.2e4;
@@ -205,7 +218,7 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   // contact must converge to the same equilibrium (GMRES tests the residual of the true K~).
   // The whole path with each matrix, not their values (tests/test_stiffness.cpp has those):
   // a preconditioner that is merely poor costs iterations here, not the state.
-  Packing sym = prepared(Protocol::D, 200, 1e4, 9);
+  Packing sym = fixture("D-n200-seed9-10kPa.gps");
   NewtonOptions o;
   o.pressure = 1.2e4;
   o.preconditioner = PreconditionerMatrix::Stiffness;
@@ -213,7 +226,7 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   INFO(ss.message);
   CHECK(tight(ss));
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
-    Packing other = prepared(Protocol::D, 200, 1e4, 9);
+    Packing other = fixture("D-n200-seed9-10kPa.gps");
     o.preconditioner = kind;
     const NewtonSummary so = NewtonSolver(o).run(other);
     INFO(so.message);
@@ -447,9 +460,8 @@ TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled
   // D, n = 150 (seed 4), sqrt(10) decompression from the prepared state, Newton alone:
   // contacts open and the network rearranges; the residual climbs from 0.80 to 1.24 P a^2
   // at the fifth iteration. divergence_ratio 1.5 says "not settled" there; the default
-  // (10) lets it go on to the other limits. (Seed 1 until the DEM's rotation of T changed
-  // its round-off, 2026-12-18: its new state does not climb so.)
-  Packing p = prepared(Protocol::D, 150, 1e4, 4);
+  // (10) lets it go on to the other limits.
+  Packing p = fixture("D-n150-seed4-10kPa.gps");
   NewtonOptions o;
   o.pressure = 1e4 / std::sqrt(10.0);
   Packing q = p;
