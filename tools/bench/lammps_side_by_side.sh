@@ -9,7 +9,8 @@
 # 2. DEM throughput, one core each, STEPS steps (default 5000) from the same state, with
 #    LAMMPS's time step set to granpack's mean one: granpack's DEM (stress-controlled
 #    cell), LAMMPS fix nve/sphere in a fixed box, and LAMMPS with fix press/berendsen (its
-#    nearest to a stress-controlled cell). Loop times (wall, the box otherwise idle) and
+#    nearest to a stress-controlled cell), all pinned to core BENCH_CORE (default 0) when
+#    taskset is there. Loop times (wall, the box otherwise idle) and
 #    particle-steps per second; the ratios are against LAMMPS measured in the same run.
 #
 # Needs LAMMPS (Debian: apt-get install lammps; the binary is lmp). The project's tests do
@@ -21,6 +22,11 @@ steps=${2:-5000}
 out=${3:-$(mktemp -d)}
 gp=${4:-build/granpack}
 command -v lmp > /dev/null || { echo "lmp not found: apt-get install lammps" >&2; exit 1; }
+# Both programs' timed runs on the same core (BENCH_CORE, default 0): the cores of a VM
+# need not be equally fast (this project's box: core 1 ~28 % slower, 2026-12-18), and
+# unpinned runs would compare whichever cores they landed on.
+pin=()
+if command -v taskset > /dev/null; then pin=(taskset -c "${BENCH_CORE:-0}"); fi
 mkdir -p "$out"
 export OMP_NUM_THREADS=1
 
@@ -85,7 +91,7 @@ json.dump({"lammps_pressure": vals[1], "granpack_pressure": g["pressure"],
 PY
 
 # 2. Throughput. granpack first (its mean time step sets LAMMPS's).
-"$gp" relax "$state" --pressure "$P" --solver dem --tol-force 1e-30 --tol-energy 1e-30 \
+"${pin[@]}" "$gp" relax "$state" --pressure "$P" --solver dem --tol-force 1e-30 --tol-energy 1e-30 \
   --max-steps "$steps" --threads 1 -o "$out/granpack-after.gps" --json -q > "$out/granpack-dem.json" || true
 read -r DT SKIN < <(python3 - "$out/granpack-dem.json" "$state" "$gp" <<'PY'
 import json, math, subprocess, sys
@@ -120,7 +126,7 @@ $fix
 thermo $steps
 run $steps
 LMP
-  lmp -in "$out/in.$variant" -log "$out/log.$variant" -screen none
+  "${pin[@]}" lmp -in "$out/in.$variant" -log "$out/log.$variant" -screen none
 done
 python3 - "$out" "$steps" <<'PY'
 import json, re, sys
