@@ -78,7 +78,7 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
     const ContactResponse c = hertz_mindlin_step(q, kin, dt, pairs_.tangential_force[k],
                                                  pairs_.normal[k], pairs_.overlap[k]);
     out.force = c.force;
-    out.elastic = c.force - c.normal_viscous * kin.normal;
+    if (elastic_loads) out.elastic = c.force - c.normal_viscous * kin.normal;
     out.branch = r;
     out.kcell = c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
     out.k_normal = c.k_normal;
@@ -99,13 +99,13 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
     if (elastic_loads) {
       t.elastic[b] += l.elastic;
       t.elastic[a] -= l.elastic;
+      t.s_elastic.noalias() += l.elastic * l.branch.transpose();
     }
     if (frictional) {
       t.moment[a] -= l.moment_a;
       t.moment[b] -= l.moment_b;
     }
     t.s.noalias() += l.force * l.branch.transpose();
-    t.s_elastic.noalias() += l.elastic * l.branch.transpose();
     t.kcell += l.kcell;
     t.kmax = std::max(t.kmax, l.k_normal);
     ++t.touching;
@@ -182,7 +182,9 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   s += s_kinetic;
   s_elastic += s_kinetic;
   stress_ = 0.5 * (s + s.transpose()) / vol;
-  static_stress_ = 0.5 * (s_elastic + s_elastic.transpose()) / vol;
+  // The static stress and grain loads are what check() judges: only at the steps that
+  // ask for them (every check_interval), not at every step.
+  if (elastic_loads) static_stress_ = 0.5 * (s_elastic + s_elastic.transpose()) / vol;
   for (int a = 0; a < 3; ++a) cell_stiffness_[a] = kcell[a] / (p.cell.length[a] * p.cell.length[a]);
   k_normal_max_ = kmax;
   touching_ = touching;

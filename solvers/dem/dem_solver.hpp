@@ -54,7 +54,8 @@ class DemSolver {
   // A touching pair's loads: total and elastic force on j, branch vector r, its term of the
   // affine cell stiffness, moment arms times n x T, K_N.
   struct PairLoad {
-    Vec3 force, elastic, branch, kcell;
+    Vec3 force, branch, kcell;
+    Vec3 elastic = Vec3::Zero();  // set only when the elastic loads are asked for
     Vec3 moment_a = Vec3::Zero(), moment_b = Vec3::Zero();  // set for mu > 0 only
     double k_normal;
   };
