@@ -421,7 +421,18 @@ TEST_CASE("io: a failed write leaves the old file intact") {
   SUBCASE("the packing cannot be written (arrays disagree)") {
     Packing broken = random_packing(2, 10, 4);
     broken.velocity.pop_back();
-    CHECK(input_error([&] { write_state(broken, path); }).find("cannot write " + path) == 0);
+    const std::string why = input_error([&] { write_state(broken, path); });
+    CHECK(why.find("cannot write " + path) == 0);
+    CHECK(why.find("9 velocities, 10 angular velocities, 10 radii") != std::string::npos);
+    // Every format refuses it, saying which writer and which sizes.
+    for (const char* ext : {".xyz", ".data", ".dump"}) {
+      CAPTURE(ext);
+      const std::string other = dir.file(std::string("broken") + ext);
+      const std::string msg = input_error([&] { write_state(broken, other); });
+      CHECK(msg.find("packing arrays disagree in length (10 positions, 9 velocities") !=
+            std::string::npos);
+      CHECK(!fs::exists(other));
+    }
   }
   CHECK(read_text(path) == old);
   CHECK(dir.entries() == std::vector<std::string>{"state.gps"});  // no temporary left

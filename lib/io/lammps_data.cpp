@@ -291,8 +291,7 @@ class DataParser : detail::TextParser {
 
 void write_lammps_data(const Packing& p, std::ostream& out) {
   const std::size_t n = p.radius.size();
-  if (p.position.size() != n || p.velocity.size() != n || p.angular_velocity.size() != n)
-    throw InputError("cannot write a LAMMPS data file: packing arrays disagree in length");
+  p.require_equal_sizes("cannot write a LAMMPS data file: ");
   const Vec3& L = p.cell.length;
   std::string text = detail::granpack_lammps_title(p) + "\n\n" + std::to_string(n) +
                      " atoms\n1 atom types\n\n0 " + format_double(L[0]) + " xlo xhi\n0 " +

@@ -218,8 +218,7 @@ class DumpParser : detail::TextParser {
 
 void write_lammps_dump(const Packing& p, std::ostream& out) {
   const std::size_t n = p.radius.size();
-  if (p.position.size() != n || p.velocity.size() != n || p.angular_velocity.size() != n)
-    throw InputError("cannot write a LAMMPS dump: packing arrays disagree in length");
+  p.require_equal_sizes("cannot write a LAMMPS dump: ");
   const Vec3& L = p.cell.length;
   out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS pp pp pp\n0 "
       << format_double(L[0]) << "\n0 " << format_double(L[1]) << "\n0 " << format_double(L[2])

@@ -38,12 +38,7 @@ void check_sizes(const Packing& p) {
   if (!p.position_fine.empty() && p.position_fine.size() != n)
     throw InputError("cannot write state: " + std::to_string(p.position_fine.size()) +
                      " fine positions for " + std::to_string(n) + " grains");
-  if (p.position.size() != n || p.velocity.size() != n || p.angular_velocity.size() != n)
-    throw InputError("cannot write state: packing arrays disagree in length (" +
-                     std::to_string(p.position.size()) + " positions, " +
-                     std::to_string(p.velocity.size()) + " velocities, " +
-                     std::to_string(p.angular_velocity.size()) + " angular velocities, " +
-                     std::to_string(n) + " radii)");
+  p.require_equal_sizes("cannot write state: ");
   const ContactStore& c = p.contacts;
   const std::size_t m = c.i.size();
   if (c.j.size() != m || c.tangential_force.size() != m || c.normal.size() != m ||

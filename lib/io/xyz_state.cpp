@@ -260,8 +260,7 @@ class XyzParser : detail::TextParser {
 
 void write_xyz_state(const Packing& p, std::ostream& out) {
   const std::size_t n = p.radius.size();
-  if (p.position.size() != n || p.velocity.size() != n || p.angular_velocity.size() != n)
-    throw InputError("cannot write XYZ: packing arrays disagree in length");
+  p.require_equal_sizes("cannot write XYZ: ");
   const bool velo = any_nonzero(p.velocity);
   const bool omega = any_nonzero(p.angular_velocity);
   const Vec3& L = p.cell.length;

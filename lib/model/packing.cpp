@@ -55,12 +55,21 @@ double Packing::solid_volume() const {
   return s;
 }
 
+void Packing::require_equal_sizes(const std::string& context) const {
+  const std::size_t n = radius.size();
+  if (position.size() == n && velocity.size() == n && angular_velocity.size() == n) return;
+  throw InputError(context + "packing arrays disagree in length (" +
+                   std::to_string(position.size()) + " positions, " +
+                   std::to_string(velocity.size()) + " velocities, " +
+                   std::to_string(angular_velocity.size()) + " angular velocities, " +
+                   std::to_string(n) + " radii)");
+}
+
 void Packing::validate() const {
   material.validate();
   const std::size_t n = radius.size();
   if (n == 0) throw InputError("packing has no grains");
-  if (position.size() != n || velocity.size() != n || angular_velocity.size() != n)
-    throw InputError("packing arrays disagree in length (positions, velocities, radii)");
+  require_equal_sizes();
   // The sub-ulp parts must be sub-ulp: a few ulp(L) at most (Newton writes |.| <= ulp/2;
   // a fold can leave up to ulp(L)). Anything larger is a corrupt or hand-made file whose
   // rounded and precise geometries would disagree.

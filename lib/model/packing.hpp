@@ -52,6 +52,10 @@ struct Packing {
   double solid_volume() const;
   double solid_fraction() const { return solid_volume() / cell.volume(); }
 
+  // Throws InputError "<context>packing arrays disagree in length (N positions, N
+  // velocities, N angular velocities, N radii)" unless the per-grain arrays have one size
+  // (the writers' check; validate() makes it too).
+  void require_equal_sizes(const std::string& context = "") const;
   // Throws InputError on sizes that disagree, non-positive radii, a cell shorter than
   // two largest diameters, or contact rows out of range.
   void validate() const;
