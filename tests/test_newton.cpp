@@ -18,6 +18,7 @@
 #include "io/native_state.hpp"
 #include "io/state_io.hpp"
 #include "lattice.hpp"
+#include "model/errors.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
 #include "protocol/pressure_cycle.hpp"
@@ -236,6 +237,34 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
     CHECK(missing_from(backbone_contacts(other), backbone_contacts(sym)) == 0);
     CHECK(other.solid_fraction() == test::rel(sym.solid_fraction(), 1e-9));
   }
+}
+
+TEST_CASE("newton: counting contacts above backbone_threshold <N>: the same state where none is weaker") {
+  // mu = 0.3, a 20 % compression of a rattler-rich D state, whose contacts all carry more
+  // than 1e-4 <N>: counting them by the analyses' threshold (1e-4) or counting every
+  // touching one (0) gives the same unknowns and the same iterations, to the bit. The
+  // trace names the grain with the largest residual and its contacts.
+  Packing all = fixture("D-n200-seed9-10kPa.gps");
+  Packing counted = all;
+  NewtonOptions o;
+  o.pressure = 1.2e4;
+  std::vector<std::string> log;
+  o.log = [&](const std::string& line) { log.push_back(line); };
+  const NewtonSummary s0 = NewtonSolver(o).run(all);
+  o.backbone_threshold = 1e-4;
+  const NewtonSummary s1 = NewtonSolver(o).run(counted);
+  INFO(s0.message);
+  CHECK(tight(s0));
+  CHECK(s1.iterations == s0.iterations);
+  CHECK(s1.rattlers == s0.rattlers);
+  CHECK(counted.solid_fraction() == all.solid_fraction());
+  CHECK(std::any_of(log.begin(), log.end(), [](const std::string& l) {
+    return l.find("largest: |F| on grain") != std::string::npos && l.find("contacts") != std::string::npos;
+  }));
+  o.backbone_threshold = 1.0;  // every contact below the mean would be "weak"
+  CHECK_THROWS_WITH_AS(NewtonSolver{o}, doctest::Contains("backbone_threshold"), InputError);
+  o.backbone_threshold = -1e-4;
+  CHECK_THROWS_AS(NewtonSolver{o}, InputError);
 }
 
 TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jump of the residual)") {

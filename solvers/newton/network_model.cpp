@@ -519,6 +519,27 @@ void NetworkModel::status_margins(double& slip_min, double& stick_max) const {
   }
 }
 
+NetworkModel::WorstGrain NetworkModel::worst_grain(bool moment) const {
+  WorstGrain w;
+  const std::vector<Vec3>& load = moment ? moment_ : force_;
+  for (std::size_t k = 0; k < load.size(); ++k) {
+    const double r = load[k].cwiseAbs().maxCoeff();
+    if (r > w.residual) {
+      w.residual = r;
+      w.grain = static_cast<int>(k);
+    }
+  }
+  if (w.grain < 0) return w;
+  w.unknown = active_[w.grain] != 0;
+  for (int q = adj_start_[w.grain]; q < adj_start_[w.grain + 1]; ++q) {
+    const int c = adj_[q];
+    if (!state_[c].touching) continue;
+    ++w.contacts;
+    if (state_[c].sliding) ++w.sliding;
+  }
+  return w;
+}
+
 void NetworkModel::commit(Packing& p) {
   p.contacts.clear();
   for (std::size_t c = 0; c < list_.size(); ++c) {

@@ -134,6 +134,17 @@ class NetworkModel {
   // Over the last evaluate(): min |T_tr| / (mu N) of slip contacts, max of stick ones.
   void status_margins(double& slip_min, double& stick_max) const;
 
+  // The grain with the largest force (or, `moment`, moment) residual component in the last
+  // evaluate(), for the trace: where a stalled run is stuck. Contacts: touching ones;
+  // sliding: of them, on the slip branch; -1 grain when there is none.
+  struct WorstGrain {
+    int grain = -1;
+    double residual = 0.0;  // largest component, N (force) or N m (moment)
+    int contacts = 0, sliding = 0;
+    bool unknown = false;   // an active grain (false: a rattler, or pinned out)
+  };
+  WorstGrain worst_grain(bool moment) const;
+
   // Writes the history of the current state into packing.contacts (rows sorted by
   // (i, j)), zeroes velocities and the strain rate, folds positions into the cell.
   void commit(Packing& packing);

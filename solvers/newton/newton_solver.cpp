@@ -28,6 +28,7 @@ void NewtonOptions::validate() const {
   require_range("skin", skin, 0.0, 1.0 + 1e-12, false);
   require_range("rattler_margin", rattler_margin, 0.0, 1.0 + 1e-12, false);
   require_range("rattler_load", rattler_load, 0.0, 1e300, true);
+  require_range("backbone_threshold", backbone_threshold, 0.0, 1.0, true);
 }
 
 NewtonSolver::NewtonSolver(NewtonOptions options) : opt_(std::move(options)) {
@@ -108,7 +109,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
   auto update_active = [&]() {
     const ContactForces cf = model.contact_forces();
     BackboneOptions bo;
-    bo.relative_threshold = 0.0;
+    bo.relative_threshold = opt_.backbone_threshold;
     const Backbone bb = find_backbone(cf, n, mu, bo);
     active.assign(n, 0);
     degree.assign(n, 0);
@@ -232,6 +233,20 @@ NewtonSummary NewtonSolver::run(Packing& p) {
                       rep.stress_error, model.touching(), model.sliding(), slip_min, stick_max,
                       sum.rattlers, model.dofs());
         opt_.log(line);
+        // Where the largest residuals sit: a stall on a grain with few contacts, all sliding,
+        // is a soft mode (its slip has no stiffness), one on a well-held grain is not
+        // (docs/solvers.md, "Known limits").
+        auto where = [&](const char* what, bool moment) {
+          const NetworkModel::WorstGrain w = model.worst_grain(moment);
+          if (w.grain < 0) return std::string();
+          char b[120];
+          std::snprintf(b, sizeof b, "%s grain %d (%d contacts, %d sliding%s)", what, w.grain,
+                        w.contacts, w.sliding, w.unknown ? "" : ", not an unknown");
+          return std::string(b);
+        };
+        std::string at = "  largest: " + where("|F| on", false);
+        if (frictional) at += ", " + where("|M| on", true);
+        opt_.log(at);
       }
       if (done) break;
       if (start_residual < 0.0) start_residual = rep.max_force_residual;

@@ -10,9 +10,10 @@
 //     Newton iterations with the stick/slip statuses fixed; statuses are then updated by
 //     return mapping and the increment continued until they are consistent (mu > 0);
 //   - rattlers: grains outside the backbone (find_backbone, every touching contact
-//     counted) are no unknowns; they are moved just out of contact (they carry no force,
-//     Phi and the backbone are unchanged); the backbone is recomputed whenever the
-//     contact set changes (contacts open and close during the iterations);
+//     counted, or those above backbone_threshold <N>) are no unknowns; they are moved just
+//     out of contact (they carry no force, Phi and the backbone are unchanged); the
+//     backbone is recomputed whenever the contact set changes (contacts open and close
+//     during the iterations);
 //   - rigid-body modes: the translations are removed by fixing the displacement of one
 //     backbone grain (the net internal force vanishes identically, so its balance
 //     follows from the others'); the cell has no rotation (diagonal cell);
@@ -115,6 +116,19 @@ struct NewtonOptions {
   // can bear a full load, and freeing it threw ~5 P a^2 onto its neighbours (A0,
   // n = 4000). Such a grain stays an unknown. Range [0, 1e300) (large: free them all).
   double rattler_load = 1e-2;
+  // The backbone (hence the unknowns) counts a contact when its normal force exceeds this
+  // fraction of the mean <N> (BackboneOptions::relative_threshold); grains below it on
+  // every contact are rattlers, moved out of contact. 0 (the default) counts every
+  // touching contact; the analyses' z* and x0 use 1e-4. Measured with 1e-4 (docs/
+  // performance.md, "Soft modes of the frictional Newton"): a grain wedged between two neighbours, both
+  // contacts sliding at the Coulomb limit with N ~ 3e-5 <N>, has no stiffness along its
+  // slip, and Newton crawled on it at |F| ~ 1e-6 ... 7e-9 P a^2 for 60 iterations; as a
+  // rattler the same start converged in 10, and whole mu = 0.3 cycles took 5-25 % less.
+  // But a wedged or caged weak grain is not always freed by free_grain's push (it then
+  // keeps its contacts as a non-unknown), and two low-pressure levels of the n = 4000 A
+  // cycle then kept DEM's 1e-4; made an unknown instead, it is so soft that D at
+  // 31.6 kPa failed its last attempt. Range [0, 1).
+  double backbone_threshold = 0.0;
   // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
   std::function<void(const std::string&)> log;
   // Stops when this returns true (checked once per iteration).

@@ -102,6 +102,12 @@ Command add_relax(CLI::App& app) {
             return x == 0.0 || x > 1.0 ? std::string() : std::string("must be 0 or greater than 1");
           },
           "0 or > 1"));
+  sub->add_option("--newton-backbone-threshold", args->relax.newton.backbone_threshold,
+                  "Newton: a contact counts for the backbone (the grains that are unknowns) when its "
+                  "normal force exceeds this fraction of the mean (the analyses' z* and x0 use "
+                  "1e-4); grains below it on every contact are rattlers, moved out of contact. 0: "
+                  "every touching contact counts (see docs/solvers.md)")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.999));
   sub->add_option("--increments-per-decade", args->relax.newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
