@@ -121,7 +121,7 @@ struct NewtonOptions {
   // every contact are rattlers, moved out of contact. 0 (the default) counts every
   // touching contact; the analyses' z* and x0 use 1e-4. Measured with 1e-4 (docs/
   // performance.md, "Soft modes of the frictional Newton"): a grain wedged between two neighbours, both
-  // contacts sliding at the Coulomb limit with N ~ 3e-5 <N>, has no stiffness along its
+  // contacts sliding at the Coulomb limit with N ~ 2.5e-5 <N>, has no stiffness along its
   // slip, and Newton crawled on it at |F| ~ 1e-6 ... 7e-9 P a^2 for 60 iterations; as a
   // rattler the same start converged in 10, and whole mu = 0.3 cycles took 5-25 % less.
   // But a wedged or caged weak grain is not always freed by free_grain's push (it then
