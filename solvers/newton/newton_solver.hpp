@@ -124,10 +124,9 @@ struct NewtonOptions {
   // contacts sliding at the Coulomb limit with N ~ 2.5e-5 <N>, has no stiffness along its
   // slip, and Newton crawled on it at |F| ~ 1e-6 ... 7e-9 P a^2 for 60 iterations; as a
   // rattler the same start converged in 10, and whole mu = 0.3 cycles took 5-25 % less.
-  // But a wedged or caged weak grain is not always freed by free_grain's push (it then
-  // keeps its contacts as a non-unknown), and two low-pressure levels of the n = 4000 A
-  // cycle then kept DEM's 1e-4; made an unknown instead, it is so soft that D at
-  // 31.6 kPa failed its last attempt. Range [0, 1).
+  // But two low-pressure levels of the n = 4000 A cycle then kept DEM's 1e-4 (stalls on
+  // grains whose contacts all slide; not understood yet), also when wedged grains are
+  // freed sideways. Range [0, 1).
   double backbone_threshold = 0.0;
   // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
   std::function<void(const std::string&)> log;
