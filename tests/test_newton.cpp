@@ -267,11 +267,53 @@ TEST_CASE("newton: counting contacts above backbone_threshold <N>: the same stat
   CHECK_THROWS_AS(NewtonSolver{o}, InputError);
 }
 
+TEST_CASE("newton: a weak grain that cannot be moved out of contact stays where it was, an unknown") {
+  // An FCC lattice (32 grains, overlaps 5e-7 m) with a guest in the octahedral hole at
+  // 0.75 A (1, 1, 1), larger than the hole by 5e-10 m: six contacts at N ~ 2e-5 <N>, and
+  // no position out of contact. Counted by backbone_threshold = 1e-4 it is a rattler, but
+  // freeing fails: it must keep its place and its six contacts and be balanced as an
+  // unknown (left pushed into its cage, its unbalanced load stalled Newton at 5e-8).
+  Packing p = test::fcc_lattice(2, 1e-3, 0.9995e-3);
+  const double A = 0.9995e-3 * std::sqrt(2.0);
+  const int g = p.size();
+  const std::vector<Vec3> x = p.position;
+  const std::vector<double> r = p.radius;
+  p.resize(g + 1);  // zeroes every array
+  for (int k = 0; k < g; ++k) {
+    p.position[k] = x[k];
+    p.radius[k] = r[k];
+  }
+  p.radius[g] = 0.5 * A - 0.5e-3 + 5e-10;
+  p.position[g] = 0.75 * A * Vec3::Ones() + Vec3(2e-10, 0.0, 0.0);  // off centre
+  p.material.friction = 0.3;
+  auto touching = [&] {
+    const ContactForces f = compute_static_forces(p);
+    int c = 0;
+    for (std::size_t q = 0; q < f.size(); ++q) c += f.i[q] == g || f.j[q] == g;
+    return c;
+  };
+  REQUIRE(touching() == 6);
+  const Vec3 start = p.position[g];
+  NewtonOptions o;
+  o.pressure = mean_stress(p);
+  o.backbone_threshold = 1e-4;
+  const NewtonSummary s = NewtonSolver(o).run(p);
+  INFO(s.message);
+  CHECK(tight(s));
+  CHECK(s.rattlers == 0);
+  CHECK(touching() == 6);
+  // Balanced by Newton where it was (its neighbours move too), not pushed around its cage.
+  CHECK((p.cell.minimum_image(p.position[g] - start)).norm() < 1e-9);
+}
+
 TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jump of the residual)") {
   // A DEM state at eps_F = 1e-2 after a sqrt(10) step (mu = 0): some grains the backbone
-  // count calls rattlers still bear a load on nearly coplanar contacts. Freeing them
-  // (rattler_load = inf, the old rule) throws their load onto the neighbours; keeping them
-  // starts Newton from the residual DEM left.
+  // count calls rattlers still bear a load on nearly coplanar contacts. Keeping them
+  // (rattler_load) starts Newton from the residual DEM left. Trying to free them all
+  // (rattler_load = inf, the old rule) once threw ~10x that residual onto their
+  // neighbours; the push cannot move them out of contact, and free_grain used to leave
+  // them where it had pushed them, into other grains. It now puts them back (and Newton
+  // keeps them as unknowns), so that rule starts from DEM's residual too.
   Packing start = prepared(Protocol::A, 500, 1e4);
   start.material.friction = 0.0;
   DemOptions d;
@@ -300,7 +342,7 @@ TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jum
   // (Rattlers with small loads are still freed: their load, < 1 % of the mean force,
   // stays within the residual's order.)
   CHECK(first_residual(1e-2) < 1.5 * dem_residual);
-  CHECK(first_residual(1e200) > 10.0 * dem_residual);
+  CHECK(first_residual(1e200) < 1.5 * dem_residual);
 }
 
 TEST_CASE("newton: a decompression step P / sqrt(10) from a high pressure opens contacts") {

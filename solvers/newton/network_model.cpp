@@ -453,6 +453,10 @@ void NetworkModel::restore(Packing& p, const Snapshot& s) {
 
 bool NetworkModel::free_grain(Packing& p, int k, double margin) {
   rebuild_if_needed(p);
+  // Where it was: a grain the push cannot free (caged, or pushed into other neighbours)
+  // goes back there, with the contacts it had.
+  const Vec3 x0 = p.position[k];
+  const Vec3 x0_fine = p.has_fine_positions() ? p.position_fine[k] : Vec3(Vec3::Zero());
   for (int iter = 0; iter < 100; ++iter) {
     Vec3 move = Vec3::Zero();
     bool touching = false;
@@ -472,6 +476,8 @@ bool NetworkModel::free_grain(Packing& p, int k, double margin) {
     else
       p.position[k] += move;
   }
+  p.position[k] = x0;
+  if (p.has_fine_positions()) p.position_fine[k] = x0_fine;
   return false;
 }
 

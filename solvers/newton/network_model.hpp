@@ -125,7 +125,8 @@ class NetworkModel {
   void restore(Packing& packing, const Snapshot& s);
 
   // Moves grain k, which must not be active, out of contact with its neighbours (a
-  // rattler carries no force). Returns false if it could not be freed.
+  // rattler carries no force). Returns false, with the grain where it was, if it could
+  // not be freed.
   bool free_grain(Packing& packing, int k, double margin);
 
   // Return mapping between passes: stick -> slip where |T_tr| > mu N, slip -> stick where

@@ -111,6 +111,16 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     BackboneOptions bo;
     bo.relative_threshold = opt_.backbone_threshold;
     const Backbone bb = find_backbone(cf, n, mu, bo);
+    // With a threshold, the backbone of every touching contact too: a grain that only the
+    // threshold's cascade makes a rattler (its weak contacts left out, its neighbours then
+    // too few) may still carry up to rattler_load <N>; freeing it would throw that load on
+    // its neighbours. It is freed only if it is weak itself.
+    Backbone every;
+    if (opt_.backbone_threshold > 0.0) {
+      BackboneOptions all = bo;
+      all.relative_threshold = 0.0;
+      every = find_backbone(cf, n, mu, all);
+    }
     active.assign(n, 0);
     degree.assign(n, 0);
     load.assign(n, 0.0);
@@ -127,7 +137,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     int loaded = 0;
     for (int k = 0; k < n; ++k) {
       active[k] = !bb.is_rattler[k];
-      if (!active[k] && load[k] > opt_.rattler_load * mean_force) {
+      const bool weak_only = opt_.backbone_threshold > 0.0 && !every.is_rattler[k];
+      const double free_limit = weak_only ? opt_.backbone_threshold : opt_.rattler_load;
+      if (!active[k] && load[k] > free_limit * mean_force) {
         active[k] = 1;  // a loaded "rattler": kept as an unknown (see rattler_load)
         ++loaded;
       }
@@ -137,8 +149,14 @@ NewtonSummary NewtonSolver::run(Packing& p) {
     const double margin = opt_.rattler_margin * std::max(model.mean_overlap(), 1e-12 * a);
     for (int k = 0; k < n; ++k)
       if (!active[k] && degree[k] > 0) {
-        model.free_grain(p, k, margin);
-        moved = true;
+        // One that cannot be moved out of contact (caged) stays an unknown: nothing else
+        // would balance its contacts.
+        if (model.free_grain(p, k, margin)) {
+          moved = true;
+        } else {
+          active[k] = 1;
+          ++loaded;
+        }
       }
     sum.rattlers = bb.n_rattlers - loaded;
     if (active == model.active()) return moved;

@@ -114,19 +114,20 @@ struct NewtonOptions {
   // if none of its contacts carries more than this fraction of the mean normal force:
   // far from equilibrium (a DEM state at 1e-2) a grain on three nearly coplanar contacts
   // can bear a full load, and freeing it threw ~5 P a^2 onto its neighbours (A0,
-  // n = 4000). Such a grain stays an unknown. Range [0, 1e300) (large: free them all).
+  // n = 4000). Such a grain stays an unknown. (That load came from the grains free_grain
+  // could not move out of contact and left pushed into others; it now puts them back,
+  // as unknowns: tests/test_newton.cpp.) Range [0, 1e300) (large: free them all).
   double rattler_load = 1e-2;
   // The backbone (hence the unknowns) counts a contact when its normal force exceeds this
   // fraction of the mean <N> (BackboneOptions::relative_threshold); grains below it on
-  // every contact are rattlers, moved out of contact. 0 (the default) counts every
-  // touching contact; the analyses' z* and x0 use 1e-4. Measured with 1e-4 (docs/
-  // performance.md, "Soft modes of the frictional Newton"): a grain wedged between two neighbours, both
-  // contacts sliding at the Coulomb limit with N ~ 2.5e-5 <N>, has no stiffness along its
-  // slip, and Newton crawled on it at |F| ~ 1e-6 ... 7e-9 P a^2 for 60 iterations; as a
-  // rattler the same start converged in 10, and whole mu = 0.3 cycles took 5-25 % less.
-  // But two low-pressure levels of the n = 4000 A cycle then kept DEM's 1e-4 (stalls on
-  // grains whose contacts all slide; not understood yet), also when wedged grains are
-  // freed sideways. Range [0, 1).
+  // every contact are rattlers, moved out of contact (a grain only the threshold's cascade
+  // makes a rattler is freed only if it is as weak). 0 (the default) counts every touching
+  // contact; the analyses' z* and x0 use 1e-4. With 1e-4 a grain wedged between two
+  // neighbours, both contacts sliding at the Coulomb limit with N ~ 2.5e-5 <N>, is a
+  // rattler: Newton had crawled on it for 60 iterations (A, n = 4000, 100 kPa on
+  // unloading) and converges in 10. Over whole mu = 0.3 cycles (six D seeds at n = 1000,
+  // A at 1000 and 4000) 1e-4 was no better than 0 once free_grain put back the grains it
+  // cannot free (docs/performance.md, "Soft modes of the frictional Newton"). Range [0, 1).
   double backbone_threshold = 0.0;
   // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
   std::function<void(const std::string&)> log;
