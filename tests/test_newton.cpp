@@ -239,11 +239,12 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   }
 }
 
-TEST_CASE("newton: counting contacts above backbone_threshold <N>: the same state where none is weaker") {
-  // mu = 0.3, a 20 % compression of a rattler-rich D state, whose contacts all carry more
-  // than 1e-4 <N>: counting them by the analyses' threshold (1e-4) or counting every
-  // touching one (0) gives the same unknowns and the same iterations, to the bit. The
-  // trace names the grain with the largest residual and its contacts.
+TEST_CASE("newton: counting contacts above backbone_threshold <N> frees no grain that carries load") {
+  // mu = 0.3, a 20 % compression of a rattler-rich D state: counting contacts by the
+  // analyses' threshold (1e-4 <N>) or counting every touching one (0) must give the same
+  // unknowns, rattlers and iterations, to the bit, where no grain rests on weak contacts
+  // only (a threshold that freed loaded grains would change them). The trace names the
+  // grain with the largest residual and its contacts.
   Packing all = fixture("D-n200-seed9-10kPa.gps");
   Packing counted = all;
   NewtonOptions o;
@@ -275,16 +276,11 @@ TEST_CASE("newton: a weak grain that cannot be moved out of contact stays where 
   // unknown (left pushed into its cage, its unbalanced load stalled Newton at 5e-8).
   Packing p = test::fcc_lattice(2, 1e-3, 0.9995e-3);
   const double A = 0.9995e-3 * std::sqrt(2.0);
-  const int g = p.size();
-  const std::vector<Vec3> x = p.position;
-  const std::vector<double> r = p.radius;
-  p.resize(g + 1);  // zeroes every array
-  for (int k = 0; k < g; ++k) {
-    p.position[k] = x[k];
-    p.radius[k] = r[k];
-  }
-  p.radius[g] = 0.5 * A - 0.5e-3 + 5e-10;
-  p.position[g] = 0.75 * A * Vec3::Ones() + Vec3(2e-10, 0.0, 0.0);  // off centre
+  const int g = p.size();  // the guest
+  p.position.push_back(0.75 * A * Vec3::Ones() + Vec3(2e-10, 0.0, 0.0));  // off centre
+  p.radius.push_back(0.5 * A - 0.5e-3 + 5e-10);
+  p.velocity.push_back(Vec3::Zero());
+  p.angular_velocity.push_back(Vec3::Zero());
   p.material.friction = 0.3;
   auto touching = [&] {
     const ContactForces f = compute_static_forces(p);

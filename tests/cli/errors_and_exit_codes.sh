@@ -46,6 +46,13 @@ for bad in 0.5 abc; do
   [ $? -ne 0 ] || fail "--newton-divergence $bad must be refused"
   grep -q -- "--newton-divergence" "$tmp/err.txt" || fail "error must name --newton-divergence, got: $(cat "$tmp/err.txt")"
 done
+# --newton-backbone-threshold: a fraction of the mean normal force in [0, 1).
+for bad in 1 -1e-4; do
+  "$gp" relax "$tmp/s.gps" --pressure 1e4 --newton-backbone-threshold "$bad" -o "$tmp/x.gps" 2> "$tmp/err.txt"
+  [ $? -ne 0 ] || fail "--newton-backbone-threshold $bad must be refused"
+  grep -q -- "--newton-backbone-threshold" "$tmp/err.txt" \
+    || fail "error must name --newton-backbone-threshold, got: $(cat "$tmp/err.txt")"
+done
 "$gp" relax "$tmp/s.gps" --pressure 1e4 --max-steps 10 --newton-divergence 0 --preconditioner completed \
   -o "$tmp/x.gps" --quiet > /dev/null 2> "$tmp/err.txt"
 [ $? -eq 3 ] || fail "--newton-divergence 0 --preconditioner completed must be accepted: $(cat "$tmp/err.txt")"
