@@ -299,5 +299,33 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   CycleRunOptions fixed = ro;
   fixed.cycle.carry_switch_tolerance = false;
   CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("carry_switch_tol"), InputError);
+  // The quasistatic options are parameters of an auto cycle: another Newton target is
+  // another run, refused; a directory from before they were recorded resumes with their
+  // defaults.
+  CycleRunOptions tighter = ro;
+  tighter.cycle.newton.tol_force = 1e-12;
+  CHECK_THROWS_WITH_AS(run_cycle(tighter), doctest::Contains("newton_tol"), InputError);
+  {
+    nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
+    for (const char* key : {"newton_tol", "switch_tol_force", "preconditioner", "increments_per_decade"}) {
+      CHECK_MESSAGE(s["parameters"].contains(key), key);
+      s["parameters"].erase(key);
+    }
+    std::ofstream(run / "summary.json") << s.dump(2);
+  }
+  CHECK(run_cycle(ro).levels_resumed == 5);
+  CHECK_THROWS_WITH_AS(run_cycle(tighter), doctest::Contains("newton_tol"), InputError);
+
+  // And they reach every level: level 0 with auto's DEM stage at 3e-3 and a Newton trace.
+  CycleOptions c = ro.cycle;
+  c.automatic.switch_tol_force = 3e-3;
+  int traced = 0;
+  c.newton.log = [&traced](const std::string&) { ++traced; };
+  Packing p = read_state((dir / "init.gps").string());
+  const LevelOutcome level0 = run_level(p, cycle_levels(1e4, 1e5, c.factor)[0], c);
+  CHECK(level0.summary.equilibrium());
+  CHECK_MESSAGE(level0.summary.message.find("to eps_F = 0.003 ") != std::string::npos,
+                level0.summary.message);
+  CHECK(traced > 0);
   fs::remove_all(dir);
 }

@@ -523,24 +523,28 @@ TEST_CASE("cycle: a level's auto starts at the switch tolerance carried from the
   CHECK(fresh.summary.message.find("to eps_F = 0.01") != std::string::npos);
 }
 
-TEST_CASE("newton: a residual that grows tenfold ends the attempt as not settled") {
+TEST_CASE("newton: a residual that grows past divergence_ratio times its start ends the attempt as not settled") {
   // D, n = 150 (seed 4), sqrt(10) decompression from the prepared state, Newton alone:
-  // contacts open and the network rearranges; the residual climbs from 0.80 to 1.24 P a^2
-  // at the fifth iteration. divergence_ratio 1.5 says "not settled" there; the default
-  // (10) lets it go on to the other limits.
+  // contacts open and the network rearranges; the residual climbs from 0.80 to 1.1-1.24
+  // P a^2 within 5-7 iterations (where exactly depends on the BLAS kernels' round-off:
+  // OpenBLAS's Haswell and Zen kernels part there). divergence_ratio 1.3 says "not
+  // settled" then; the default (10) lets it go on to the other limits. The settle rule
+  // is pushed back to 20 iterations so that only the growth rule can end it early.
   Packing p = fixture("D-n150-seed4-10kPa.gps");
   NewtonOptions o;
   o.pressure = 1e4 / std::sqrt(10.0);
+  o.settle_iterations = 20;
   Packing q = p;
   const NewtonSummary loose = NewtonSolver(o).run(q);
   q = p;
-  o.divergence_ratio = 1.5;
+  o.divergence_ratio = 1.3;
   const NewtonSummary strict = NewtonSolver(o).run(q);
   INFO(loose.message);
   INFO(strict.message);
   CHECK_FALSE(strict.equilibrium());
   CHECK(strict.not_settled);
   CHECK(strict.message.find("not settled") != std::string::npos);
-  CHECK(strict.iterations <= 5);
+  CHECK(strict.iterations < o.settle_iterations);
+  CHECK(strict.residual.max_force_residual > 1.3 * 0.80);
   CHECK(loose.iterations > strict.iterations);
 }

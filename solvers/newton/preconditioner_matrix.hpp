@@ -12,8 +12,14 @@
 //   Completed:  K~ plus (mu/2)^2 K_N t^ t^T on each sliding contact's relative displacement,
 //               so that its symmetric part is K_N (n + (mu/2) t^)(n + (mu/2) t^)^T >= 0:
 //               the least stiffness along t^ that makes the block positive semidefinite.
+#include <string>
+
 namespace granpack {
 
 enum class PreconditionerMatrix { Stiffness, SlipFree, Completed };
+
+// The command-line names: "sym", "slip-free", "completed".
+PreconditionerMatrix preconditioner_from_string(const std::string& s);  // throws InputError
+std::string to_string(PreconditionerMatrix m);
 
 }  // namespace granpack

@@ -10,6 +10,7 @@
 
 #include "model/errors.hpp"
 #include "newton/huge_page_allocator.hpp"
+#include "newton/preconditioner_matrix.hpp"
 #include "newton/single_precision_factor.hpp"
 
 #ifdef GRANPACK_HAVE_SUITESPARSE
@@ -30,6 +31,22 @@ LinearSolverKind linear_solver_from_string(const std::string& s) {
   if (s == "eigen-lu") return LinearSolverKind::EigenLu;
   throw InputError("linear_solver = '" + s +
                    "': must be one of auto, cholmod, umfpack, eigen-ldlt, eigen-lu");
+}
+
+PreconditionerMatrix preconditioner_from_string(const std::string& s) {
+  if (s == "slip-free") return PreconditionerMatrix::SlipFree;
+  if (s == "sym") return PreconditionerMatrix::Stiffness;
+  if (s == "completed") return PreconditionerMatrix::Completed;
+  throw InputError("preconditioner = '" + s + "': must be one of slip-free, sym, completed");
+}
+
+std::string to_string(PreconditionerMatrix m) {
+  switch (m) {
+    case PreconditionerMatrix::SlipFree: return "slip-free";
+    case PreconditionerMatrix::Stiffness: return "sym";
+    case PreconditionerMatrix::Completed: return "completed";
+  }
+  return "?";
 }
 
 std::string to_string(LinearSolverKind k) {

@@ -102,26 +102,59 @@ std::string file_digest(const std::string& path) {
   return hex;
 }
 
+namespace {
+
+// The quasistatic back-ends' options that the command line sets (docs/cli.md) and that
+// change the result, as the cycle's parameters record them (budgets such as
+// MinimizeOptions::max_seconds may change on a resume, as the step budget may).
+nlohmann::json quasistatic_parameters(const NewtonOptions& n, const AutoOptions& a,
+                                      const MinimizeOptions& m) {
+  return {{"newton_tol", n.tol_force},
+          {"linear_solver", to_string(n.linear_solver)},
+          {"preconditioner", to_string(n.preconditioner)},
+          {"preconditioner_refresh", n.refresh_krylov_iterations},
+          {"single_precision_preconditioner", n.single_precision_preconditioner},
+          {"inexact", n.inexact},
+          {"reuse_factors", n.reuse_factors},
+          {"newton_unsettled", n.allow_unsettled_start},
+          {"newton_divergence", n.divergence_ratio},
+          {"newton_backbone_threshold", n.backbone_threshold},
+          {"increments_per_decade", n.increments_per_decade},
+          {"switch_tol_force", a.switch_tol_force},
+          {"switch_tol_energy", a.switch_tol_energy},
+          {"auto_attempt_iterations", a.attempt_iterations},
+          {"auto_minimizer_tol", a.minimizer_tol},
+          {"auto_minimizer_first", a.minimizer_first},
+          {"minimizer_tol", m.tol_force}};
+}
+
+}  // namespace
+
 nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
   const DemOptions& d = o.dem;
-  return {{"input_digest", digest},
-          {"p0", p0},
-          {"pmax", o.max_pressure},
-          {"factor", o.factor},
-          {"imax_up", o.inertia_up},
-          {"imax_down", o.inertia_down},
-          {"mu", o.friction},
-          {"solver", to_string(o.solver)},
-          {"tol_force", d.criteria.tol_force},
-          {"tol_energy", d.criteria.tol_energy},
-          {"dt_fraction", d.time_step_fraction},
-          {"skin", d.skin},
-          {"cell_mass", d.cell_mass_factor},
-          {"cell_damping", d.cell_damping},
-          {"check_interval", d.check_interval},
-          {"quench_free_grains", d.quench_free_grains},
-          // Only auto reads it: DEM directories resume whatever the flag.
-          {"carry_switch_tol", o.solver != SolverKind::Auto || o.carry_switch_tolerance}};
+  // DEM reads none of the quasistatic options: its directories resume whatever they are.
+  const bool quasistatic = o.solver != SolverKind::Dem;
+  nlohmann::json p = quasistatic ? quasistatic_parameters(o.newton, o.automatic, o.minimize)
+                                 : quasistatic_parameters({}, {}, {});
+  p.update({{"input_digest", digest},
+             {"p0", p0},
+             {"pmax", o.max_pressure},
+             {"factor", o.factor},
+             {"imax_up", o.inertia_up},
+             {"imax_down", o.inertia_down},
+             {"mu", o.friction},
+             {"solver", to_string(o.solver)},
+             {"tol_force", d.criteria.tol_force},
+             {"tol_energy", d.criteria.tol_energy},
+             {"dt_fraction", d.time_step_fraction},
+             {"skin", d.skin},
+             {"cell_mass", d.cell_mass_factor},
+             {"cell_damping", d.cell_damping},
+             {"check_interval", d.check_interval},
+             {"quench_free_grains", d.quench_free_grains},
+             // Only auto reads it: DEM directories resume whatever the flag.
+             {"carry_switch_tol", o.solver != SolverKind::Auto || o.carry_switch_tolerance}});
+  return p;
 }
 
 std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path) {
@@ -173,7 +206,8 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
     std::string diff;
     // Parameters added since a directory was started take their default there.
-    const nlohmann::json added = {{"carry_switch_tol", true}};
+    nlohmann::json added = quasistatic_parameters({}, {}, {});
+    added["carry_switch_tol"] = true;
     for (auto it = params.begin(); it != params.end(); ++it) {
       const bool same = was.contains(it.key()) ? was[it.key()] == it.value()
                                                : added.contains(it.key()) && added[it.key()] == it.value();
@@ -318,9 +352,8 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     write_state(packing, state.string());
     fs::remove(states / state_name(k, "-unfinished"), ec);
     carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
-    const AutoOptions automatic;
-    carried.push_back(next_switch_tolerance(out.summary, automatic.switch_tol_force,
-                                            o.dem.criteria.tol_force, automatic.retry_factor));
+    carried.push_back(next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
+                                            o.dem.criteria.tol_force, o.automatic.retry_factor));
     write_summary("running", "");
     lines.push_back(format_cycle_row(out.row));
     row_objects.push_back(fields_json(split_csv(lines.back())));

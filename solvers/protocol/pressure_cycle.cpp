@@ -48,9 +48,21 @@ void CycleOptions::validate() const {
   require_range("imax_up", inertia_up, 0.0, 1.0, false);
   require_range("imax_down", inertia_down, 0.0, 1.0, false);
   require_range("mu", friction, 0.0, INFINITY, true);
-  DemOptions d = dem;
-  d.pressure = max_pressure;  // set per level; any valid value checks the rest
-  d.validate();
+  // The pressure is set per level; any valid level checks the rest.
+  level_relax_options(*this, {0, Branch::Up, max_pressure}).validate();
+}
+
+RelaxOptions level_relax_options(const CycleOptions& o, const CycleLevel& level) {
+  RelaxOptions ro;
+  ro.solver = o.solver;
+  ro.dem = o.dem;
+  ro.dem.pressure = level.pressure;
+  ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
+  ro.dem.cell_control = CellControl::Stress;
+  ro.newton = o.newton;
+  ro.automatic = o.automatic;
+  ro.minimize = o.minimize;
+  return ro;
 }
 
 CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSummary& summary,
@@ -88,13 +100,7 @@ LevelOutcome run_level(Packing& packing, const CycleLevel& level, const CycleOpt
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
   packing.material.friction = o.friction;
-  RelaxOptions ro;
-  ro.solver = o.solver;
-  ro.dem = o.dem;
-  ro.dem.pressure = level.pressure;
-  ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
-  ro.dem.cell_control = CellControl::Stress;
-  ro.newton.log = o.newton_log;
+  RelaxOptions ro = level_relax_options(o, level);
   if (switch_tol_force > 0.0) {
     const double scale = switch_tol_force / ro.automatic.switch_tol_force;
     ro.automatic.switch_tol_force = switch_tol_force;

@@ -60,10 +60,20 @@ struct CycleOptions {
   // Criteria, step budget, time step, cell parameters, progress and interrupt hooks;
   // pressure, inertia_max and cell_control are set per level.
   DemOptions dem;
-  // Trace of every Newton iteration of every level (NewtonOptions::log); empty: none.
-  std::function<void(const std::string&)> newton_log;
+  // The quasistatic back-ends of every level, as for `relax` (relax/relaxer.hpp): Newton's
+  // target and tuning (its `log` traces every iteration of every level), auto's switch
+  // tolerance and attempts, the minimisers (mu = 0). Their pressure and interrupt hook
+  // come from `dem` per level; with carry_switch_tolerance the first level of a branch
+  // starts at automatic.switch_tol_force and the later ones carry theirs.
+  NewtonOptions newton;
+  AutoOptions automatic;
+  MinimizeOptions minimize;
   void validate() const;  // throws InputError
 };
+
+// The options relax() gets for `level` of a cycle run with `options`: the back-end
+// options above, dem with the level's pressure, inertia bound and stress control.
+RelaxOptions level_relax_options(const CycleOptions& options, const CycleLevel& level);
 
 // One row of the cycle table (docs/cycle.md). pressure and kappa are the level's target
 // P and (E~/P)^(2/3); the rest is measured on the equilibrated state.

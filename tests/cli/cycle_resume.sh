@@ -78,4 +78,20 @@ diff <(table "$T/full/cycle.csv") <(table "$T/cut/cycle.csv") > /dev/null || fai
 grep -q "^newton inc 1/1 it 0: |F| " "$T/auto-log.err" || fail "--newton-log: no Newton trace"
 diff <(table "$T/auto/cycle.csv") <(table "$T/auto-log/cycle.csv") > /dev/null \
   || fail "--newton-log changed the table"
+# relax's Newton and auto options work on cycle too, are recorded in summary.json, and an
+# auto directory resumed with another value is refused, the option named.
+grep -q '"newton_tol": 1e-10' "$T/auto/summary.json" || fail "summary.json: newton_tol not recorded"
+rc=0
+"$GP" cycle "$T/init.gps" --pmax 1e5 --solver auto --newton-tol 1e-8 --out "$T/auto" -q \
+  > /dev/null 2> "$T/auto-refused.err" || rc=$?
+[ "$rc" -eq 1 ] || fail "other --newton-tol: exit $rc, expected 1"
+grep -q "newton_tol" "$T/auto-refused.err" || fail "refusal does not name newton_tol: $(cat "$T/auto-refused.err")"
+"$GP" cycle "$T/init.gps" --pmax 1e5 --solver auto --switch-tol 1e-3 --newton-tol 1e-8 \
+  --out "$T/auto-tol" > /dev/null 2> "$T/auto-tol.err"
+grep -q '"switch_tol_force": 0.001' "$T/auto-tol/summary.json" || fail "summary.json: switch_tol_force not recorded"
+grep -q "auto: DEM [0-9]* steps to eps_F = 0.001 " "$T/auto-tol.err" \
+  || fail "--switch-tol did not reach the first level: $(head -3 "$T/auto-tol.err")"
+# A DEM directory resumes whatever the quasistatic options.
+"$GP" "${CYCLE[@]}" --newton-tol 1e-8 --switch-tol 1e-3 --out "$T/full" > "$T/dem-again.out"
+grep -q "(5 resumed)" "$T/dem-again.out" || fail "DEM resume with Newton options: $(cat "$T/dem-again.out")"
 echo "cycle_resume: ok"

@@ -12,7 +12,7 @@ for n in ${SIZES:-1000 4000}; do
   for proto in A D; do
     json="$out/prepare-$proto-$n.json"
     /usr/bin/time -f "%U %S" -o "$out/time-$proto-$n.txt" \
-      build/granpack prepare --protocol "$proto" --n "$n" --seed 1 --pressure 1e4 \
+      ${GP:-build/granpack} prepare --protocol "$proto" --n "$n" --seed 1 --pressure 1e4 \
       -o "$out/prepare-$proto-$n.gps" --json --quiet > "$json" || true
     cpu=$(awk '{print $1 + $2}' "$out/time-$proto-$n.txt")
     python3 - "$json" "$proto" "$n" "$cpu" >> "$csv" <<'PY'

@@ -15,6 +15,7 @@ namespace {
 struct CycleArgs {
   std::string solver = "dem";
   bool json = false, quiet = false, newton_log = false;
+  QuasistaticArgs quasistatic;
   CycleRunOptions run;
 };
 }  // namespace
@@ -52,9 +53,10 @@ Command add_cycle(CLI::App& app) {
   sub->add_option("--solver", args->solver,
                   "Back-end of each level's relaxation: dem, newton, auto (DEM then Newton), "
                   "lbfgs or fire (mu = 0 only); see docs/solvers.md")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
   sub->add_flag("!--fixed-switch-tol", c.carry_switch_tolerance,
-                "auto: start every level's DEM stage at the default switch tolerance (1e-2), "
+                "auto: start every level's DEM stage at --switch-tol, "
                 "instead of ten times looser than the one from which the level before on the "
                 "same branch converged by Newton (docs/solvers.md; for comparison)");
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
@@ -62,14 +64,16 @@ Command add_cycle(CLI::App& app) {
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
   sub->add_flag("--newton-log", args->newton_log,
                 "Trace every Newton iteration of every level on stderr (--solver newton or auto)");
+  add_quasistatic_options(sub, c.newton, c.automatic, c.minimize, args->quasistatic);
   add_dem_options(sub, c.dem, 1e-3);
   sub->remove_option(sub->get_option("--imax"));  // --imax-up / --imax-down instead
 
   return [args]() {
     CycleRunOptions run = args->run;
     run.cycle.solver = solver_kind_from_string(args->solver);
+    apply_quasistatic_args(args->quasistatic, run.cycle.newton, run.cycle.minimize);
     if (args->newton_log)
-      run.cycle.newton_log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+      run.cycle.newton.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
     const bool quiet = args->quiet;
     run.on_level_start = [printer, quiet](const CycleLevel& l, int n) {

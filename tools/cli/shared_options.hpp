@@ -5,12 +5,28 @@
 
 #include "analysis/state_report.hpp"
 #include "dem/dem_options.hpp"
+#include "relax/relaxer.hpp"
 
 namespace granpack::cli {
 
 // --tol-force, --tol-energy, --imax, --max-steps, --dt-fraction, --skin, --cell-mass,
 // --cell-damping into `dem` (defaults from the paper).
 void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax);
+
+// The quasistatic back-ends' options of `relax` and `cycle` (docs/cli.md): --newton-tol,
+// --linear-solver, --preconditioner and the other Newton tuning, auto's --switch-tol and
+// attempts, the minimisers' --max-seconds. The two named choices are parsed afterwards
+// (apply_quasistatic_args).
+struct QuasistaticArgs {
+  std::string linear_solver = "auto";
+  std::string preconditioner = "slip-free";
+};
+void add_quasistatic_options(CLI::App* sub, NewtonOptions& newton, AutoOptions& automatic,
+                             MinimizeOptions& minimize, QuasistaticArgs& args);
+// After parsing: the named linear solver and preconditioner into `newton`; the
+// minimisers' target is Newton's (--newton-tol).
+void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
+                            MinimizeOptions& minimize);
 
 // --checkpoint-seconds: how often a long preparation writes its state and record.
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem);
