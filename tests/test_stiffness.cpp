@@ -247,43 +247,56 @@ TEST_CASE("stiffness: the preconditioner matrix follows a pattern change that ke
 TEST_CASE("stiffness: a contact whose overlap halved since the last stiffness gets the secant 2/3 K") {
   // An opening contact (network_model.cpp): Newton's tangent step on N ~ h^(3/2) goes to
   // h/3; the Jacobian of such a contact is scaled by 2/3 (secant N/h), for one evaluation.
-  Packing p = jittered_lattice(0.0, 6);
-  NetworkModel m(p, kPressure, 0.1);
-  m.begin_increment(p);
-  m.evaluate(p, true);
-  const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();
-  p.position[1] += 0.7 * overlap_of(p) * dir;  // the contact opposite dir: h -> ~0.3 h0
-  m.evaluate(p, true);
-  const Eigen::MatrixXd K1 = Eigen::MatrixXd(m.stiffness());
-  m.evaluate(p, true);
-  const Eigen::MatrixXd K2 = Eigen::MatrixXd(m.stiffness());
-  // The one contact of grain 1 with h < h0 / 2: its normal and geometric block.
-  const ContactForces cf = m.contact_forces();
-  Mat3 block = Mat3::Zero();
-  int opening = 0;
-  for (std::size_t c = 0; c < cf.size(); ++c) {
-    if (cf.i[c] != 1 && cf.j[c] != 1) continue;
-    if (cf.overlap[c] > 0.5 * overlap_of(p)) continue;
-    ++opening;
-    const Vec3& n = cf.normal[c];
-    const double h = cf.overlap[c];
-    const double KN = 1.5 * cf.normal_force[c] / h;  // Hertz: dN/dh = (3/2) N / h
-    block += KN * n * n.transpose() - cf.normal_force[c] / (kDiameter - h) * (Mat3::Identity() - n * n.transpose());
+  // Also a contact that closed during the increment (no overlap at its start, h0 = 0):
+  // before 2026-12-20 it kept the tangent, and a grain whose new contacts were opening
+  // again crept out of contact at h/3 per iteration (A, n = 4000, 100 -> 316 kPa: 12
+  // iterations instead of 8).
+  for (const bool closed_during : {false, true}) {
+    CAPTURE(closed_during);
+    Packing p = jittered_lattice(0.0, 6);
+    NetworkModel m(p, kPressure, 0.1);
+    const Vec3 dir = Vec3(1.0, 1.0, 0.0).normalized();
+    const double h_mean = overlap_of(p);
+    if (closed_during) p.position[1] += 2.0 * h_mean * dir;  // open at the increment start
+    m.begin_increment(p);
+    m.evaluate(p, true);
+    if (closed_during) {
+      p.position[1] -= 2.0 * h_mean * dir;  // closed again: h ~ h0 of the other case, h0 = 0
+      m.evaluate(p, true);
+    }
+    p.position[1] += 0.7 * h_mean * dir;  // the contact opposite dir: h -> ~0.3 of its last value
+    m.evaluate(p, true);
+    const Eigen::MatrixXd K1 = Eigen::MatrixXd(m.stiffness());
+    m.evaluate(p, true);
+    const Eigen::MatrixXd K2 = Eigen::MatrixXd(m.stiffness());
+    // The one contact of grain 1 with h < h0 / 2: its normal and geometric block.
+    const ContactForces cf = m.contact_forces();
+    Mat3 block = Mat3::Zero();
+    int opening = 0;
+    for (std::size_t c = 0; c < cf.size(); ++c) {
+      if (cf.i[c] != 1 && cf.j[c] != 1) continue;
+      if (cf.overlap[c] > 0.5 * overlap_of(p)) continue;
+      ++opening;
+      const Vec3& n = cf.normal[c];
+      const double h = cf.overlap[c];
+      const double KN = 1.5 * cf.normal_force[c] / h;  // Hertz: dN/dh = (3/2) N / h
+      block += KN * n * n.transpose() - cf.normal_force[c] / (kDiameter - h) * (Mat3::Identity() - n * n.transpose());
+    }
+    REQUIRE(opening == 1);
+    const int r = m.translation_dof(1);  // (grain 0 is pinned)
+    REQUIRE(r >= 0);
+    const Mat3 diff = K2.block<3, 3>(r, r) - K1.block<3, 3>(r, r);
+    CHECK((diff - block / 3.0).cwiseAbs().maxCoeff() < 1e-6 * block.cwiseAbs().maxCoeff());
+    // A grain that does not touch grain 1: its block is unchanged.
+    std::vector<char> near(p.size(), 0);
+    for (std::size_t c = 0; c < cf.size(); ++c)
+      if (cf.i[c] == 1 || cf.j[c] == 1) near[cf.i[c]] = near[cf.j[c]] = 1;
+    int far = -1;
+    for (int k = 2; k < p.size() && far < 0; ++k)
+      if (!near[k]) far = m.translation_dof(k);
+    REQUIRE(far >= 0);
+    CHECK((K2.block<3, 3>(far, far) - K1.block<3, 3>(far, far)).cwiseAbs().maxCoeff() == 0.0);
   }
-  REQUIRE(opening == 1);
-  const int r = m.translation_dof(1);  // (grain 0 is pinned)
-  REQUIRE(r >= 0);
-  const Mat3 diff = K2.block<3, 3>(r, r) - K1.block<3, 3>(r, r);
-  CHECK((diff - block / 3.0).cwiseAbs().maxCoeff() < 1e-6 * block.cwiseAbs().maxCoeff());
-  // A grain that does not touch grain 1: its block is unchanged.
-  std::vector<char> near(p.size(), 0);
-  for (std::size_t c = 0; c < cf.size(); ++c)
-    if (cf.i[c] == 1 || cf.j[c] == 1) near[cf.i[c]] = near[cf.j[c]] = 1;
-  int far = -1;
-  for (int k = 2; k < p.size() && far < 0; ++k)
-    if (!near[k]) far = m.translation_dof(k);
-  REQUIRE(far >= 0);
-  CHECK((K2.block<3, 3>(far, far) - K1.block<3, 3>(far, far)).cwiseAbs().maxCoeff() == 0.0);
 }
 
 TEST_CASE("stiffness: tangential stick blocks with history, twist and rotations match finite differences") {

@@ -243,7 +243,7 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     // that stays closed then converges linearly, the line search guarding the step).
     const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
     const double jac_scale =
-        h_prev > 0.0 && cs.overlap < 0.5 * h_prev && cs.overlap < 0.5 * st.h0 ? 2.0 / 3.0 : 1.0;
+        h_prev > 0.0 && cs.overlap < 0.5 * h_prev && (st.h0 <= 0.0 || cs.overlap < 0.5 * st.h0) ? 2.0 / 3.0 : 1.0;
     if (jac_scale != 1.0) J *= jac_scale;
     // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de,
     // then d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i

@@ -456,11 +456,19 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         model.evaluate(p, false);
         ++sum.residual_evaluations;
         const EquilibriumReport r = model.report();
-        if (factorized && r.max_force_residual < 1e-7 && r.stress_error < 1e-7) {
+        // No shift gives a descent step. Within 20x the round-off floor of the positions
+        // (as for the rule above), that is round-off; anywhere above it the network has a
+        // mode it cannot relax by small steps (before 2026-12-20 any residual below 1e-7
+        // counted as round-off: a D state at n = 4000, 100 kPa, stopped at 3.8e-9, 380x
+        // its floor, on a grain whose three sticking contacts let it roll, and auto took
+        // that for converged instead of handing back to DEM).
+        if (factorized && r.max_force_residual < 20.0 * model.round_off_floor() &&
+            r.stress_error < 1e-7) {
           sum.round_off_limited = true;
           finish(Termination::NoConvergence,
                  "line search stalled at force residual " + fmt(r.max_force_residual) +
-                     " P a^2, stress error " + fmt(r.stress_error) + " (round-off level)");
+                     " P a^2, stress error " + fmt(r.stress_error) + " (round-off level, floor " +
+                     fmt(model.round_off_floor()) + " P a^2)");
         } else {
           sum.lost_rigidity = true;
           finish(Termination::NumericalFailure,

@@ -2,14 +2,12 @@
 // (solvers/relax): DEM, Newton, DEM then Newton (auto), or an enthalpy minimiser (mu = 0).
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
-#include "newton/sparse_solver.hpp"
 #include "progress.hpp"
 #include "relax/relaxer.hpp"
 #include "shared_options.hpp"
