@@ -23,6 +23,15 @@ grep -q '"seed": 11' "$T/ens/sample-0/prepare.json" || fail "sample 0 seed"
 grep -q '"seed": 12' "$T/ens/sample-1/prepare.json" || fail "sample 1 seed"
 [ "$(wc -l < "$T/ens/mean.csv")" -eq 4 ] || fail "mean.csv: expected 3 levels"
 
+# The quasistatic options reach the worker processes' cycles (recorded in summary.json).
+"$GP" ensemble --protocol D --n 80 --seed 11 --pressure 1e4 --pmax 3.2e4 --factor 3.2 -q \
+  --out "$T/ens-auto" --samples 1 --jobs 1 --solver auto --newton-tol 1e-8 --switch-tol 3e-3 \
+  > "$T/auto.out" || fail "ensemble --solver auto: $(cat "$T/auto.out")"
+grep -q '"newton_tol": 1e-08' "$T/ens-auto/sample-0/summary.json" \
+  || fail "worker did not get --newton-tol: $(grep newton_tol "$T/ens-auto/sample-0/summary.json")"
+grep -q '"switch_tol_force": 0.003' "$T/ens-auto/sample-0/summary.json" \
+  || fail "worker did not get --switch-tol"
+
 # A third sample on its own, then aggregation over whatever exists.
 "$GP" "${ENS[@]}" --sample 2 > /dev/null
 "$GP" aggregate "$T/ens" > "$T/agg.out"

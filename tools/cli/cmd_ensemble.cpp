@@ -42,6 +42,7 @@ struct EnsembleArgs {
   bool aggregate_only = false, quiet = false;
   PreparationOptions prep;
   CycleOptions cycle;
+  QuasistaticArgs quasistatic;
   double prep_imax = 1e-2;
 };
 
@@ -99,6 +100,7 @@ int run_sample(const EnsembleArgs& a, int k) {
   run.out_dir = dir.string();
   run.cycle = a.cycle;
   run.cycle.solver = solver_kind_from_string(a.solver);
+  apply_quasistatic_args(a.quasistatic, run.cycle.newton, run.cycle.minimize);
   auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
   const bool quiet = a.quiet;
   run.on_level_start = [printer, quiet, k](const CycleLevel& l, int n) {
@@ -152,6 +154,8 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--skin", num(d.skin), "--cell-mass", num(d.cell_mass_factor),
       "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds),
       "--threads", std::to_string(worker_threads(a))};
+  for (std::string& w : quasistatic_words(c.newton, c.automatic, c.minimize, a.quasistatic))
+    v.push_back(std::move(w));
   if (a.quiet) v.push_back("--quiet");
   return v;
 }
@@ -292,8 +296,10 @@ Command add_ensemble(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
   sub->add_option("--mu", c.friction, "Friction coefficient of the cycle (0: series A0)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--solver", a.solver, "Back-end of each level's relaxation")
-      ->capture_default_str();
+  sub->add_option("--solver", a.solver, "Back-end of each level's relaxation (as for cycle)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
+  add_quasistatic_options(sub, c.newton, c.automatic, c.minimize, a.quasistatic);
   add_dem_options(sub, c.dem, 1e-3);
   add_checkpoint_option(sub, c.dem);
   sub->remove_option(sub->get_option("--imax"));

@@ -131,6 +131,30 @@ void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
   minimize.tol_force = newton.tol_force;
 }
 
+std::vector<std::string> quasistatic_words(const NewtonOptions& n, const AutoOptions& a,
+                                           const MinimizeOptions& m, const QuasistaticArgs& args) {
+  auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  std::vector<std::string> w = {
+      "--newton-tol", num(n.tol_force), "--linear-solver", args.linear_solver,
+      "--preconditioner", args.preconditioner,
+      "--preconditioner-refresh", std::to_string(n.refresh_krylov_iterations),
+      "--newton-divergence", num(n.divergence_ratio),
+      "--newton-backbone-threshold", num(n.backbone_threshold),
+      "--increments-per-decade", num(n.increments_per_decade),
+      "--switch-tol", num(a.switch_tol_force), "--switch-tol-energy", num(a.switch_tol_energy),
+      "--auto-attempt-iterations", std::to_string(a.attempt_iterations),
+      "--auto-minimizer-tol", num(a.minimizer_tol), "--max-seconds", num(m.max_seconds)};
+  if (n.allow_unsettled_start) w.push_back("--newton-unsettled");
+  if (!n.inexact) w.push_back("--exact-linear-solves");  // sets reuse_factors = false too
+  if (!n.single_precision_preconditioner) w.push_back("--double-precision-preconditioner");
+  if (!a.minimizer_first) w.push_back("--auto-dem-first");
+  return w;
+}
+
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem) {
   sub->add_option("--checkpoint-seconds", dem.checkpoint_seconds,
                   "Wall time between checkpoints of the preparation (its state and record, "

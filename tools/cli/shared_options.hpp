@@ -2,6 +2,7 @@
 // Options and output shared by the sub-commands.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "analysis/state_report.hpp"
 #include "dem/dem_options.hpp"
@@ -27,6 +28,11 @@ void add_quasistatic_options(CLI::App* sub, NewtonOptions& newton, AutoOptions& 
 // minimisers' target is Newton's (--newton-tol).
 void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
                             MinimizeOptions& minimize);
+// The command-line words that give these options again (ensemble's worker processes).
+std::vector<std::string> quasistatic_words(const NewtonOptions& newton,
+                                           const AutoOptions& automatic,
+                                           const MinimizeOptions& minimize,
+                                           const QuasistaticArgs& args);
 
 // --checkpoint-seconds: how often a long preparation writes its state and record.
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem);
