@@ -46,12 +46,6 @@ struct EnsembleArgs {
   double prep_imax = 1e-2;
 };
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // The parameters of a prepared state; a sample folder prepared with others is refused.
 nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
   const PreparationOptions& p = a.prep;
@@ -139,20 +133,20 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
   std::vector<std::string> v = {
       "granpack", "ensemble", "--out", a.out, "--sample", std::to_string(k),
       "--protocol", a.protocol, "--n", std::to_string(p.gas.n),
-      "--seed", std::to_string(p.gas.seed), "--pressure", num(p.pressure),
-      "--phi0", num(p.gas.solid_fraction), "--diameter", num(p.gas.diameter),
-      "--mu-d", num(p.gas.material.friction), "--mu0", num(p.friction_b),
-      "--taps", std::to_string(p.vibration.taps), "--dilation", num(p.vibration.dilation),
-      "--agitation", num(p.vibration.agitation),
-      "--agitation-time", num(p.vibration.agitation_time),
-      "--tap-mu", num(p.vibration.friction), "--prep-imax", num(a.prep_imax),
-      "--pmax", num(c.max_pressure), "--factor", num(c.factor),
-      "--imax-up", num(c.inertia_up), "--imax-down", num(c.inertia_down),
-      "--mu", num(c.friction), "--solver", a.solver,
-      "--tol-force", num(d.criteria.tol_force), "--tol-energy", num(d.criteria.tol_energy),
-      "--max-steps", std::to_string(d.max_steps), "--dt-fraction", num(d.time_step_fraction),
-      "--skin", num(d.skin), "--cell-mass", num(d.cell_mass_factor),
-      "--cell-damping", num(d.cell_damping), "--checkpoint-seconds", num(d.checkpoint_seconds),
+      "--seed", std::to_string(p.gas.seed), "--pressure", exact_number(p.pressure),
+      "--phi0", exact_number(p.gas.solid_fraction), "--diameter", exact_number(p.gas.diameter),
+      "--mu-d", exact_number(p.gas.material.friction), "--mu0", exact_number(p.friction_b),
+      "--taps", std::to_string(p.vibration.taps), "--dilation", exact_number(p.vibration.dilation),
+      "--agitation", exact_number(p.vibration.agitation),
+      "--agitation-time", exact_number(p.vibration.agitation_time),
+      "--tap-mu", exact_number(p.vibration.friction), "--prep-imax", exact_number(a.prep_imax),
+      "--pmax", exact_number(c.max_pressure), "--factor", exact_number(c.factor),
+      "--imax-up", exact_number(c.inertia_up), "--imax-down", exact_number(c.inertia_down),
+      "--mu", exact_number(c.friction), "--solver", a.solver,
+      "--tol-force", exact_number(d.criteria.tol_force), "--tol-energy", exact_number(d.criteria.tol_energy),
+      "--max-steps", std::to_string(d.max_steps), "--dt-fraction", exact_number(d.time_step_fraction),
+      "--skin", exact_number(d.skin), "--cell-mass", exact_number(d.cell_mass_factor),
+      "--cell-damping", exact_number(d.cell_damping), "--checkpoint-seconds", exact_number(d.checkpoint_seconds),
       "--threads", std::to_string(worker_threads(a))};
   for (std::string& w : quasistatic_words(c.newton, c.automatic, c.minimize, a.quasistatic))
     v.push_back(std::move(w));

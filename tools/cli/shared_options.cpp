@@ -131,13 +131,15 @@ void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
   minimize.tol_force = newton.tol_force;
 }
 
+std::string exact_number(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 std::vector<std::string> quasistatic_words(const NewtonOptions& n, const AutoOptions& a,
                                            const MinimizeOptions& m, const QuasistaticArgs& args) {
-  auto num = [](double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
+  const auto num = exact_number;
   std::vector<std::string> w = {
       "--newton-tol", num(n.tol_force), "--linear-solver", args.linear_solver,
       "--preconditioner", args.preconditioner,

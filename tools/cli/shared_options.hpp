@@ -28,6 +28,9 @@ void add_quasistatic_options(CLI::App* sub, NewtonOptions& newton, AutoOptions& 
 // minimisers' target is Newton's (--newton-tol).
 void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
                             MinimizeOptions& minimize);
+// v with 17 significant digits: read back, the same double (command lines of workers).
+std::string exact_number(double v);
+
 // The command-line words that give these options again (ensemble's worker processes).
 std::vector<std::string> quasistatic_words(const NewtonOptions& newton,
                                            const AutoOptions& automatic,
