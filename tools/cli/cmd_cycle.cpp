@@ -50,11 +50,9 @@ Command add_cycle(CLI::App& app) {
                   "Friction coefficient of every level, level 0 included (paper: 0.3; 0 for "
                   "the A0 series)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--solver", args->solver,
+  add_solver_option(sub, args->solver,
                   "Back-end of each level's relaxation: dem, newton, auto (DEM then Newton), "
-                  "lbfgs or fire (mu = 0 only); see docs/solvers.md")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
+                  "lbfgs or fire (mu = 0 only); see docs/solvers.md");
   sub->add_flag("!--fixed-switch-tol", c.carry_switch_tolerance,
                 "auto: start every level's DEM stage at --switch-tol, "
                 "instead of ten times looser than the one from which the level before on the "

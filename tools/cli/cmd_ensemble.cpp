@@ -130,23 +130,24 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
   const PreparationOptions& p = a.prep;
   const CycleOptions& c = a.cycle;
   const DemOptions& d = c.dem;
+  const auto x = exact_number;
   std::vector<std::string> v = {
       "granpack", "ensemble", "--out", a.out, "--sample", std::to_string(k),
       "--protocol", a.protocol, "--n", std::to_string(p.gas.n),
-      "--seed", std::to_string(p.gas.seed), "--pressure", exact_number(p.pressure),
-      "--phi0", exact_number(p.gas.solid_fraction), "--diameter", exact_number(p.gas.diameter),
-      "--mu-d", exact_number(p.gas.material.friction), "--mu0", exact_number(p.friction_b),
-      "--taps", std::to_string(p.vibration.taps), "--dilation", exact_number(p.vibration.dilation),
-      "--agitation", exact_number(p.vibration.agitation),
-      "--agitation-time", exact_number(p.vibration.agitation_time),
-      "--tap-mu", exact_number(p.vibration.friction), "--prep-imax", exact_number(a.prep_imax),
-      "--pmax", exact_number(c.max_pressure), "--factor", exact_number(c.factor),
-      "--imax-up", exact_number(c.inertia_up), "--imax-down", exact_number(c.inertia_down),
-      "--mu", exact_number(c.friction), "--solver", a.solver,
-      "--tol-force", exact_number(d.criteria.tol_force), "--tol-energy", exact_number(d.criteria.tol_energy),
-      "--max-steps", std::to_string(d.max_steps), "--dt-fraction", exact_number(d.time_step_fraction),
-      "--skin", exact_number(d.skin), "--cell-mass", exact_number(d.cell_mass_factor),
-      "--cell-damping", exact_number(d.cell_damping), "--checkpoint-seconds", exact_number(d.checkpoint_seconds),
+      "--seed", std::to_string(p.gas.seed), "--pressure", x(p.pressure),
+      "--phi0", x(p.gas.solid_fraction), "--diameter", x(p.gas.diameter),
+      "--mu-d", x(p.gas.material.friction), "--mu0", x(p.friction_b),
+      "--taps", std::to_string(p.vibration.taps), "--dilation", x(p.vibration.dilation),
+      "--agitation", x(p.vibration.agitation),
+      "--agitation-time", x(p.vibration.agitation_time),
+      "--tap-mu", x(p.vibration.friction), "--prep-imax", x(a.prep_imax),
+      "--pmax", x(c.max_pressure), "--factor", x(c.factor),
+      "--imax-up", x(c.inertia_up), "--imax-down", x(c.inertia_down),
+      "--mu", x(c.friction), "--solver", a.solver,
+      "--tol-force", x(d.criteria.tol_force), "--tol-energy", x(d.criteria.tol_energy),
+      "--max-steps", std::to_string(d.max_steps), "--dt-fraction", x(d.time_step_fraction),
+      "--skin", x(d.skin), "--cell-mass", x(d.cell_mass_factor),
+      "--cell-damping", x(d.cell_damping), "--checkpoint-seconds", x(d.checkpoint_seconds),
       "--threads", std::to_string(worker_threads(a))};
   for (std::string& w : quasistatic_words(c.newton, c.automatic, c.minimize, a.quasistatic))
     v.push_back(std::move(w));
@@ -290,9 +291,7 @@ Command add_ensemble(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
   sub->add_option("--mu", c.friction, "Friction coefficient of the cycle (0: series A0)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--solver", a.solver, "Back-end of each level's relaxation (as for cycle)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
+  add_solver_option(sub, a.solver, "Back-end of each level's relaxation (as for cycle)");
   add_quasistatic_options(sub, c.newton, c.automatic, c.minimize, a.quasistatic);
   add_dem_options(sub, c.dem, 1e-3);
   add_checkpoint_option(sub, c.dem);

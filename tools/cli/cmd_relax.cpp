@@ -42,12 +42,10 @@ Command add_relax(CLI::App& app) {
   sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
-  sub->add_option("--solver", args->solver,
+  add_solver_option(sub, args->solver,
                   "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
                   "--auto-minimizer-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
-                  "(mu = 0 only)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
+                  "(mu = 0 only)");
   add_quasistatic_options(sub, args->relax.newton, args->relax.automatic, args->relax.minimize,
                           args->quasistatic);
   sub->add_flag("--newton-log", args->newton_log, "Trace every Newton iteration on stderr");

@@ -139,22 +139,34 @@ std::string exact_number(double v) {
 
 std::vector<std::string> quasistatic_words(const NewtonOptions& n, const AutoOptions& a,
                                            const MinimizeOptions& m, const QuasistaticArgs& args) {
-  const auto num = exact_number;
-  std::vector<std::string> w = {
-      "--newton-tol", num(n.tol_force), "--linear-solver", args.linear_solver,
-      "--preconditioner", args.preconditioner,
-      "--preconditioner-refresh", std::to_string(n.refresh_krylov_iterations),
-      "--newton-divergence", num(n.divergence_ratio),
-      "--newton-backbone-threshold", num(n.backbone_threshold),
-      "--increments-per-decade", num(n.increments_per_decade),
-      "--switch-tol", num(a.switch_tol_force), "--switch-tol-energy", num(a.switch_tol_energy),
-      "--auto-attempt-iterations", std::to_string(a.attempt_iterations),
-      "--auto-minimizer-tol", num(a.minimizer_tol), "--max-seconds", num(m.max_seconds)};
+  std::vector<std::string> w;
+  auto option = [&w](const char* name, std::string value) {
+    w.push_back(name);
+    w.push_back(std::move(value));
+  };
+  option("--newton-tol", exact_number(n.tol_force));
+  option("--linear-solver", args.linear_solver);
+  option("--preconditioner", args.preconditioner);
+  option("--preconditioner-refresh", std::to_string(n.refresh_krylov_iterations));
+  option("--newton-divergence", exact_number(n.divergence_ratio));
+  option("--newton-backbone-threshold", exact_number(n.backbone_threshold));
+  option("--increments-per-decade", exact_number(n.increments_per_decade));
+  option("--switch-tol", exact_number(a.switch_tol_force));
+  option("--switch-tol-energy", exact_number(a.switch_tol_energy));
+  option("--auto-attempt-iterations", std::to_string(a.attempt_iterations));
+  option("--auto-minimizer-tol", exact_number(a.minimizer_tol));
+  option("--max-seconds", exact_number(m.max_seconds));
   if (n.allow_unsettled_start) w.push_back("--newton-unsettled");
   if (!n.inexact) w.push_back("--exact-linear-solves");  // sets reuse_factors = false too
   if (!n.single_precision_preconditioner) w.push_back("--double-precision-preconditioner");
   if (!a.minimizer_first) w.push_back("--auto-dem-first");
   return w;
+}
+
+void add_solver_option(CLI::App* sub, std::string& solver, const std::string& help) {
+  sub->add_option("--solver", solver, help)
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dem", "newton", "auto", "lbfgs", "fire"}));
 }
 
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem) {

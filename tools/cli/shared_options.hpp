@@ -37,6 +37,9 @@ std::vector<std::string> quasistatic_words(const NewtonOptions& newton,
                                            const MinimizeOptions& minimize,
                                            const QuasistaticArgs& args);
 
+// --solver NAME: one of dem, newton, auto, lbfgs, fire (relax/relaxer.hpp), checked.
+void add_solver_option(CLI::App* sub, std::string& solver, const std::string& help);
+
 // --checkpoint-seconds: how often a long preparation writes its state and record.
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem);
 
