@@ -19,6 +19,7 @@
 #include "io/state_io.hpp"
 #include "lattice.hpp"
 #include "model/errors.hpp"
+#include "newton/forcing_term.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
 #include "protocol/pressure_cycle.hpp"
@@ -211,6 +212,30 @@ TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give th
   CHECK(missing_from(backbone_contacts(exact), backbone_contacts(inexact)) == 0);
   CHECK(missing_from(backbone_contacts(inexact), backbone_contacts(exact)) == 0);
   CHECK(inexact.solid_fraction() == test::rel(exact.solid_fraction(), 1e-9));
+}
+
+TEST_CASE("newton: the forcing term is Eisenstat-Walker's, without oversolving the last step") {
+  const double eta_max = 1e-3, terminal = 1e-11;
+  // An increment's first iteration (no previous residual): the loosest term.
+  CHECK(forcing_term(1e-2, -1.0, terminal, eta_max) == eta_max);
+  // Far from the target: choice 2, 0.9 (|f| / |f_prev|)^2.
+  CHECK(forcing_term(1e-2, 1.0, terminal, eta_max) == test::rel(0.9e-4, 1e-12));
+  // Linear convergence: capped at eta_max.
+  CHECK(forcing_term(0.5, 1.0, terminal, eta_max) == eta_max);
+  // Close to the target: choice 2 asks 0.9 (1e-3)^2 = 9e-7, but a linear residual of
+  // `terminal` already meets the stopping test: eta |f| = terminal.
+  CHECK(forcing_term(1e-7, 1e-4, terminal, eta_max) == test::rel(1e-4, 1e-12));
+  // The last step of D at 10 -> 31.6 MPa (n = 4000): |f| 1.4e-9 after 1.8e-5 asked
+  // 5e-9; eta_max now.
+  CHECK(forcing_term(1.4e-9, 1.8e-5, terminal, eta_max) == eta_max);
+  // Along a run: never tighter than choice 2, never looser than eta_max, and never a
+  // linear residual eta |f| tighter than `terminal` (unless eta_max |f| is).
+  for (double f = 1e-1, prev = 1.0; f > 1e-14; prev = f, f *= 1e-2) {
+    const double eta = forcing_term(f, prev, terminal, eta_max);
+    CHECK(eta >= std::min(eta_max, 0.9 * (f / prev) * (f / prev)));
+    CHECK(eta <= eta_max);
+    CHECK(eta * f >= std::min(terminal, eta_max * f) * (1.0 - 1e-12));
+  }
 }
 
 TEST_CASE("newton: the slip-free and completed preconditioners give the state of the symmetric-part one") {

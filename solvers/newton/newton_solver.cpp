@@ -8,6 +8,7 @@
 #include "analysis/backbone.hpp"
 #include "model/errors.hpp"
 #include "newton/bordered_solver.hpp"
+#include "newton/forcing_term.hpp"
 #include "newton/network_model.hpp"
 
 namespace granpack {
@@ -45,6 +46,9 @@ constexpr double kMaxShift = 1e-2;
 // iterations of a frictional n = 4000 state (23 against 10, each a factorisation); 1e-3
 // keeps 10 and cuts GMRES iterations 8x against solving to 1e-10 (docs/solvers.md).
 constexpr double kMaxForcing = 1e-3;
+// Fraction of the stopping tolerance left to the last step's linear residual (the rest
+// is the margin for the step's nonlinear remainder).
+constexpr double kTerminalForcing = 0.1;
 
 bool converged(const EquilibriumReport& r, double tol, bool frictional) {
   return r.max_force_residual < tol && r.stress_error < tol &&
@@ -331,17 +335,18 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       const double phi0 = enthalpy_merit ? H0 : 0.5 * f.squaredNorm();
       const SparseMatrix& K = model.stiffness();
       const double diag_scale = K.diagonal().cwiseAbs().mean();
-      // Forcing term of the inexact Newton (Eisenstat & Walker 1996, choice 2); fnorm_prev
-      // < 0 at an increment's start.
+      // Forcing term of the inexact Newton (forcing_term.hpp); fnorm_prev < 0 at an
+      // increment's start. The last step's linear residual may reach kTerminalForcing
+      // tol_force P a^2 in |f~|_2: every component of f~ is then within the stopping test
+      // (each is a force, N: f_theta / a is a moment in P a^3 units, the cell's is (L/a)^2
+      // x the stress error). Without that bound, at n = 4000 (D at 10 -> 31.6 MPa, ~950
+      // contacts sliding) the last step from 1.4e-10 P a^2 asked eta = 1.3e-8: 333 of the
+      // run's 397 GMRES iterations and a factorisation, for a residual of 1.6e-13.
       const double fnorm = f.norm();
-      if (opt_.inexact && fnorm_prev > 0.0) {
-        // (Their safeguard max(eta, 0.9 eta_prev^2) when 0.9 eta_prev^2 > 0.1 cannot act
-        // with eta <= kMaxForcing = 1e-3.)
-        const double e = 0.9 * (fnorm / fnorm_prev) * (fnorm / fnorm_prev);
-        eta = std::clamp(e, 1e-10, kMaxForcing);
-      } else {
-        eta = opt_.inexact ? kMaxForcing : 1e-10;
-      }
+      eta = opt_.inexact ? forcing_term(fnorm, fnorm_prev,
+                                        kTerminalForcing * opt_.tol_force * model.pressure() * a * a,
+                                        kMaxForcing)
+                         : 1e-10;
       fnorm_prev = fnorm;
       solver.set_krylov_tolerance(eta);
       // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
@@ -357,6 +362,7 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       // tried; kMaxShift gets max_backtracks. Soft modes (eigenvalues << lambda) are damped
       // instead of producing huge Newton steps along which the line search crawls.
       double accepted_t = 0.0, accepted_shift = 0.0;
+      const long krylov_before = solver.krylov_iterations(), factors_before = solver.factorizations();
       for (double shift = lm, last = -1.0; last < kMaxShift;
            last = shift, shift = shift == 0.0 ? 1e-10 : std::min(kMaxShift, 100.0 * shift)) {
         const auto tl = clock::now();
@@ -418,6 +424,13 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           t *= 0.5;
         }
         if (accepted) break;
+      }
+      if (opt_.log && solver.krylov_iterations() > krylov_before) {
+        char line[160];
+        std::snprintf(line, sizeof line, "  linear: %ld GMRES iterations, %ld factorisation(s), forcing term %.2g",
+                      solver.krylov_iterations() - krylov_before,
+                      solver.factorizations() - factors_before, eta);
+        opt_.log(line);
       }
       if (accepted)
         lm = accepted_t >= 0.5 ? (accepted_shift * 0.1 < 1e-11 ? 0.0 : accepted_shift * 0.1)
