@@ -53,11 +53,21 @@ std::string slurp(const fs::path& p) {
 }
 
 // The table without its last column (wall_seconds differs from run to run).
+// The table's lines without the wall_seconds field (the only one that differs between
+// identical runs).
 std::vector<std::string> table_without_wall(const fs::path& csv) {
+  const auto& cols = cycle_columns();
+  const std::size_t wall = std::find(cols.begin(), cols.end(), "wall_seconds") - cols.begin();
   std::vector<std::string> out;
   std::ifstream in(csv);
   std::string line;
-  while (std::getline(in, line)) out.push_back(line.substr(0, line.rfind(',')));
+  while (std::getline(in, line)) {
+    std::string kept, field;
+    std::stringstream ss(line);
+    for (std::size_t c = 0; std::getline(ss, field, ','); ++c)
+      if (c != wall) kept += field + ",";
+    out.push_back(kept);
+  }
   return out;
 }
 
@@ -121,16 +131,29 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
   const std::vector<std::string> expected = {
       "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
       "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
-      "wall_seconds"};
+      "wall_seconds", "dem_steps", "iterations", "factorizations", "krylov_iterations",
+      "newton_attempts"};
   CHECK(cycle_columns() == expected);
   CycleRow r;
   r.level = {3, Branch::Down, 31622.77};
   r.steps = 42;
   r.wall_seconds = 1.5;
-  const std::string line = format_cycle_row(r);
+  r.dem_steps = 30;
+  r.iterations = 12;
+  r.factorizations = 2;
+  r.krylov_iterations = 57;
+  r.newton_attempts = 1;
+  std::string line = format_cycle_row(r);
   CHECK(line.rfind("3,down,31622.77,", 0) == 0);
-  CHECK(std::count(line.begin(), line.end(), ',') == 15);
-  CHECK(line.substr(line.size() - 9) == ",42,1.500");
+  CHECK(std::count(line.begin(), line.end(), ',') == 20);
+  auto ends_with = [&](const std::string& tail) {
+    return line.size() >= tail.size() && line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  CHECK(ends_with(",42,1.500,30,12,2,57,1"));
+  // Costs not recorded (-1) are empty fields.
+  r.krylov_iterations = -1;
+  line = format_cycle_row(r);
+  CHECK(ends_with(",42,1.500,30,12,2,,1"));
 }
 
 TEST_CASE("cycle: an elastic frictionless lattice cycle is reversible, Delta Phi_irr = 0") {
@@ -232,6 +255,50 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   CHECK(again.levels_resumed == 3);
   CHECK(again.rows_run.size() == 2);
   CHECK(table_without_wall(full / "cycle.csv") == table);
+  // Every level records what it cost; DEM: dem_steps = steps, no Newton.
+  {
+    const auto rows = read_cycle_table((full / "cycle.csv").string());
+    const auto& cols = cycle_columns();
+    auto at = [&](const std::vector<std::string>& f, const char* name) {
+      return f[std::find(cols.begin(), cols.end(), name) - cols.begin()];
+    };
+    for (const auto& f : rows) {
+      CHECK(at(f, "dem_steps") == at(f, "steps"));
+      CHECK(at(f, "iterations") == "0");
+      CHECK(at(f, "factorizations") == "0");
+      CHECK(at(f, "newton_attempts") == "0");
+    }
+  }
+
+  const std::string full_text = slurp(full / "cycle.csv");
+  // A table from before the cost columns (written up to 2026-12-20): resumed; its rows
+  // keep their fields with the costs empty, the new rows have them.
+  {
+    std::ifstream in(full / "cycle.csv");
+    std::string text, line;
+    const std::size_t legacy = cycle_columns().size() - cycle_cost_columns().size();
+    for (int k = 0; k < 5 && std::getline(in, line); ++k) {  // header + 4, legacy columns
+      std::size_t cut = 0;
+      for (std::size_t c = 0; c < legacy; ++c) cut = line.find(',', cut) + 1;
+      text += line.substr(0, cut - 1) + "\n";
+    }
+    in.close();
+    std::ofstream(full / "cycle.csv") << text;
+    fs::remove(full / "states" / "level-003.gps");
+  }
+  again = run_cycle(ro);
+  CHECK(again.levels_resumed == 3);
+  {
+    const auto rows = read_cycle_table((full / "cycle.csv").string());
+    REQUIRE(rows.size() == 5);
+    CHECK(rows[0].back().empty());   // level 0: from the old table, not recorded
+    CHECK(!rows[4].back().empty());  // level 4: run now
+    const nlohmann::json s2 = nlohmann::json::parse(slurp(full / "summary.json"));
+    CHECK(s2["initial"]["dem_steps"].is_null());
+    CHECK(s2["final"]["dem_steps"].is_number());
+    CHECK(s2["total_steps"] == s["total_steps"]);
+  }
+  std::ofstream(full / "cycle.csv") << full_text;  // back to the new table for what follows
 
   // A directory from before carry_switch_tol was a parameter: resumed with its default.
   {

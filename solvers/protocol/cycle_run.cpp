@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,11 +17,31 @@ namespace granpack {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string>& cycle_columns() {
+namespace {
+
+// The columns of the tables written before 2026-12-20 (no cost columns).
+const std::vector<std::string>& legacy_columns() {
   static const std::vector<std::string> columns = {
       "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
       "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
       "wall_seconds"};
+  return columns;
+}
+
+}  // namespace
+
+const std::vector<std::string>& cycle_cost_columns() {
+  static const std::vector<std::string> columns = {
+      "dem_steps", "iterations", "factorizations", "krylov_iterations", "newton_attempts"};
+  return columns;
+}
+
+const std::vector<std::string>& cycle_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = legacy_columns();
+    c.insert(c.end(), cycle_cost_columns().begin(), cycle_cost_columns().end());
+    return c;
+  }();
   return columns;
 }
 
@@ -32,9 +53,9 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string header_line() {
+std::string header_line(const std::vector<std::string>& columns = cycle_columns()) {
   std::string h;
-  for (const auto& c : cycle_columns()) h += (h.empty() ? "" : ",") + c;
+  for (const auto& c : columns) h += (h.empty() ? "" : ",") + c;
   return h;
 }
 
@@ -62,9 +83,14 @@ nlohmann::json fields_json(const std::vector<std::string>& f) {
       j[cols[c]] = f[c];
       continue;
     }
-    char* end = nullptr;
-    const double v = std::strtod(f[c].c_str(), &end);
-    if (cols[c] == "level" || cols[c] == "steps")
+    if (f[c].empty()) {  // a cost column of an older table: not recorded
+      j[cols[c]] = nullptr;
+      continue;
+    }
+    const double v = std::strtod(f[c].c_str(), nullptr);
+    const bool count = cols[c] == "level" || cols[c] == "steps" ||
+                       std::count(cycle_cost_columns().begin(), cycle_cost_columns().end(), cols[c]);
+    if (count)
       j[cols[c]] = static_cast<long>(v);
     else
       j[cols[c]] = v;
@@ -82,6 +108,8 @@ std::string format_cycle_row(const CycleRow& r) {
                    r.w_tilde, r.Z53_tilde, r.max_force_residual})
     s += "," + fmt(v);
   s += "," + std::to_string(r.steps) + "," + wall;
+  for (long v : {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
+    s += "," + (v >= 0 ? std::to_string(v) : std::string());
   return s;
 }
 
@@ -163,17 +191,20 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
   std::string line;
   std::vector<std::vector<std::string>> rows;
   if (!std::getline(in, line)) return rows;  // empty file: no rows
-  if (line != header_line())
+  // A table of an older run lacks the cost columns: its rows get them empty.
+  const bool legacy = line == header_line(legacy_columns());
+  if (line != header_line() && !legacy)
     throw FileError(csv_path, 1, "header is not the cycle table's (" + header_line() + ")");
+  const std::size_t fields = (legacy ? legacy_columns() : cycle_columns()).size();
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty()) continue;
     auto f = split_csv(line);
-    if (f.size() != cycle_columns().size())
+    if (f.size() != fields)
       throw FileError(csv_path, lineno,
-                      std::to_string(f.size()) + " fields, expected " +
-                          std::to_string(cycle_columns().size()));
+                      std::to_string(f.size()) + " fields, expected " + std::to_string(fields));
+    f.resize(cycle_columns().size());
     rows.push_back(std::move(f));
   }
   return rows;

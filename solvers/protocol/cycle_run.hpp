@@ -29,6 +29,10 @@ namespace granpack {
 
 // The table's header, in order.
 const std::vector<std::string>& cycle_columns();
+// The cost columns (dem_steps ... newton_attempts) are the last ones; tables written
+// before they existed have the columns before them only, and read back with those fields
+// empty.
+const std::vector<std::string>& cycle_cost_columns();
 
 // "level,branch,...\n" row text of the table (no newline).
 std::string format_cycle_row(const CycleRow& row);
@@ -63,7 +67,8 @@ CycleRunResult run_cycle(const CycleRunOptions& options);
 nlohmann::json cycle_parameters(const CycleOptions& options, double p0,
                                 const std::string& input_digest);
 
-// Rows of DIR/cycle.csv as text fields, header checked (InputError otherwise).
+// Rows of DIR/cycle.csv as text fields, header checked (InputError otherwise); a table
+// without the cost columns (older runs) gives them as empty fields.
 std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path);
 
 // 64-bit FNV-1a of a file's bytes as 16 hex digits (throws InputError if unreadable).

@@ -145,8 +145,11 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
                          " " + f[col_index("pressure")] +
                          " Pa): not one series; aggregate them apart");
       }
-      for (std::size_t c = 0; c < avg.size(); ++c)
-        it->second.values[c].push_back(std::strtod(f[col_index(avg[c])].c_str(), nullptr));
+      for (std::size_t c = 0; c < avg.size(); ++c) {
+        const std::string& v = f[col_index(avg[c])];
+        // Empty: a cost column of a table from before they existed (not recorded).
+        if (!v.empty()) it->second.values[c].push_back(std::strtod(v.c_str(), nullptr));
+      }
     }
   }
   if (agg.samples.empty() && agg.prepared == 0)

@@ -86,6 +86,11 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   r.max_force_residual = summary.residual.max_force_residual;
   r.steps = summary.dem_steps + summary.iterations;
   r.wall_seconds = wall_seconds;
+  r.dem_steps = summary.dem_steps;
+  r.iterations = summary.iterations;
+  r.factorizations = summary.factorizations;
+  r.krylov_iterations = summary.krylov_iterations;
+  r.newton_attempts = summary.newton_attempts;
   return r;
 }
 

@@ -84,6 +84,11 @@ struct CycleRow {
   double max_force_residual = 0;      // max force component, in P a^2
   long steps = 0;                     // DEM steps + quasistatic iterations of the level
   double wall_seconds = 0;
+  // What the level cost (RelaxSummary): DEM steps, Newton / minimiser iterations, sparse
+  // factorisations, GMRES iterations, Newton attempts (auto: each failed one handed back
+  // to DEM). -1: not recorded (a table written before these columns existed).
+  long dem_steps = -1, iterations = -1, factorizations = -1, krylov_iterations = -1;
+  long newton_attempts = -1;
 };
 
 struct LevelOutcome {

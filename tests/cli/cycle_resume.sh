@@ -10,7 +10,7 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
-table() { cut -d, -f1-15 "$1"; }  # without wall_seconds
+table() { cut -d, -f1-15,17- "$1"; }  # without wall_seconds
 
 "$GP" prepare --protocol D --n 150 --seed 3 --pressure 1e4 -o "$T/init.gps" -q > /dev/null
 CYCLE=(cycle "$T/init.gps" --pmax 1e5 -q)
@@ -18,7 +18,7 @@ CYCLE=(cycle "$T/init.gps" --pmax 1e5 -q)
 "$GP" "${CYCLE[@]}" --out "$T/full" > "$T/full.out"
 grep -q "5 of 5 levels done (0 resumed)" "$T/full.out" || fail "first run: $(cat "$T/full.out")"
 [ "$(head -1 "$T/full/cycle.csv")" = \
-  "level,branch,pressure,kappa,phi,z,z_star,x0,Z2,M1,M2,w_tilde,Z53_tilde,max_force_residual,steps,wall_seconds" ] \
+  "level,branch,pressure,kappa,phi,z,z_star,x0,Z2,M1,M2,w_tilde,Z53_tilde,max_force_residual,steps,wall_seconds,dem_steps,iterations,factorizations,krylov_iterations,newton_attempts" ] \
   || fail "header: $(head -1 "$T/full/cycle.csv")"
 [ "$(wc -l < "$T/full/cycle.csv")" -eq 6 ] || fail "expected 5 rows"
 [ "$(cut -d, -f2 "$T/full/cycle.csv" | tr '\n' ' ')" = "branch up up up down down " ] \
@@ -78,6 +78,9 @@ diff <(table "$T/full/cycle.csv") <(table "$T/cut/cycle.csv") > /dev/null || fai
 grep -q "^newton inc 1/1 it 0: |F| " "$T/auto-log.err" || fail "--newton-log: no Newton trace"
 diff <(table "$T/auto/cycle.csv") <(table "$T/auto-log/cycle.csv") > /dev/null \
   || fail "--newton-log changed the table"
+# Each level's cost columns: steps = dem_steps + iterations; auto runs Newton at every level.
+awk -F, 'NR > 1 && !($15 == $17 + $18 && $18 >= 1 && $21 >= 1 && $19 >= 1) { bad = 1 }
+         END { exit bad }' "$T/auto/cycle.csv" || fail "auto cost columns: $(cat "$T/auto/cycle.csv")"
 # relax's Newton and auto options work on cycle too, are recorded in summary.json, and an
 # auto directory resumed with another value is refused, the option named.
 grep -q '"newton_tol": 1e-10' "$T/auto/summary.json" || fail "summary.json: newton_tol not recorded"
