@@ -52,7 +52,6 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// The table without its last column (wall_seconds differs from run to run).
 // The table's lines without the wall_seconds field (the only one that differs between
 // identical runs).
 std::vector<std::string> table_without_wall(const fs::path& csv) {
@@ -147,7 +146,8 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
   CHECK(line.rfind("3,down,31622.77,", 0) == 0);
   CHECK(std::count(line.begin(), line.end(), ',') == 20);
   auto ends_with = [&](const std::string& tail) {
-    return line.size() >= tail.size() && line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
+    return line.size() >= tail.size() &&
+           line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
   };
   CHECK(ends_with(",42,1.500,30,12,2,57,1"));
   // Costs not recorded (-1) are empty fields.

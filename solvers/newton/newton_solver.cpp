@@ -343,10 +343,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       // contacts sliding) the last step from 1.4e-10 P a^2 asked eta = 1.3e-8: 333 of the
       // run's 397 GMRES iterations and a factorisation, for a residual of 1.6e-13.
       const double fnorm = f.norm();
-      eta = opt_.inexact ? forcing_term(fnorm, fnorm_prev,
-                                        kTerminalForcing * opt_.tol_force * model.pressure() * a * a,
-                                        kMaxForcing)
-                         : 1e-10;
+      const double terminal = kTerminalForcing * opt_.tol_force * model.pressure() * a * a;
+      eta = opt_.inexact ? forcing_term(fnorm, fnorm_prev, terminal, kMaxForcing) : 1e-10;
       fnorm_prev = fnorm;
       solver.set_krylov_tolerance(eta);
       // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
@@ -362,7 +360,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       // tried; kMaxShift gets max_backtracks. Soft modes (eigenvalues << lambda) are damped
       // instead of producing huge Newton steps along which the line search crawls.
       double accepted_t = 0.0, accepted_shift = 0.0;
-      const long krylov_before = solver.krylov_iterations(), factors_before = solver.factorizations();
+      const long krylov_before = solver.krylov_iterations();
+      const long factors_before = solver.factorizations();
       for (double shift = lm, last = -1.0; last < kMaxShift;
            last = shift, shift = shift == 0.0 ? 1e-10 : std::min(kMaxShift, 100.0 * shift)) {
         const auto tl = clock::now();
@@ -427,7 +426,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       }
       if (opt_.log && solver.krylov_iterations() > krylov_before) {
         char line[160];
-        std::snprintf(line, sizeof line, "  linear: %ld GMRES iterations, %ld factorisation(s), forcing term %.2g",
+        std::snprintf(line, sizeof line,
+                      "  linear: %ld GMRES iterations, %ld factorisation(s), forcing term %.2g",
                       solver.krylov_iterations() - krylov_before,
                       solver.factorizations() - factors_before, eta);
         opt_.log(line);

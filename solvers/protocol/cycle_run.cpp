@@ -88,8 +88,9 @@ nlohmann::json fields_json(const std::vector<std::string>& f) {
       continue;
     }
     const double v = std::strtod(f[c].c_str(), nullptr);
+    const auto& costs = cycle_cost_columns();
     const bool count = cols[c] == "level" || cols[c] == "steps" ||
-                       std::count(cycle_cost_columns().begin(), cycle_cost_columns().end(), cols[c]);
+                       std::count(costs.begin(), costs.end(), cols[c]) > 0;
     if (count)
       j[cols[c]] = static_cast<long>(v);
     else
@@ -108,7 +109,8 @@ std::string format_cycle_row(const CycleRow& r) {
                    r.w_tilde, r.Z53_tilde, r.max_force_residual})
     s += "," + fmt(v);
   s += "," + std::to_string(r.steps) + "," + wall;
-  for (long v : {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
+  for (long v :
+       {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
     s += "," + (v >= 0 ? std::to_string(v) : std::string());
   return s;
 }

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Replay the levels of a pressure cycle with several binaries, from the same start states.
+
+Two cycles of the same input part within a few levels: the DEM's unloading paths are
+chaotic, and a final residual of 1e-11 instead of 1e-13 P a^2 at one level is enough to
+send the next level's DEM elsewhere (docs/performance.md, 2026-12-20 late). Comparing two
+solvers by their whole cycles then compares two realisations of that chaos. This script
+compares them level by level instead: level k of the reference cycle DIR is relaxed again
+from DIR's own state of level k - 1 (level 0 from DIR's input), with the cycle's
+parameters (pressure, inertia bound of the branch, criteria, solver, and for auto the
+switch tolerance the cycle carried into the level), once per binary, the binaries
+interleaved per level. Every run of a level starts from the same bits, so the work
+counts (DEM steps, Newton iterations, GMRES iterations, factorisations) are a paired,
+deterministic comparison, and the seconds a paired one on a noisy box.
+
+  tools/bench/replay_levels.py --cycle runs/A4000-auto --bin old=runs/bin/gp_old \\
+      --bin new=build/granpack --out runs/replay-A4000.csv [--levels 1-8] [--core 0]
+
+Writes one CSV row per (level, binary) and prints per-binary totals and ratios to the
+first binary.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def level_list(text, n):
+    if not text:
+        return list(range(n))
+    out = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        out += list(range(int(a), int(b or a) + 1))
+    return [k for k in out if 0 <= k < n]
+
+
+def relax_args(summary, k, start):
+    """The relax command line of level k of the cycle (pressure_cycle.cpp, run_level)."""
+    par = summary["parameters"]
+    branch = summary["branches"][k]
+    args = ["relax", start, "-p", repr(summary["pressures"][k]), "--json", "-q",
+            "--mu", repr(par["mu"]), "--solver", par["solver"],
+            "--imax", repr(par["imax_up"] if branch == "up" else par["imax_down"]),
+            "--tol-force", repr(par["tol_force"]), "--tol-energy", repr(par["tol_energy"]),
+            "--dt-fraction", repr(par["dt_fraction"]), "--skin", repr(par["skin"]),
+            "--cell-mass", repr(par["cell_mass"]), "--cell-damping", repr(par["cell_damping"])]
+    if par["solver"] != "dem":
+        args += ["--newton-tol", repr(par["newton_tol"])]
+    if par["solver"] == "auto":
+        base, energy = par["switch_tol_force"], par["switch_tol_energy"]
+        tol = base
+        carried = summary.get("switch_tol", [])
+        # The level after the top starts a branch: the base tolerance (cycle_run.cpp).
+        if par.get("carry_switch_tol", True) and k > 0 and k - 1 < len(carried) and \
+                summary["branches"][k - 1] == branch:
+            tol = carried[k - 1]
+        args += ["--switch-tol", repr(tol), "--switch-tol-energy", repr(energy * tol / base)]
+    return args
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cycle", required=True, help="reference cycle directory (cycle.csv, summary.json, states/)")
+    ap.add_argument("--bin", action="append", required=True, metavar="NAME=PATH",
+                    help="a granpack binary to compare (repeat; the first is the baseline)")
+    ap.add_argument("--levels", default="", help="levels to replay, e.g. 1-8,12 (default all)")
+    ap.add_argument("--core", type=int, default=-1, help="pin every run to this core (taskset)")
+    ap.add_argument("--out", required=True, help="CSV file, one row per level and binary")
+    a = ap.parse_args()
+
+    summary = json.load(open(os.path.join(a.cycle, "summary.json")))
+    bins = [b.split("=", 1) for b in a.bin]
+    if any(len(b) != 2 for b in bins):
+        sys.exit("--bin takes NAME=PATH")
+    n = int(summary["levels_done"])
+    fields = ["level", "branch", "pressure", "binary", "steps", "dem_steps", "iterations",
+              "factorizations", "krylov_iterations", "newton_attempts", "max_force_residual",
+              "phi", "solver_seconds", "wall", "termination"]
+    totals = {name: dict(steps=0, iterations=0, krylov=0, factorizations=0, seconds=0.0, above=0)
+              for name, _ in bins}
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for k in level_list(a.levels, n):
+            start = summary["input"] if k == 0 else os.path.join(a.cycle, "states", f"level-{k - 1:03d}.gps")
+            for name, path in bins:
+                out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
+                cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + [path] + \
+                    relax_args(summary, k, start) + ["-o", out]
+                t0 = time.time()
+                p = subprocess.run(cmd, capture_output=True, text=True)
+                wall = time.time() - t0
+                os.unlink(out)
+                try:
+                    j = json.loads(p.stdout)
+                except json.JSONDecodeError:
+                    sys.exit(f"level {k}, {name}: {' '.join(cmd)}\n{p.stderr[-500:]}")
+                row = dict(level=k, branch=summary["branches"][k], pressure=summary["pressures"][k],
+                           binary=name, steps=j["dem_steps"] + j["iterations"], dem_steps=j["dem_steps"],
+                           iterations=j["iterations"], factorizations=j["factorizations"],
+                           krylov_iterations=j.get("krylov_iterations", 0),
+                           newton_attempts=j.get("newton_attempts", 0),
+                           max_force_residual=j["max_force_residual"], phi=j["phi"],
+                           solver_seconds=j["solver_seconds"], wall=round(wall, 3),
+                           termination=j["termination"])
+                w.writerow(row)
+                f.flush()
+                t = totals[name]
+                t["steps"] += row["steps"]
+                t["iterations"] += row["iterations"]
+                t["krylov"] += row["krylov_iterations"]
+                t["factorizations"] += row["factorizations"]
+                t["seconds"] += row["solver_seconds"]
+                t["above"] += row["max_force_residual"] > float(summary["parameters"].get("newton_tol", 1e-10))
+                print(f"level {k:2d} {name:>8}: {row['steps']:7d} steps ({row['iterations']} its, "
+                      f"{row['krylov_iterations']} GMRES, {row['factorizations']} fact.), "
+                      f"{row['solver_seconds']:.2f} s, |F| {row['max_force_residual']:.2e}", flush=True)
+    base = totals[bins[0][0]]
+    for name, _ in bins:
+        t = totals[name]
+        print(f"{name}: steps {t['steps']}, Newton iterations {t['iterations']}, GMRES {t['krylov']}, "
+              f"factorisations {t['factorizations']}, {t['seconds']:.1f} s "
+              f"({t['seconds'] / max(base['seconds'], 1e-12):.3f}x), levels above the Newton tolerance {t['above']}")
+
+
+if __name__ == "__main__":
+    main()
