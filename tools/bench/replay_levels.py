@@ -14,7 +14,8 @@ counts (DEM steps, Newton iterations, GMRES iterations, factorisations) are a pa
 deterministic comparison, and the seconds a paired one on a noisy box.
 
   tools/bench/replay_levels.py --cycle runs/A4000-auto --bin old=runs/bin/gp_old \\
-      --bin new=build/granpack --out runs/replay-A4000.csv [--levels 1-8] [--core 0]
+      --bin new=build/granpack --out runs/replay-A4000.csv [--levels 1-8] [--core 0] \\
+      [--bin probe=build/granpack --extra "probe=--newton-divergence 3"]
 
 Writes one CSV row per (level, binary) and prints per-binary totals and ratios to the
 first binary.
@@ -23,6 +24,7 @@ import argparse
 import csv
 import json
 import os
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -68,6 +70,9 @@ def main():
     ap.add_argument("--cycle", required=True, help="reference cycle directory (cycle.csv, summary.json, states/)")
     ap.add_argument("--bin", action="append", required=True, metavar="NAME=PATH",
                     help="a granpack binary to compare (repeat; the first is the baseline)")
+    ap.add_argument("--extra", action="append", default=[], metavar="NAME=ARGS",
+                    help="more relax arguments for binary NAME, e.g. \"probe=--newton-divergence 3\" "
+                         "(the same PATH may be given under two names)")
     ap.add_argument("--levels", default="", help="levels to replay, e.g. 1-8,12 (default all)")
     ap.add_argument("--core", type=int, default=-1, help="pin every run to this core (taskset)")
     ap.add_argument("--out", required=True, help="CSV file, one row per level and binary")
@@ -77,6 +82,10 @@ def main():
     bins = [b.split("=", 1) for b in a.bin]
     if any(len(b) != 2 for b in bins):
         sys.exit("--bin takes NAME=PATH")
+    extra = {}
+    for e in a.extra:
+        name, _, args = e.partition("=")
+        extra[name] = shlex.split(args)
     n = int(summary["levels_done"])
     fields = ["level", "branch", "pressure", "binary", "steps", "dem_steps", "iterations",
               "factorizations", "krylov_iterations", "newton_attempts", "max_force_residual",
@@ -91,7 +100,7 @@ def main():
             for name, path in bins:
                 out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
                 cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + [path] + \
-                    relax_args(summary, k, start) + ["-o", out]
+                    relax_args(summary, k, start) + extra.get(name, []) + ["-o", out]
                 t0 = time.time()
                 p = subprocess.run(cmd, capture_output=True, text=True)
                 wall = time.time() - t0
