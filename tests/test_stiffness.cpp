@@ -280,7 +280,8 @@ TEST_CASE("stiffness: a contact whose overlap halved since the last stiffness ge
       const Vec3& n = cf.normal[c];
       const double h = cf.overlap[c];
       const double KN = 1.5 * cf.normal_force[c] / h;  // Hertz: dN/dh = (3/2) N / h
-      block += KN * n * n.transpose() - cf.normal_force[c] / (kDiameter - h) * (Mat3::Identity() - n * n.transpose());
+      const Mat3 nn = n * n.transpose();
+      block += KN * nn - cf.normal_force[c] / (kDiameter - h) * (Mat3::Identity() - nn);
     }
     REQUIRE(opening == 1);
     const int r = m.translation_dof(1);  // (grain 0 is pinned)

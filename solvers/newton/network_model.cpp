@@ -239,11 +239,13 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations, 9 with the secant, one contact
     // holding the residual). The secant N / h = (2/3) K_N predicts h -> 0 in one step.
     // Used where h fell below half its value at the last stiffness evaluation and below
-    // half its increment start: a quasi-Newton stiffness for that contact only (a contact
-    // that stays closed then converges linearly, the line search guarding the step).
+    // half its increment start (any h, for a contact that was open at the start: h0 = 0,
+    // closed during the increment): a quasi-Newton stiffness for that contact only (a
+    // contact that stays closed then converges linearly, the line search guarding the step).
     const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
-    const double jac_scale =
-        h_prev > 0.0 && cs.overlap < 0.5 * h_prev && (st.h0 <= 0.0 || cs.overlap < 0.5 * st.h0) ? 2.0 / 3.0 : 1.0;
+    const bool below_start = st.h0 <= 0.0 || cs.overlap < 0.5 * st.h0;
+    const bool opening = h_prev > 0.0 && cs.overlap < 0.5 * h_prev && below_start;
+    const double jac_scale = opening ? 2.0 / 3.0 : 1.0;
     if (jac_scale != 1.0) J *= jac_scale;
     // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de,
     // then d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i
