@@ -264,6 +264,31 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   }
 }
 
+TEST_CASE("newton: the step bound on rotations changes the path, not the equilibrium") {
+  // mu = 0.3, a 20 % compression. Bounded as translations are (|a theta| <= the mean
+  // overlap), the steps along the nearly free rotations of grains whose contacts slide
+  // are cut; at 100x (the default) they are not. Both must reach the same state.
+  Packing tight_bound = fixture("D-n200-seed9-10kPa.gps");
+  Packing loose_bound = tight_bound;
+  NewtonOptions o;
+  o.pressure = 1.2e4;
+  o.rotation_step_bound = 1.0;
+  const NewtonSummary st = NewtonSolver(o).run(tight_bound);
+  o.rotation_step_bound = 100.0;
+  const NewtonSummary sl = NewtonSolver(o).run(loose_bound);
+  INFO(st.message);
+  INFO(sl.message);
+  CHECK(tight(st));
+  CHECK(tight(sl));
+  CHECK(st.rotation_bounded_steps > 0);  // the case exercises the bound
+  CHECK(sl.rotation_bounded_steps < st.rotation_bounded_steps);
+  CHECK(missing_from(backbone_contacts(tight_bound), backbone_contacts(loose_bound)) == 0);
+  CHECK(missing_from(backbone_contacts(loose_bound), backbone_contacts(tight_bound)) == 0);
+  CHECK(loose_bound.solid_fraction() == test::rel(tight_bound.solid_fraction(), 1e-9));
+  o.rotation_step_bound = 0.5;  // below the translations' bound: refused
+  CHECK_THROWS_AS(NewtonSolver{o}, InputError);
+}
+
 TEST_CASE("newton: counting contacts above backbone_threshold <N> frees no grain that carries load") {
   // mu = 0.3, a 20 % compression of a rattler-rich D state: counting contacts by the
   // analyses' threshold (1e-4 <N>) or counting every touching one (0) must give the same

@@ -22,6 +22,7 @@ void NewtonOptions::validate() const {
   require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
   require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
   if (divergence_ratio != 0.0) require_range("divergence_ratio", divergence_ratio, 1.0, INFINITY, false);
+  require_range("rotation_step_bound", rotation_step_bound, 1.0, 1e300, true);
   require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
   require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
   require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
@@ -347,7 +348,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
       eta = opt_.inexact ? forcing_term(fnorm, fnorm_prev, terminal, kMaxForcing) : 1e-10;
       fnorm_prev = fnorm;
       solver.set_krylov_tolerance(eta);
-      // Step bound (trust region): |y| and a|theta| <= mean overlap, L|e| <= h L/a.
+      // Step bound (trust region): |y| <= mean overlap, a|theta| <= rotation_step_bound x
+      // mean overlap, L|e| <= h L/a.
       const double hbar = std::max(model.mean_overlap(), 1e-12 * a);
       const int nd = model.dofs();
       bool accepted = false;
@@ -382,9 +384,22 @@ NewtonSummary NewtonSolver::run(Packing& p) {
           continue;
         }
         factorized = true;
-        double step_max = 0.0;
-        for (int q = 0; q < nd - 3; ++q) step_max = std::max(step_max, std::abs(dq[q]));
+        // Largest translation |y| and rotation |a theta| of the step (both in m).
+        double step_max = 0.0, rotation_max = 0.0;
+        for (int k = 0; k < p.size(); ++k) {
+          const int ty = model.translation_dof(k), tr = model.rotation_dof(k);
+          for (int c = 0; ty >= 0 && c < 3; ++c)
+            step_max = std::max(step_max, std::abs(dq[ty + c]));
+          for (int c = 0; tr >= 0 && c < 3; ++c)
+            rotation_max = std::max(rotation_max, std::abs(dq[tr + c]));
+        }
         double cap = step_max > hbar ? hbar / step_max : 1.0;
+        const double rotation_limit = opt_.rotation_step_bound * hbar;
+        const bool rotation_bounded = rotation_max * cap > rotation_limit;
+        if (rotation_bounded) {
+          cap = rotation_limit / rotation_max;
+          ++sum.rotation_bounded_steps;
+        }
         for (int q = nd - 3; q < nd; ++q) {
           const double lim = hbar * p.cell.length[q - (nd - 3)] / a;
           if (std::abs(dq[q]) * cap > lim) cap = lim / std::abs(dq[q]);
@@ -413,8 +428,9 @@ NewtonSummary NewtonSolver::run(Packing& p) {
             if (opt_.log && (t != 1.0 || shift != 0.0)) {
               char line[200];
               const double lin = (K * dq - f).norm() / f.norm();
-              std::snprintf(line, sizeof line, "  step %.3g (cap %.3g), shift %.1e, linear residual %.2e",
-                            t, cap, shift, lin);
+              std::snprintf(line, sizeof line,
+                            "  step %.3g (cap %.3g%s), shift %.1e, linear residual %.2e", t, cap,
+                            rotation_bounded ? ", by a rotation" : "", shift, lin);
               opt_.log(line);
             }
             break;

@@ -17,8 +17,8 @@
 //   - rigid-body modes: the translations are removed by fixing the displacement of one
 //     backbone grain (the net internal force vanishes identically, so its balance
 //     follows from the others'); the cell has no rotation (diagonal cell);
-//   - every step is bounded (|y| <= mean overlap) and guarded by a backtracking (Armijo)
-//     line search on |f~|^2 / 2;
+//   - every step is bounded (|y| <= mean overlap, |a theta| <= rotation_step_bound x
+//     mean overlap) and guarded by a backtracking (Armijo) line search on |f~|^2 / 2;
 //   - a failed factorisation (singular, or indefinite for CHOLMOD) is retried with a
 //     Levenberg-Marquardt shift; when no shift gives a descent step the network has lost
 //     rigidity: Termination::NumericalFailure with `lost_rigidity` set, and the caller
@@ -59,6 +59,15 @@ struct NewtonOptions {
   // with forces already converged (moments or stress not yet) cannot trip it. Range
   // (1, inf); 0: never.
   double divergence_ratio = 10.0;
+  // mu > 0: the step bound on rotations, |a theta| <= rotation_step_bound x the mean
+  // overlap (translations: |y| <= the mean overlap). A grain whose contacts all slide has
+  // a rotation mode of almost no stiffness (a rotation changes no overlap, and a sliding
+  // contact resists nothing along its slip), whose Newton step is large and harmless:
+  // bounded like a translation, it cut the whole step to 0.023 on A at 10 -> 31.6 MPa
+  // (n = 4000; 7 iterations instead of 5). 100, replayed level by level on nine A and D
+  // cycles: 4-27 % fewer Newton iterations on eight, as many levels at 1e-10 in all
+  // (docs/performance.md, 2026-12-20, third session). Range [1, 1e300).
+  double rotation_step_bound = 100.0;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
   bool allow_unsettled_start = false;
@@ -159,6 +168,7 @@ struct NewtonSummary {
   long residual_evaluations = 0;
   int increments = 0;
   long status_passes = 0;      // return-mapping updates that changed some status
+  long rotation_bounded_steps = 0;  // Newton steps cut by rotation_step_bound (tried or not)
   int rattlers = 0;            // grains outside the backbone at the end
   int sliding = 0;             // contacts with slip status at the end
   std::string linear_solver;   // back-end of the last factorisation

@@ -149,6 +149,7 @@ nlohmann::json quasistatic_parameters(const NewtonOptions& n, const AutoOptions&
           {"newton_unsettled", n.allow_unsettled_start},
           {"newton_divergence", n.divergence_ratio},
           {"newton_backbone_threshold", n.backbone_threshold},
+          {"newton_rotation_bound", n.rotation_step_bound},
           {"increments_per_decade", n.increments_per_decade},
           {"switch_tol_force", a.switch_tol_force},
           {"switch_tol_energy", a.switch_tol_energy},

@@ -98,6 +98,11 @@ void add_quasistatic_options(CLI::App* sub, NewtonOptions& newton, AutoOptions& 
                   "1e-4); grains below it on every contact are rattlers, moved out of contact. 0: "
                   "every touching contact counts (see docs/solvers.md)")
       ->capture_default_str()->check(CLI::Range(0.0, 0.999));
+  sub->add_option("--newton-rotation-bound", newton.rotation_step_bound,
+                  "Newton, mu > 0: step bound on rotations, |a theta| <= this x the mean overlap "
+                  "(translations: 1 x); a grain whose contacts all slide rotates freely (see "
+                  "docs/solvers.md)")
+      ->capture_default_str()->check(CLI::Range(1.0, 1e300));
   sub->add_option("--increments-per-decade", newton.increments_per_decade,
                   "Newton: pressure increments per decade of P change (friction is incremental)")
       ->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
@@ -150,6 +155,7 @@ std::vector<std::string> quasistatic_words(const NewtonOptions& n, const AutoOpt
   option("--preconditioner-refresh", std::to_string(n.refresh_krylov_iterations));
   option("--newton-divergence", exact_number(n.divergence_ratio));
   option("--newton-backbone-threshold", exact_number(n.backbone_threshold));
+  option("--newton-rotation-bound", exact_number(n.rotation_step_bound));
   option("--increments-per-decade", exact_number(n.increments_per_decade));
   option("--switch-tol", exact_number(a.switch_tol_force));
   option("--switch-tol-energy", exact_number(a.switch_tol_energy));
