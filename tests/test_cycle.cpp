@@ -310,6 +310,12 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   CycleRunOptions fixed = ro;  // a DEM cycle: the flag plays no part, the run resumes
   fixed.cycle.carry_switch_tolerance = false;
   CHECK(run_cycle(fixed).levels_resumed == 5);
+  {  // nor does the rotation bound, whenever the directory was started
+    nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
+    old["parameters"].erase("newton_rotation_bound");
+    std::ofstream(full / "summary.json") << old.dump(2);
+  }
+  CHECK(run_cycle(ro).levels_resumed == 5);
 
   // Other parameters: refused, the directory is untouched.
   CycleRunOptions other = ro;
@@ -382,6 +388,20 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
   CHECK_THROWS_WITH_AS(run_cycle(tighter), doctest::Contains("newton_tol"), InputError);
+  // Before the rotation bound was a parameter, Newton bounded rotations at 1x: such a
+  // frictional directory resumes only with that bound, not silently with the new default.
+  {
+    nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
+    REQUIRE(s["parameters"].contains("newton_rotation_bound"));
+    s["parameters"].erase("newton_rotation_bound");
+    std::ofstream(run / "summary.json") << s.dump(2);
+  }
+  CHECK_THROWS_WITH_AS(run_cycle(ro),
+                       doctest::Contains("newton_rotation_bound = not recorded (1.0 then)"),
+                       InputError);
+  CycleRunOptions as_then = ro;
+  as_then.cycle.newton.rotation_step_bound = 1.0;
+  CHECK(run_cycle(as_then).levels_resumed == 5);
 
   // And they reach every level: level 0 with auto's DEM stage at 3e-3 and a Newton trace.
   CycleOptions c = ro.cycle;

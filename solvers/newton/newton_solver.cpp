@@ -395,15 +395,16 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         }
         double cap = step_max > hbar ? hbar / step_max : 1.0;
         const double rotation_limit = opt_.rotation_step_bound * hbar;
-        const bool rotation_bounded = rotation_max * cap > rotation_limit;
-        if (rotation_bounded) {
-          cap = rotation_limit / rotation_max;
-          ++sum.rotation_bounded_steps;
-        }
+        bool rotation_bounded = rotation_max * cap > rotation_limit;
+        if (rotation_bounded) cap = rotation_limit / rotation_max;
         for (int q = nd - 3; q < nd; ++q) {
           const double lim = hbar * p.cell.length[q - (nd - 3)] / a;
-          if (std::abs(dq[q]) * cap > lim) cap = lim / std::abs(dq[q]);
+          if (std::abs(dq[q]) * cap > lim) {
+            cap = lim / std::abs(dq[q]);
+            rotation_bounded = false;  // the cell's bound is the tighter one
+          }
         }
+        sum.rotation_bounded_steps += rotation_bounded;
         model.save(p, snap);
         double t = cap;
         const int backtracks = shift >= kMaxShift ? opt_.max_backtracks : kShortBacktracks;

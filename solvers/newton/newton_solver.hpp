@@ -168,7 +168,8 @@ struct NewtonSummary {
   long residual_evaluations = 0;
   int increments = 0;
   long status_passes = 0;      // return-mapping updates that changed some status
-  long rotation_bounded_steps = 0;  // Newton steps cut by rotation_step_bound (tried or not)
+  // Newton steps (of every shift tried) whose length rotation_step_bound set.
+  long rotation_bounded_steps = 0;
   int rattlers = 0;            // grains outside the backbone at the end
   int sliding = 0;             // contacts with slip status at the end
   std::string linear_solver;   // back-end of the last factorisation

@@ -242,12 +242,19 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     // Parameters added since a directory was started take their default there.
     nlohmann::json added = quasistatic_parameters({}, {}, {});
     added["carry_switch_tol"] = true;
+    // Before it was a parameter, Newton bounded rotations as translations (1x): a
+    // frictional auto or newton directory from then resumes only with
+    // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for
+    // mu = 0 there are no rotation unknowns).
+    if (o.solver != SolverKind::Dem && o.friction > 0.0) added["newton_rotation_bound"] = 1.0;
     for (auto it = params.begin(); it != params.end(); ++it) {
       const bool same = was.contains(it.key()) ? was[it.key()] == it.value()
                                                : added.contains(it.key()) && added[it.key()] == it.value();
       if (!same)
         diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
-                (was.contains(it.key()) ? was[it.key()].dump() : std::string("(none)")) +
+                (was.contains(it.key())     ? was[it.key()].dump()
+                 : added.contains(it.key()) ? "not recorded (" + added[it.key()].dump() + " then)"
+                                            : std::string("(none)")) +
                 " in " + dir.string() + ", " + it.value().dump() + " now";
     }
     if (!diff.empty())
