@@ -41,18 +41,51 @@ def level_list(text, n):
     return [k for k in out if 0 <= k < n]
 
 
+# Quasistatic parameters of summary.json and the relax option that sets each
+# (cycle_run.cpp, quasistatic_parameters; tools/cli/shared_options.cpp). A key that an older
+# cycle did not record is not passed: the binary's default applies (an older binary may not
+# know the option).
+VALUE_OPTIONS = [("linear_solver", "--linear-solver"), ("preconditioner", "--preconditioner"),
+                 ("preconditioner_refresh", "--preconditioner-refresh"),
+                 ("newton_divergence", "--newton-divergence"),
+                 ("newton_backbone_threshold", "--newton-backbone-threshold"),
+                 ("newton_rotation_bound", "--newton-rotation-bound"),
+                 ("increments_per_decade", "--increments-per-decade"),
+                 ("auto_attempt_iterations", "--auto-attempt-iterations"),
+                 ("auto_minimizer_tol", "--auto-minimizer-tol")]
+# (key, the value that needs the flag, flag)
+FLAG_OPTIONS = [("newton_unsettled", True, "--newton-unsettled"),
+                ("inexact", False, "--exact-linear-solves"),
+                ("single_precision_preconditioner", False, "--double-precision-preconditioner"),
+                ("auto_minimizer_first", False, "--auto-dem-first")]
+# DEM parameters a cycle records that relax cannot set: a cycle run with other values than
+# these defaults cannot be replayed.
+FIXED = {"check_interval": 10, "quench_free_grains": True}
+
+
+def as_word(v):
+    return v if isinstance(v, str) else repr(v)
+
+
 def relax_args(summary, k, start):
-    """The relax command line of level k of the cycle (pressure_cycle.cpp, run_level)."""
+    """The relax command line of level k of the cycle (pressure_cycle.cpp, run_level), as
+    (option, value or None) pairs after the leading words."""
     par = summary["parameters"]
+    for key, value in FIXED.items():
+        if key in par and par[key] != value:
+            sys.exit(f"the cycle ran with {key} = {par[key]}; relax sets only {value}: "
+                     "it cannot be replayed")
     branch = summary["branches"][k]
-    args = ["relax", start, "-p", repr(summary["pressures"][k]), "--json", "-q",
-            "--mu", repr(par["mu"]), "--solver", par["solver"],
-            "--imax", repr(par["imax_up"] if branch == "up" else par["imax_down"]),
-            "--tol-force", repr(par["tol_force"]), "--tol-energy", repr(par["tol_energy"]),
-            "--dt-fraction", repr(par["dt_fraction"]), "--skin", repr(par["skin"]),
-            "--cell-mass", repr(par["cell_mass"]), "--cell-damping", repr(par["cell_damping"])]
+    head = ["relax", start, "-p", repr(summary["pressures"][k]), "--json", "-q"]
+    opts = [("--mu", repr(par["mu"])), ("--solver", par["solver"]),
+            ("--imax", repr(par["imax_up"] if branch == "up" else par["imax_down"])),
+            ("--tol-force", repr(par["tol_force"])), ("--tol-energy", repr(par["tol_energy"])),
+            ("--dt-fraction", repr(par["dt_fraction"])), ("--skin", repr(par["skin"])),
+            ("--cell-mass", repr(par["cell_mass"])), ("--cell-damping", repr(par["cell_damping"]))]
     if par["solver"] != "dem":
-        args += ["--newton-tol", repr(par["newton_tol"])]
+        opts.append(("--newton-tol", repr(par["newton_tol"])))
+        opts += [(o, as_word(par[key])) for key, o in VALUE_OPTIONS if key in par]
+        opts += [(o, None) for key, value, o in FLAG_OPTIONS if key in par and par[key] == value]
     if par["solver"] == "auto":
         base, energy = par["switch_tol_force"], par["switch_tol_energy"]
         tol = base
@@ -61,8 +94,20 @@ def relax_args(summary, k, start):
         if par.get("carry_switch_tol", True) and k > 0 and k - 1 < len(carried) and \
                 summary["branches"][k - 1] == branch:
             tol = carried[k - 1]
-        args += ["--switch-tol", repr(tol), "--switch-tol-energy", repr(energy * tol / base)]
-    return args
+        opts += [("--switch-tol", repr(tol)), ("--switch-tol-energy", repr(energy * tol / base))]
+    return head, opts
+
+
+def command_words(head, opts, extra):
+    """head + opts + extra; an option that extra gives again is dropped from opts (relax
+    takes each option once)."""
+    given = {w.split("=", 1)[0] for w in extra if w.startswith("--")}
+    words = list(head)
+    for name, value in opts:
+        if name in given:
+            continue
+        words += [name] if value is None else [name, value]
+    return words + extra
 
 
 def main():
@@ -99,8 +144,9 @@ def main():
             start = summary["input"] if k == 0 else os.path.join(a.cycle, "states", f"level-{k - 1:03d}.gps")
             for name, path in bins:
                 out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
+                head, opts = relax_args(summary, k, start)
                 cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + [path] + \
-                    relax_args(summary, k, start) + extra.get(name, []) + ["-o", out]
+                    command_words(head, opts, extra.get(name, [])) + ["-o", out]
                 t0 = time.time()
                 p = subprocess.run(cmd, capture_output=True, text=True)
                 wall = time.time() - t0
