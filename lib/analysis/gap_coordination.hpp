@@ -1,5 +1,5 @@
 #pragma once
-// Gap-dependent coordination numbers (paper section II.D and III.C, Figs. 7-8):
+// Gap-dependent coordination numbers (paper section II.D and III.C, Figs. 8-9):
 //   z(h) = mean number of neighbours of a grain separated by a gap |r_ij| - R_i - R_j <= h,
 // averaged over all n grains (rattlers included), so that z(0) counts touching pairs:
 //   z^I(h)   on the state as it is (z^I(0) ~ z when the equilibrium is accurate),
@@ -7,7 +7,7 @@
 //            (push_rattlers below), so that it has three contacts.
 // h in units of a (mean diameter), on the grid h_k = k h_step, 0 <= h_k <= h_max. A pair
 // counts at h_k when gap <= (h_k + contact_tolerance) a: contacts made by push_rattlers
-// are exact to round-off only. Rescaled interstice (Figs. 7-8):
+// are exact to round-off only. Rescaled interstice (Figs. 8-9):
 //   h* = (Phi / Phi0)^(1/3) (a + h) - a   (h* = h when phi0 = 0).
 //
 // The rattler-pushing rule (push_rattlers): each rattler, in increasing index order,

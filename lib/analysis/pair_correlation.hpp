@@ -1,5 +1,5 @@
 #pragma once
-// Pair correlation function g(r) of the grain centres (paper section III.C, Fig. 6), with
+// Pair correlation function g(r) of the grain centres (paper section III.C, Fig. 7), with
 // the minimum-image convention, and its rescaled abscissa r* = r (Phi / Phi0)^(1/3) under
 // which curves at different pressures superpose (Phi0: the initial low-pressure solid
 // fraction of the series).

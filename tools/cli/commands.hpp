@@ -18,5 +18,6 @@ Command add_cycle(CLI::App& app);
 Command add_ensemble(CLI::App& app);
 Command add_aggregate(CLI::App& app);
 Command add_convert(CLI::App& app);
+Command add_predict(CLI::App& app);
 
 }  // namespace granpack::cli

@@ -1,0 +1,212 @@
+// granpack predict: the homogeneous-strain predictions of paper II section III.D
+// (lib/predict/homogeneous_strain.hpp): z and P against Phi, or Phi and z against P, of a
+// reference state whose distances are rescaled homogeneously; with --cycle, every level of
+// a pressure cycle beside its prediction (shrinking from the first level on the way up,
+// expansion from the top level on the way down), as in the paper's Figs. 10-13.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/backbone.hpp"
+#include "analysis/gap_coordination.hpp"
+#include "commands.hpp"
+#include "contact/static_forces.hpp"
+#include "io/state_io.hpp"
+#include "model/errors.hpp"
+#include "predict/homogeneous_strain.hpp"
+#include "protocol/cycle_run.hpp"
+
+namespace granpack::cli {
+
+namespace {
+
+struct PredictArgs {
+  std::string input, cycle, output;
+  std::vector<double> phi, pressure;
+  bool push = false, quiet = false;
+  RattlerPushOptions push_options;
+  HomogeneousStrainOptions options;
+};
+
+// The z^II configuration of a state: its rattlers pushed against the backbone.
+Packing pushed_state(const Packing& p, const RattlerPushOptions& o) {
+  const ContactForces f = compute_static_forces(p);
+  return push_rattlers(p, find_backbone(p, f), o).packing;
+}
+
+// The pushed rattlers' contacts are exact to round-off: counted within z(h)'s tolerance.
+HomogeneousStrainOptions pushed_options(const PredictArgs& a) {
+  HomogeneousStrainOptions o = a.options;
+  o.contact_tolerance = GapCoordinationOptions{}.contact_tolerance;
+  return o;
+}
+
+double touching_z(const Packing& p) {
+  GapCoordinationOptions o;
+  o.h_max = o.h_step = 1e-6;  // z(0) only
+  return gap_coordination(p, o).z[0];
+}
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// Targets given one by one: a row per Phi and per P.
+void predict_targets(const PredictArgs& a, std::ostream& out) {
+  const Packing ref = read_state(a.input);
+  HomogeneousStrainPredictor pred(ref, a.options);
+  std::unique_ptr<Packing> pushed;
+  std::unique_ptr<HomogeneousStrainPredictor> pred2;
+  if (a.push) {
+    pushed = std::make_unique<Packing>(pushed_state(ref, a.push_options));
+    pred2 = std::make_unique<HomogeneousStrainPredictor>(*pushed, pushed_options(a));
+  }
+  out << "target,phi,pressure,kappa,lambda,z,contacts,closed,opened,mean_normal_force"
+      << (a.push ? ",zII" : "") << '\n';
+  auto row = [&](const char* kind, const StrainPrediction& s, double zII) {
+    out << kind << ',' << number(s.phi) << ',' << number(s.pressure) << ',' << number(s.kappa)
+        << ',' << number(s.lambda) << ',' << number(s.z) << ',' << s.contacts << ','
+        << s.closed << ',' << s.opened << ',' << number(s.mean_normal_force);
+    if (a.push) out << ',' << number(zII);
+    out << '\n';
+  };
+  for (double phi : a.phi) row("phi", pred.at_phi(phi), a.push ? pred2->at_phi(phi).z : 0.0);
+  for (double P : a.pressure)
+    row("pressure", pred.at_pressure(P), a.push ? pred2->at_pressure(P).z : 0.0);
+  if (!a.quiet)
+    std::fprintf(stderr, "reference %s: Phi = %.6f, %zu targets\n", a.input.c_str(),
+                 pred.reference_phi(), a.phi.size() + a.pressure.size());
+}
+
+// Every level of a cycle beside the prediction from the first level (up) or the top (down).
+void predict_cycle(const PredictArgs& a, std::ostream& out) {
+  const std::string table = a.cycle + "/cycle.csv";
+  const auto rows = read_cycle_table(table);
+  if (rows.empty()) throw InputError(table + ": no level in the table");
+  // Columns of the cycle table (docs/cycle.md): level, branch, pressure, kappa, phi, z.
+  auto state_of = [&](const std::vector<std::string>& r) {
+    return a.cycle + "/states/level-" + std::string(3 - std::min<std::size_t>(3, r[0].size()), '0') +
+           r[0] + ".gps";
+  };
+  auto value = [&](const std::vector<std::string>& r, int column, long line) {
+    try {
+      return std::stod(r.at(column));
+    } catch (const std::exception&) {
+      throw FileError(table, line, "column " + std::to_string(column + 1) + " is not a number");
+    }
+  };
+  std::size_t top = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k][1] == "up") top = k;
+
+  struct Reference {
+    std::size_t row;
+    Packing state, pushed;
+    std::unique_ptr<HomogeneousStrainPredictor> z, zII;
+  };
+  auto make = [&](std::size_t k) {
+    auto r = std::make_unique<Reference>();
+    r->row = k;
+    r->state = read_state(state_of(rows[k]));
+    r->z = std::make_unique<HomogeneousStrainPredictor>(r->state, a.options);
+    if (a.push) {
+      r->pushed = pushed_state(r->state, a.push_options);
+      r->zII = std::make_unique<HomogeneousStrainPredictor>(r->pushed, pushed_options(a));
+    }
+    return r;
+  };
+  const std::unique_ptr<Reference> up = make(0);
+  const std::unique_ptr<Reference> down = top + 1 < rows.size() ? make(top) : nullptr;
+
+  out << "level,branch,pressure,phi,z,zI0,reference_level,z_at_phi,pressure_at_phi,"
+         "phi_at_pressure,z_at_pressure"
+      << (a.push ? ",zII0,zII_at_phi,zII_at_pressure" : "") << '\n';
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
+    const long line = static_cast<long>(k) + 2;
+    const double P = value(r, 2, line), phi = value(r, 4, line), z = value(r, 5, line);
+    const Reference& ref = (r[1] == "up" || !down) ? *up : *down;
+    const Packing state = read_state(state_of(r));
+    const StrainPrediction at_phi = ref.z->at_phi(phi), at_p = ref.z->at_pressure(P);
+    out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z)
+        << ',' << number(touching_z(state)) << ',' << rows[ref.row][0] << ','
+        << number(at_phi.z) << ',' << number(at_phi.pressure) << ',' << number(at_p.phi) << ','
+        << number(at_p.z);
+    if (a.push)
+      out << ',' << number(touching_z(pushed_state(state, a.push_options))) << ','
+          << number(ref.zII->at_phi(phi).z) << ',' << number(ref.zII->at_pressure(P).z);
+    out << '\n';
+    if (!a.quiet)
+      std::fprintf(stderr, "level %s/%zu %s P %.3g Pa: z %.4f, predicted %.4f at Phi, %.4f at P\n",
+                   r[0].c_str(), rows.size() - 1, r[1].c_str(), P, touching_z(state), at_phi.z,
+                   at_p.z);
+  }
+}
+
+}  // namespace
+
+Command add_predict(CLI::App& app) {
+  auto args = std::make_shared<PredictArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "predict",
+      "Homogeneous-strain predictions (paper II, section III.D): every distance of a "
+      "reference state rescaled by (Phi_ref/Phi)^(1/3), grains unchanged; z = 2 N_c/n of the "
+      "pairs that then overlap and P from their Hertz forces (eqs. 1, 5). Shrinking "
+      "(Phi > Phi_ref) predicts compression from a low-pressure state, expansion "
+      "(Phi < Phi_ref) decompression from a high-pressure one. Writes CSV: a row per "
+      "--phi and --pressure target of REF, or with --cycle DIR a row per level of that "
+      "cycle beside its prediction.");
+  sub->add_option("input", args->input,
+                  "Reference state (.gps, .xyz, .data, .dump); not with --cycle")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--phi", args->phi,
+                  "Solid fractions to predict at (z, P, contacts closed and opened)")
+      ->delimiter(',')->check(CLI::Range(1e-9, 0.999999));
+  sub->add_option("--pressure,-p", args->pressure,
+                  "Pressures to predict at, Pa (the Phi with that P, and z there)")
+      ->delimiter(',')->check(CLI::PositiveNumber);
+  sub->add_option("--cycle", args->cycle,
+                  "A cycle directory (granpack cycle --out DIR): every level's measured P, "
+                  "Phi and z beside the prediction from level 0 (up branch) or from the top "
+                  "level (down branch), at the level's Phi and at its P")
+      ->check(CLI::ExistingDirectory);
+  sub->add_flag("--push", args->push,
+                "Also predict z^II(0): the same rescaling of the state with its rattlers pushed "
+                "against the backbone (analyze --zh); with --cycle, each level's z^II(0) too");
+  sub->add_option("--push-seed", args->push_options.seed, "Seed of the random push directions")
+      ->capture_default_str();
+  sub->add_option("-o,--output", args->output, "CSV file (default: standard output)");
+  sub->add_flag("-q,--quiet", args->quiet, "No summary or progress lines on stderr");
+
+  return [args]() {
+    const PredictArgs& a = *args;
+    if (a.input.empty() == a.cycle.empty())
+      throw InputError("predict: give either a reference state or --cycle DIR (not both)");
+    if (!a.input.empty() && a.phi.empty() && a.pressure.empty())
+      throw InputError("predict " + a.input + ": give the targets, --phi and/or --pressure");
+    if (!a.cycle.empty() && !(a.phi.empty() && a.pressure.empty()))
+      throw InputError("predict --cycle: the targets are the cycle's levels (no --phi, --pressure)");
+    std::ostringstream text;
+    if (a.cycle.empty())
+      predict_targets(a, text);
+    else
+      predict_cycle(a, text);
+    if (a.output.empty()) {
+      std::cout << text.str();
+    } else {
+      std::ofstream out(a.output);
+      out << text.str();
+      out.close();
+      if (!out) throw InputError("cannot write " + a.output);
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace granpack::cli
