@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "network/rigidity.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -22,6 +23,7 @@ struct AnalyzeArgs {
   std::string input;
   double pressure = 0.0;
   bool json = false;
+  bool rigidity = false;
   AnalysisOptions analysis;
   std::string pf_file, gr_file, zh_file, pushed_file;
   double phi0 = 0.0;
@@ -63,6 +65,10 @@ Command add_analyze(CLI::App& app) {
   sub->add_option("--tol-energy", args->analysis.criteria.tol_energy, "eps_E of the test")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--json", args->json, "Print the result as JSON");
+  sub->add_flag("--rigidity", args->rigidity,
+                "Also the backbone's degree of force indeterminacy h and its mechanisms k, "
+                "from the rank of its equilibrium matrix (SuiteSparseQR; with friction, also "
+                "with sliding contacts as one unknown each); see docs/analysis.md");
 
   sub->add_option("--pf", args->pf_file,
                   "Write the normal force distribution P(f), f = N/<N> over the backbone "
@@ -143,6 +149,12 @@ Command add_analyze(CLI::App& app) {
       }
     }
 
+    RigidityReport rig;
+    if (args->rigidity) {
+      RigidityOptions o;
+      o.backbone = args->analysis.backbone;
+      rig = rigidity(p, forces, o);
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
@@ -156,6 +168,21 @@ Command add_analyze(CLI::App& app) {
         j["pushed_stable"] = pushed.n_stable;
         j["pushed_unsettled"] = pushed.n_unsettled;
       }
+      if (args->rigidity) {
+        j["rigidity"] = {{"grains", rig.grains},
+                         {"contacts", rig.contacts},
+                         {"sliding", rig.sliding},
+                         {"unknowns", rig.unknowns},
+                         {"dofs", rig.dofs},
+                         {"rank", rig.rank},
+                         {"force_indeterminacy", rig.force_indeterminacy},
+                         {"mechanisms", rig.mechanisms},
+                         {"unknowns_sliding", rig.unknowns_sliding},
+                         {"rank_sliding", rig.rank_sliding},
+                         {"force_indeterminacy_sliding", rig.force_indeterminacy_sliding},
+                         {"mechanisms_sliding", rig.mechanisms_sliding},
+                         {"seconds", rig.seconds}};
+      }
       std::cout << j.dump(2) << std::endl;
     } else {
       print_result(r, nullptr, false, wall);
@@ -166,6 +193,18 @@ Command add_analyze(CLI::App& app) {
                     "rattler-rattler contacts: %d\n",
                     pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
                     pushed.n_rattler_contacts);
+      if (args->rigidity) {
+        std::printf("rigidity: %d backbone grains, %d contacts (%d sliding); force "
+                    "indeterminacy h = %ld, mechanisms k = %ld (3 translations) of %ld unknowns "
+                    "and %ld degrees of freedom, rank %ld\n",
+                    rig.grains, rig.contacts, rig.sliding, rig.force_indeterminacy,
+                    rig.mechanisms, rig.unknowns, rig.dofs, rig.rank);
+        if (rig.sliding > 0)
+          std::printf("rigidity, sliding contacts as one unknown: h = %ld, k = %ld of %ld "
+                      "unknowns, rank %ld\n",
+                      rig.force_indeterminacy_sliding, rig.mechanisms_sliding,
+                      rig.unknowns_sliding, rig.rank_sliding);
+      }
     }
     return kExitOk;
   };
