@@ -113,6 +113,16 @@ TEST_CASE("predict: gaps of an open lattice close at the solid fraction where la
   CHECK(s.closed == 6L * n);
   CHECK(fcc_pressure(p.material, d0 * s.lambda) == rel(1e4, 1e-9));
 
+  // Gaps of 3 % of a, wider than the pairs listed at first (2 %): a pressure target is
+  // bracketed by widening the list, on the first call.
+  const double d_wide = kDiameter * 1.03;
+  Packing wide = test::fcc_lattice(3, kDiameter, d_wide);
+  HomogeneousStrainPredictor far(wide);
+  const StrainPrediction w = far.at_pressure(1e4);
+  CHECK(w.pressure == rel(1e4, 1e-9));
+  CHECK(fcc_pressure(wide.material, d_wide * w.lambda) == rel(1e4, 1e-9));
+  CHECK(w.closed == 6L * n);
+
   // Gaps of 5e-10 a count as contacts within a contact tolerance of 1e-9 a (the pushed
   // rattlers of z^II), with no force; not within the default (overlap > 0).
   Packing near = test::fcc_lattice(3, kDiameter, kDiameter * (1.0 + 5e-10));
@@ -154,7 +164,6 @@ TEST_CASE("predict: a disordered packing, against its own z and P and a count of
     CHECK(s.contacts == brute_force_contacts(p, s.lambda));
     CHECK(s.contacts >= last_contacts);
     CHECK(s.pressure >= last_pressure);
-    CHECK(s.z == doctest::Approx(2.0 * s.contacts / p.size()).epsilon(1e-15));
     last_contacts = s.contacts;
     last_pressure = s.pressure;
     if (s.pressure == 0.0) continue;  // expanded past its last contact

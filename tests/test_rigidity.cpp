@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "contact/static_forces.hpp"
 #include "io/state_io.hpp"
@@ -36,6 +39,17 @@ Packing simple_cubic(int m, double friction) {
 }
 
 RigidityReport of(const Packing& p) { return rigidity(p, compute_static_forces(p)); }
+
+// Rank of G by a dense SVD: singular values above 1e-8 of the largest (the spectra of these
+// matrices have a gap of ~14 decades).
+long svd_rank(const Packing& p, bool sliding_as_one) {
+  const EquilibriumMatrix m = equilibrium_matrix(p, compute_static_forces(p), {}, sliding_as_one);
+  const Eigen::MatrixXd G(m.G);
+  const Eigen::VectorXd s = Eigen::BDCSVD<Eigen::MatrixXd>(G).singularValues();
+  long r = 0;
+  for (int k = 0; k < s.size(); ++k) r += s[k] > 1e-8 * s[0];
+  return r;
+}
 
 }  // namespace
 
@@ -87,31 +101,35 @@ TEST_CASE("rigidity: frictional simple cubic has gear modes that frictionless co
   const Packing p = simple_cubic(4, 0.3);
   const RigidityReport r = of(p);
   CHECK(r.mechanisms > 3);
-  CHECK(r.unknowns - r.dofs == r.force_indeterminacy - r.mechanisms);  // Maxwell
+  CHECK(r.rank == svd_rank(p, false));
 }
 
-TEST_CASE("rigidity: a D packing in equilibrium: Maxwell's count, a self-stress, sliding contacts") {
+TEST_CASE("rigidity: a D packing: the rank of a dense SVD, one spin per two-contact grain") {
   const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
   const ContactForces f = compute_static_forces(p);
   const RigidityReport r = rigidity(p, f);
   CHECK(r.grains > 0);
   CHECK(r.unknowns == 3L * r.contacts);
   CHECK(r.dofs == 6L * r.grains);
-  CHECK(r.unknowns - r.dofs == r.force_indeterminacy - r.mechanisms);
-  CHECK(r.mechanisms >= 3);
+  // SuiteSparseQR's estimate against a dense SVD, with three and with one unknown per
+  // sliding contact.
+  CHECK(r.rank == svd_rank(p, false));
+  CHECK(r.rank_sliding == svd_rank(p, true));
   CHECK(r.force_indeterminacy >= 1);  // its own forces balance every grain under no load
+  // The mechanisms: the 3 translations and a spin of each backbone grain on two contacts
+  // about the line through them (nothing else on this packing).
+  const Backbone b = find_backbone(p, f);
+  std::vector<int> degree(p.size(), 0);
+  for (std::size_t c = 0; c < f.size(); ++c)
+    if (b.contact_active[c]) ++degree[f.i[c]], ++degree[f.j[c]];
+  long two = 0;
+  for (int k = 0; k < p.size(); ++k) two += !b.is_rattler[k] && degree[k] == 2;
+  CHECK(two > 0);
+  CHECK(r.mechanisms == 3 + two);
   // Sliding contacts as one unknown: two fewer per sliding contact, the rank no larger.
   CHECK(r.sliding > 0);
   CHECK(r.unknowns_sliding == r.unknowns - 2L * r.sliding);
   CHECK(r.rank_sliding <= r.rank);
-  CHECK(r.unknowns_sliding - r.dofs == r.force_indeterminacy_sliding - r.mechanisms_sliding);
-  // The same packing without friction: one unknown per contact, three equations per grain.
-  Packing q = p;
-  q.material.friction = 0.0;
-  const RigidityReport s = rigidity(q, compute_static_forces(q));
-  CHECK(s.unknowns == s.contacts);
-  CHECK(s.dofs == 3L * s.grains);
-  CHECK(s.unknowns - s.dofs == s.force_indeterminacy - s.mechanisms);
 }
 
 TEST_CASE("rigidity: bad options and an empty packing are refused") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "contact/hertz_mindlin.hpp"
@@ -9,6 +10,14 @@
 #include "model/errors.hpp"
 
 namespace granpack {
+
+namespace {
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
 
 void HomogeneousStrainOptions::validate() const {
   require_range("homogeneous_strain.initial_gap", initial_gap, 0.0, 1.0 + 1e-12, false);
@@ -28,7 +37,7 @@ HomogeneousStrainPredictor::HomogeneousStrainPredictor(const Packing& reference,
   contact_gap_ = options_.contact_tolerance * reference.mean_diameter();
   if (!(modulus_ > 0.0))
     throw InputError("homogeneous strain predictor: the material's E/(1 - nu^2) = " +
-                     std::to_string(modulus_) + ": must be > 0");
+                     short_number(modulus_) + ": must be > 0");
   gather(options_.initial_gap * reference.mean_diameter());
 }
 
@@ -40,8 +49,8 @@ void HomogeneousStrainPredictor::gather(double gap) {
   const double a = p.mean_diameter();
   if (max_radius_sum_ + gap >= 0.5 * p.cell.length.minCoeff())
     throw InputError("homogeneous strain predictor: the prediction needs pairs up to " +
-                     std::to_string((max_radius_sum_ + gap) / a) + " a apart, more than half " +
-                     "the cell's shortest side (" + std::to_string(0.5 * p.cell.length.minCoeff() / a) +
+                     short_number((max_radius_sum_ + gap) / a) + " a apart, more than half " +
+                     "the cell's shortest side (" + short_number(0.5 * p.cell.length.minCoeff() / a) +
                      " a): the cell is too small for this strain (a larger packing is needed)");
   NeighborList list;
   list.build(p.position, p.radius, p.cell, gap * (1.0 + 1e-9) + 1e-12 * p.mean_diameter());
@@ -107,12 +116,8 @@ StrainPrediction HomogeneousStrainPredictor::at_phi(double phi) {
 
 StrainPrediction HomogeneousStrainPredictor::at_pressure(double pressure) {
   if (!(pressure > 0.0) || !std::isfinite(pressure))
-    throw InputError("homogeneous strain predictor: pressure = " + std::to_string(pressure) +
+    throw InputError("homogeneous strain predictor: pressure = " + short_number(pressure) +
                      " Pa: must be > 0");
-  // P(lambda) = 0 once the most compressed pair has opened: lambda >= max s / r.
-  double hi = 0.0;
-  for (std::size_t k = 0; k < distance_.size(); ++k)
-    hi = std::max(hi, radius_sum_[k] / distance_[k]);
   double lo = smallest_valid_lambda();
   while (evaluate(lo).pressure < pressure) {
     // Widen the listed gaps until the pressure is bracketed, up to lambda = 1/2 (or the
@@ -120,14 +125,18 @@ StrainPrediction HomogeneousStrainPredictor::at_pressure(double pressure) {
     const double widest = std::min(max_radius_sum_, 0.5 * reference_.cell.length.minCoeff() -
                                                         max_radius_sum_ * (1.0 + 1e-9));
     if (lo <= 0.5 || gathered_gap_ >= widest)
-      throw InputError("homogeneous strain predictor: pressure = " + std::to_string(pressure) +
+      throw InputError("homogeneous strain predictor: pressure = " + short_number(pressure) +
                        " Pa is not reached by shrinking the distances to lambda = " +
-                       std::to_string(lo) + " (P = " + std::to_string(evaluate(lo).pressure) +
-                       " Pa there)");
+                       short_number(lo) + (lo > 0.5 ? " (as far as the cell allows)" : "") +
+                       " (P = " + short_number(evaluate(lo).pressure) + " Pa there)");
     gather(std::min(2.0 * gathered_gap_, widest));
     lo = std::max(0.5, smallest_valid_lambda());
-    hi = std::max(hi, lo);
   }
+  // P(lambda) = 0 once the most compressed listed pair has opened, lambda >= max s / r
+  // over the list as it now is (pairs not listed touch only below lo).
+  double hi = lo;
+  for (std::size_t k = 0; k < distance_.size(); ++k)
+    hi = std::max(hi, radius_sum_[k] / distance_[k]);
   if (hi <= lo) return evaluate(lo);
   // P falls as lambda grows: bisection on [lo, hi], P(lo) >= pressure > P(hi) = 0, to the
   // last bit of lambda (just past touching, P ~ h^(3/2) with h ~ 1e-5 a at 10 kPa: a

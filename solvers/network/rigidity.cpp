@@ -24,7 +24,9 @@ namespace {
 #ifdef GRANPACK_HAVE_SUITESPARSE
 using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
-// SuiteSparseQR's rank estimate of A (Q and R discarded), with its default tolerance.
+// SuiteSparseQR's rank estimate of A (Q and R discarded), with its default tolerance and
+// METIS's ordering of A^T A (C, n = 4000, 100 MPa: 16 s and 0.63 GB against 38 s and 1.0 GB
+// with the default ordering, the same rank).
 long qr_rank(LongMatrix& A) {
   if (A.rows() == 0 || A.cols() == 0) return 0;
   A.makeCompressed();
@@ -46,7 +48,7 @@ long qr_rank(LongMatrix& A) {
   cholmod_sparse* R = nullptr;
   SuiteSparse_long* E = nullptr;
   const SuiteSparse_long r =
-      SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, SPQR_DEFAULT_TOL, 0, &a, &R, &E, &cc);
+      SuiteSparseQR<double>(SPQR_ORDERING_METIS, SPQR_DEFAULT_TOL, 0, &a, &R, &E, &cc);
   if (R) cholmod_l_free_sparse(&R, &cc);
   if (E) cholmod_l_free(a.ncol, sizeof(SuiteSparse_long), E, &cc);
   const int status = cc.status;
@@ -66,6 +68,67 @@ void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
 
 }  // namespace
 
+EquilibriumMatrix equilibrium_matrix(const Packing& p, const ContactForces& f,
+                                     const RigidityOptions& o, bool sliding_as_one) {
+  o.validate();
+  if (p.size() < 1) throw InputError("rigidity: empty packing");
+  const Backbone b = find_backbone(p, f, o.backbone);
+  const bool frictional = p.material.friction > 0.0;
+  const int per_grain = frictional ? 6 : 3;
+  const double a = p.mean_diameter();
+  EquilibriumMatrix out;
+  std::vector<int> row(p.size(), -1);  // first equation of each backbone grain
+  for (int k = 0; k < p.size(); ++k)
+    if (!b.is_rattler[k]) row[k] = per_grain * out.grains++;
+
+  // One column per force unknown: the load that a unit value of it puts on the grains (the
+  // force e on j, -e on i, and on both the moment -arm n x e / a).
+  std::vector<Eigen::Triplet<double>> t;
+  int col = 0;
+  auto add_column = [&](int i, int j, const Vec3& e, const Vec3& n, double arm_i, double arm_j) {
+    for (int d = 0; d < 3; ++d) {
+      if (e[d] != 0.0) {
+        t.emplace_back(row[j] + d, col, e[d]);
+        t.emplace_back(row[i] + d, col, -e[d]);
+      }
+    }
+    if (frictional) {
+      const Vec3 m = n.cross(e) / a;
+      for (int d = 0; d < 3; ++d) {
+        if (m[d] != 0.0) {
+          t.emplace_back(row[j] + 3 + d, col, -arm_j * m[d]);
+          t.emplace_back(row[i] + 3 + d, col, -arm_i * m[d]);
+        }
+      }
+    }
+    ++col;
+  };
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    if (!b.contact_active[c]) continue;
+    const int i = f.i[c], j = f.j[c];
+    const Vec3& n = f.normal[c];
+    ++out.contacts;
+    if (!frictional) {
+      add_column(i, j, n, n, 0.0, 0.0);
+      continue;
+    }
+    const double arm_i = p.radius[i] - 0.5 * f.overlap[c], arm_j = p.radius[j] - 0.5 * f.overlap[c];
+    const double N = f.normal_force[c], T = f.tangential[c].norm();
+    const bool sliding = N > 0.0 && T >= (1.0 - o.sliding_tolerance) * p.material.friction * N;
+    out.sliding += sliding;
+    if (sliding && sliding_as_one) {
+      add_column(i, j, n + f.tangential[c] / N, n, arm_i, arm_j);  // N (n + T / N)
+    } else {
+      Vec3 t1, t2;
+      tangent_basis(n, t1, t2);
+      for (const Vec3& e : {n, t1, t2}) add_column(i, j, e, n, arm_i, arm_j);
+    }
+  }
+  out.G.resize(per_grain * out.grains, col);
+  out.G.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
 RigidityReport rigidity(const Packing& p, const ContactForces& f, const RigidityOptions& o) {
   o.validate();
   if (p.size() < 1) throw InputError("rigidity: empty packing");
@@ -75,73 +138,27 @@ RigidityReport rigidity(const Packing& p, const ContactForces& f, const Rigidity
                    "and rebuild");
 #else
   const auto t0 = std::chrono::steady_clock::now();
-  const Backbone b = find_backbone(p, f, o.backbone);
-  const bool frictional = p.material.friction > 0.0;
-  const int per_grain = frictional ? 6 : 3;
-  const double a = p.mean_diameter();
-  std::vector<int> row(p.size(), -1);  // first equation of each backbone grain
+  // rank G = rank G^T; SuiteSparseQR's estimate is taken of the tall one (more rows than
+  // columns): on the wide one it overestimates (D, n = 150: 830 against the 828 of a dense
+  // SVD; C, n = 4000: 6 mechanisms where 34 grains on two contacts make at least 37).
+  auto rank_of = [](const Eigen::SparseMatrix<double>& G) {
+    LongMatrix M = G.rows() >= G.cols() ? LongMatrix(G) : LongMatrix(G.transpose());
+    return qr_rank(M);
+  };
+  const EquilibriumMatrix full = equilibrium_matrix(p, f, o, false);
   RigidityReport r;
-  for (int k = 0; k < p.size(); ++k)
-    if (!b.is_rattler[k]) row[k] = per_grain * r.grains++;
-  r.dofs = static_cast<long>(per_grain) * r.grains;
-
-  // The equilibrium matrix, one column per force unknown: the load that a unit value of it
-  // puts on grain j (the force e on j, -e on i, and their moments -arm n x e / a).
-  std::vector<Eigen::Triplet<double, SuiteSparse_long>> full, slid;
-  long col = 0, col_slid = 0;
-  auto add_column = [&](std::vector<Eigen::Triplet<double, SuiteSparse_long>>& t, long c, int i,
-                        int j, const Vec3& e, const Vec3& n, double arm_i, double arm_j) {
-    for (int d = 0; d < 3; ++d) {
-      if (e[d] != 0.0) {
-        t.emplace_back(row[j] + d, c, e[d]);
-        t.emplace_back(row[i] + d, c, -e[d]);
-      }
-    }
-    if (!frictional) return;
-    const Vec3 m = n.cross(e) / a;
-    for (int d = 0; d < 3; ++d) {
-      if (m[d] != 0.0) {
-        t.emplace_back(row[j] + 3 + d, c, -arm_j * m[d]);
-        t.emplace_back(row[i] + 3 + d, c, -arm_i * m[d]);
-      }
-    }
-  };
-  for (std::size_t c = 0; c < f.size(); ++c) {
-    if (!b.contact_active[c]) continue;
-    const int i = f.i[c], j = f.j[c];
-    const Vec3& n = f.normal[c];
-    ++r.contacts;
-    if (!frictional) {
-      add_column(full, col++, i, j, n, n, 0.0, 0.0);
-      continue;
-    }
-    const double arm_i = p.radius[i] - 0.5 * f.overlap[c], arm_j = p.radius[j] - 0.5 * f.overlap[c];
-    Vec3 t1, t2;
-    tangent_basis(n, t1, t2);
-    for (const Vec3& e : {n, t1, t2}) add_column(full, col++, i, j, e, n, arm_i, arm_j);
-    const double N = f.normal_force[c], T = f.tangential[c].norm();
-    if (N > 0.0 && T >= (1.0 - o.sliding_tolerance) * p.material.friction * N) {
-      ++r.sliding;  // one unknown: N (n + T / N)
-      add_column(slid, col_slid++, i, j, n + f.tangential[c] / N, n, arm_i, arm_j);
-    } else {
-      for (const Vec3& e : {n, t1, t2}) add_column(slid, col_slid++, i, j, e, n, arm_i, arm_j);
-    }
-  }
-  auto rank_of = [&](const std::vector<Eigen::Triplet<double, SuiteSparse_long>>& t, long cols) {
-    // QR of whichever of G and G^T has fewer columns (rank G = rank G^T).
-    LongMatrix G(r.dofs, cols);
-    G.setFromTriplets(t.begin(), t.end());
-    if (cols <= r.dofs) return qr_rank(G);
-    LongMatrix Gt = G.transpose();
-    return qr_rank(Gt);
-  };
-  r.unknowns = col;
-  r.rank = rank_of(full, col);
+  r.grains = full.grains;
+  r.contacts = full.contacts;
+  r.sliding = full.sliding;
+  r.unknowns = full.G.cols();
+  r.dofs = full.G.rows();
+  r.rank = rank_of(full.G);
   r.force_indeterminacy = r.unknowns - r.rank;
   r.mechanisms = r.dofs - r.rank;
-  if (frictional && r.sliding > 0) {
-    r.unknowns_sliding = col_slid;
-    r.rank_sliding = rank_of(slid, col_slid);
+  if (r.sliding > 0) {
+    const EquilibriumMatrix one = equilibrium_matrix(p, f, o, true);
+    r.unknowns_sliding = one.G.cols();
+    r.rank_sliding = rank_of(one.G);
   } else {
     r.unknowns_sliding = r.unknowns;
     r.rank_sliding = r.rank;

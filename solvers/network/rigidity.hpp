@@ -22,8 +22,11 @@
 // With friction, a sliding contact (|T| >= (1 - sliding_tolerance) mu N) can count as one
 // unknown instead of three, its force N (n + mu t), t = T / |T| the direction it slides
 // against: the `_sliding` figures are that count.
-// The rank is SuiteSparseQR's rank-revealing estimate, with its default tolerance
-// 20 (m + n) eps max_j |column j| (Davis, ACM TOMS 38(1), 2011).
+// The rank is SuiteSparseQR's estimate (Heath's method, not a full rank-revealing QR), with
+// its default tolerance 20 (m + n) eps max_j |column j| (Davis, ACM TOMS 38(1), 2011), taken
+// of whichever of G and G^T is tall: tested against a dense SVD (tests/test_rigidity.cpp).
+#include <Eigen/Sparse>
+
 #include "analysis/backbone.hpp"
 #include "contact/static_forces.hpp"
 #include "model/packing.hpp"
@@ -52,6 +55,17 @@ struct RigidityReport {
   long mechanisms_sliding = 0;
   double seconds = 0.0;    // of the rank computations
 };
+
+// G of the backbone (rows: 3 or 6 per backbone grain in index order; columns: the force
+// unknowns of the backbone contacts in ContactForces order, N then two tangential
+// components, or one for a sliding contact when sliding_as_one). Throws InputError on
+// invalid options or an empty packing.
+struct EquilibriumMatrix {
+  Eigen::SparseMatrix<double> G;
+  int grains = 0, contacts = 0, sliding = 0;
+};
+EquilibriumMatrix equilibrium_matrix(const Packing& packing, const ContactForces& forces,
+                                     const RigidityOptions& options, bool sliding_as_one);
 
 // Throws InputError on invalid options, an empty packing, or a build without SuiteSparse.
 RigidityReport rigidity(const Packing& packing, const ContactForces& forces,

@@ -55,7 +55,7 @@ expect_error() {
 }
 expect_error "give the targets" predict "$T/init.gps"
 expect_error "not both" predict "$T/init.gps" --cycle "$T/cyc" --phi 0.6
-expect_error "give either" predict --phi 0.6
+expect_error "give a reference state, or --cycle" predict --phi 0.6
 expect_error "no --phi" predict --cycle "$T/cyc" --phi 0.6
 rm "$T/cyc/states/level-001.gps"
 expect_error "level-001.gps" predict --cycle "$T/cyc" -q

@@ -193,7 +193,9 @@ Command add_analyze(CLI::App& app) {
                     "rattler-rattler contacts: %d\n",
                     pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
                     pushed.n_rattler_contacts);
-      if (args->rigidity) {
+      if (args->rigidity && rig.grains == 0) {
+        std::printf("rigidity: no backbone (every grain is a rattler)\n");
+      } else if (args->rigidity) {
         std::printf("rigidity: %d backbone grains, %d contacts (%d sliding); force "
                     "indeterminacy h = %ld, mechanisms k = %ld (3 translations) of %ld unknowns "
                     "and %ld degrees of freedom, rank %ld\n",

@@ -45,7 +45,14 @@ HomogeneousStrainOptions pushed_options(const PredictArgs& a) {
   return o;
 }
 
+// z^I(0) as the predictor counts it: 2 / n x the pairs that overlap.
 double touching_z(const Packing& p) {
+  return 2.0 * static_cast<double>(compute_static_forces(p).size()) / p.size();
+}
+
+// z^II(0) of a pushed state: gaps within z(h)'s contact tolerance count, as in the
+// predictor of the pushed state (pushed_options).
+double pushed_z(const Packing& p) {
   GapCoordinationOptions o;
   o.h_max = o.h_step = 1e-6;  // z(0) only
   return gap_coordination(p, o).z[0];
@@ -101,10 +108,15 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
       throw FileError(table, line, "column " + std::to_string(column + 1) + " is not a number");
     }
   };
-  std::size_t top = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    if (rows[k][1] == "up") top = k;
-
+  // References: the lowest pressure of the up branch (shrinking), the highest pressure of
+  // the table (expansion, for the down branch).
+  std::size_t low = rows.size(), top = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double P = value(rows[k], 2, static_cast<long>(k) + 2);
+    if (rows[k][1] == "up" && (low == rows.size() || P < value(rows[low], 2, 0))) low = k;
+    if (P > value(rows[top], 2, 0)) top = k;
+  }
+  if (low == rows.size()) throw InputError(table + ": no level on the up branch");
   struct Reference {
     std::size_t row;
     Packing state, pushed;
@@ -121,8 +133,10 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
     }
     return r;
   };
-  const std::unique_ptr<Reference> up = make(0);
-  const std::unique_ptr<Reference> down = top + 1 < rows.size() ? make(top) : nullptr;
+  const std::unique_ptr<Reference> up = make(low);
+  bool any_down = false;
+  for (const auto& r : rows) any_down |= r[1] == "down";
+  const std::unique_ptr<Reference> down = any_down ? make(top) : nullptr;
 
   out << "level,branch,pressure,phi,z,zI0,reference_level,z_at_phi,pressure_at_phi,"
          "phi_at_pressure,z_at_pressure"
@@ -130,22 +144,25 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto& r = rows[k];
     const long line = static_cast<long>(k) + 2;
-    const double P = value(r, 2, line), phi = value(r, 4, line), z = value(r, 5, line);
-    const Reference& ref = (r[1] == "up" || !down) ? *up : *down;
+    const double P = value(r, 2, line), z = value(r, 5, line);
+    const Reference& ref = r[1] == "up" ? *up : *down;
     const Packing state = read_state(state_of(r));
+    // The state's own Phi, not the table's rounded one: at the reference level the
+    // prediction is then the state itself.
+    const double phi = state.solid_fraction();
     const StrainPrediction at_phi = ref.z->at_phi(phi), at_p = ref.z->at_pressure(P);
+    const double z0 = touching_z(state);
     out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z)
-        << ',' << number(touching_z(state)) << ',' << rows[ref.row][0] << ','
-        << number(at_phi.z) << ',' << number(at_phi.pressure) << ',' << number(at_p.phi) << ','
-        << number(at_p.z);
+        << ',' << number(z0) << ',' << rows[ref.row][0] << ',' << number(at_phi.z) << ','
+        << number(at_phi.pressure) << ',' << number(at_p.phi) << ',' << number(at_p.z);
     if (a.push)
-      out << ',' << number(touching_z(pushed_state(state, a.push_options))) << ','
+      out << ',' << number(pushed_z(pushed_state(state, a.push_options))) << ','
           << number(ref.zII->at_phi(phi).z) << ',' << number(ref.zII->at_pressure(P).z);
     out << '\n';
     if (!a.quiet)
-      std::fprintf(stderr, "level %s/%zu %s P %.3g Pa: z %.4f, predicted %.4f at Phi, %.4f at P\n",
-                   r[0].c_str(), rows.size() - 1, r[1].c_str(), P, touching_z(state), at_phi.z,
-                   at_p.z);
+      std::fprintf(stderr,
+                   "level %s (%zu of %zu) %s P %.3g Pa: z %.4f, predicted %.4f at Phi, %.4f at P\n",
+                   r[0].c_str(), k + 1, rows.size(), r[1].c_str(), P, z0, at_phi.z, at_p.z);
   }
 }
 
@@ -173,21 +190,24 @@ Command add_predict(CLI::App& app) {
       ->delimiter(',')->check(CLI::PositiveNumber);
   sub->add_option("--cycle", args->cycle,
                   "A cycle directory (granpack cycle --out DIR): every level's measured P, "
-                  "Phi and z beside the prediction from level 0 (up branch) or from the top "
-                  "level (down branch), at the level's Phi and at its P")
+                  "Phi and z beside the prediction from the lowest-pressure level of the up "
+                  "branch (shrinking) or from the highest-pressure level (expansion, for the "
+                  "down branch), at the level's Phi and at its P")
       ->check(CLI::ExistingDirectory);
-  sub->add_flag("--push", args->push,
+  CLI::Option* push = sub->add_flag("--push", args->push,
                 "Also predict z^II(0): the same rescaling of the state with its rattlers pushed "
                 "against the backbone (analyze --zh); with --cycle, each level's z^II(0) too");
   sub->add_option("--push-seed", args->push_options.seed, "Seed of the random push directions")
-      ->capture_default_str();
+      ->capture_default_str()->needs(push);
   sub->add_option("-o,--output", args->output, "CSV file (default: standard output)");
   sub->add_flag("-q,--quiet", args->quiet, "No summary or progress lines on stderr");
 
   return [args]() {
     const PredictArgs& a = *args;
-    if (a.input.empty() == a.cycle.empty())
-      throw InputError("predict: give either a reference state or --cycle DIR (not both)");
+    if (a.input.empty() && a.cycle.empty())
+      throw InputError("predict: give a reference state, or --cycle DIR");
+    if (!a.input.empty() && !a.cycle.empty())
+      throw InputError("predict: give a reference state or --cycle DIR, not both");
     if (!a.input.empty() && a.phi.empty() && a.pressure.empty())
       throw InputError("predict " + a.input + ": give the targets, --phi and/or --pressure");
     if (!a.cycle.empty() && !(a.phi.empty() && a.pressure.empty()))
