@@ -1,5 +1,6 @@
 #include "network/rigidity.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -24,12 +25,16 @@ namespace {
 #ifdef GRANPACK_HAVE_SUITESPARSE
 using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
+// Columns of A that SuiteSparseQR keeps as independent (the first rank entries of its column
+// permutation E: dead columns go last), A tall or square.
+std::vector<long> independent_columns_of(LongMatrix& A);
+
 // SuiteSparseQR's rank estimate of A (Q and R discarded), with its default tolerance and
 // METIS's ordering of A^T A (C, n = 4000, 100 MPa: 16 s and 0.63 GB against 38 s and 1.0 GB
 // with the default ordering, the same rank).
-long qr_rank(LongMatrix& A) {
+long qr_rank_and_columns(LongMatrix& A, std::vector<long>* columns) {
   if (A.rows() == 0 || A.cols() == 0) return 0;
-  A.makeCompressed();
+  A.makeCompressed();  // (A is tall or square: see independent_rows)
   cholmod_common cc;
   cholmod_l_start(&cc);
   cholmod_sparse a{};
@@ -49,6 +54,10 @@ long qr_rank(LongMatrix& A) {
   SuiteSparse_long* E = nullptr;
   const SuiteSparse_long r =
       SuiteSparseQR<double>(SPQR_ORDERING_METIS, SPQR_DEFAULT_TOL, 0, &a, &R, &E, &cc);
+  if (columns && r >= 0) {
+    columns->resize(static_cast<std::size_t>(r));
+    for (SuiteSparse_long k = 0; k < r; ++k) (*columns)[k] = E ? static_cast<long>(E[k]) : k;
+  }
   if (R) cholmod_l_free_sparse(&R, &cc);
   if (E) cholmod_l_free(a.ncol, sizeof(SuiteSparse_long), E, &cc);
   const int status = cc.status;
@@ -57,16 +66,40 @@ long qr_rank(LongMatrix& A) {
     throw InputError("rigidity: SuiteSparseQR failed (status " + std::to_string(status) + ")");
   return static_cast<long>(r);
 }
+
+long qr_rank(LongMatrix& A) { return qr_rank_and_columns(A, nullptr); }
+
+std::vector<long> independent_columns_of(LongMatrix& A) {
+  std::vector<long> c;
+  if (A.rows() == 0 || A.cols() == 0) return c;
+  qr_rank_and_columns(A, &c);
+  return c;
+}
 #endif
 
-// Two unit vectors completing n to an orthonormal basis.
+}  // namespace
+
+std::vector<int> independent_rows(const Eigen::SparseMatrix<double>& A) {
+#ifndef GRANPACK_HAVE_SUITESPARSE
+  (void)A;
+  throw InputError("independent_rows: this build has no SuiteSparse (SPQR)");
+#else
+  if (A.rows() > A.cols())
+    throw InputError("independent_rows: more rows (" + std::to_string(A.rows()) +
+                     ") than columns (" + std::to_string(A.cols()) + ")");
+  LongMatrix At(A.transpose());
+  std::vector<int> rows;
+  for (long c : independent_columns_of(At)) rows.push_back(static_cast<int>(c));
+  std::sort(rows.begin(), rows.end());
+  return rows;
+#endif
+}
+
 void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
   const Vec3 e = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
   t1 = n.cross(e).normalized();
   t2 = n.cross(t1);
 }
-
-}  // namespace
 
 EquilibriumMatrix equilibrium_matrix(const Packing& p, const ContactForces& f,
                                      const RigidityOptions& o, bool sliding_as_one) {

@@ -25,6 +25,8 @@
 // The rank is SuiteSparseQR's estimate (Heath's method, not a full rank-revealing QR), with
 // its default tolerance 20 (m + n) eps max_j |column j| (Davis, ACM TOMS 38(1), 2011), taken
 // of whichever of G and G^T is tall: tested against a dense SVD (tests/test_rigidity.cpp).
+#include <vector>
+
 #include <Eigen/Sparse>
 
 #include "analysis/backbone.hpp"
@@ -66,6 +68,14 @@ struct EquilibriumMatrix {
 };
 EquilibriumMatrix equilibrium_matrix(const Packing& packing, const ContactForces& forces,
                                      const RigidityOptions& options, bool sliding_as_one);
+
+// Rows of A (no more rows than columns) that SuiteSparseQR finds independent, sorted: a
+// basis of its row space (by QR of A^T, tall). Throws InputError without SuiteSparse.
+std::vector<int> independent_rows(const Eigen::SparseMatrix<double>& A);
+
+// The tangential directions of G's columns for a contact of normal n: n, t1, t2 is an
+// orthonormal basis.
+void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2);
 
 // Throws InputError on invalid options, an empty packing, or a build without SuiteSparse.
 RigidityReport rigidity(const Packing& packing, const ContactForces& forces,

@@ -55,4 +55,15 @@ assert r["unknowns"] - r["dofs"] == r["force_indeterminacy"] - r["mechanisms"], 
 assert r["force_indeterminacy"] >= 1 and r["mechanisms"] >= 3, r
 assert abs(2 * r["contacts"] / r["grains"] - j["z_star"]) < 1e-9, (r, j["z_star"])
 PY
+# --force-bounds: each contact's own N within the range the frozen network admits.
+"$gp" analyze "$tmp/d.gps" --force-bounds 2 --json > "$tmp/fb.json"
+python3 - "$tmp/fb.json" <<'PY'
+import json, sys
+b = json.load(open(sys.argv[1]))["force_bounds"]
+assert len(b["contacts"]) == 2 and b["mean_force"] > 0 and b["pressure"] > 0, b
+for c in b["contacts"]:
+    assert c["solved"], c
+    assert -1e-6 * b["mean_force"] <= c["N_min"] <= c["N"] * (1 + 1e-4), c
+    assert c["N"] * (1 - 1e-4) <= c["N_max"], c
+PY
 echo "analyze_tables: ok"

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "network/force_bounds.hpp"
 #include "network/rigidity.hpp"
 #include "shared_options.hpp"
 
@@ -24,6 +25,7 @@ struct AnalyzeArgs {
   double pressure = 0.0;
   bool json = false;
   bool rigidity = false;
+  int force_bounds = 0;
   AnalysisOptions analysis;
   std::string pf_file, gr_file, zh_file, pushed_file;
   double phi0 = 0.0;
@@ -70,6 +72,12 @@ Command add_analyze(CLI::App& app) {
                 "from the rank of its equilibrium matrix (SuiteSparseQR; with friction, also "
                 "with sliding contacts as one unknown each); see docs/analysis.md");
 
+  sub->add_option("--force-bounds", args->force_bounds,
+                  "Also the range of the normal force of K backbone contacts (spread over the "
+                  "contact list) over every force network the frozen backbone admits: grain "
+                  "balance, the cell's pressure on each axis, N >= 0, |T| <= mu N (Ipopt; two "
+                  "solves per contact); see docs/analysis.md")
+      ->check(CLI::Range(1, 100000));
   sub->add_option("--pf", args->pf_file,
                   "Write the normal force distribution P(f), f = N/<N> over the backbone "
                   "contacts, as CSV (f_center,density,count); density integrates to 1");
@@ -155,6 +163,18 @@ Command add_analyze(CLI::App& app) {
       o.backbone = args->analysis.backbone;
       rig = rigidity(p, forces, o);
     }
+    ForceBounds fb;
+    if (args->force_bounds > 0) {
+      std::vector<int> rows;
+      for (std::size_t c = 0; c < forces.size(); ++c)
+        if (backbone.contact_active[c]) rows.push_back(static_cast<int>(c));
+      std::vector<int> pick;
+      const std::size_t k = std::min<std::size_t>(rows.size(), args->force_bounds);
+      for (std::size_t q = 0; q < k; ++q) pick.push_back(rows[q * rows.size() / k]);
+      ForceBoundsOptions o;
+      o.backbone = args->analysis.backbone;
+      fb = contact_force_bounds(p, forces, pick, o);
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
@@ -183,6 +203,15 @@ Command add_analyze(CLI::App& app) {
                          {"mechanisms_sliding", rig.mechanisms_sliding},
                          {"seconds", rig.seconds}};
       }
+      if (args->force_bounds > 0) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const ContactForceBound& b : fb.bounds)
+          list.push_back({{"contact", b.contact}, {"i", forces.i[b.contact]},
+                          {"j", forces.j[b.contact]}, {"N", b.actual}, {"N_min", b.lower},
+                          {"N_max", b.upper}, {"solved", b.solved}});
+        j["force_bounds"] = {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
+                             {"seconds", fb.seconds}, {"contacts", list}};
+      }
       std::cout << j.dump(2) << std::endl;
     } else {
       print_result(r, nullptr, false, wall);
@@ -206,6 +235,14 @@ Command add_analyze(CLI::App& app) {
                       "unknowns, rank %ld\n",
                       rig.force_indeterminacy_sliding, rig.mechanisms_sliding,
                       rig.unknowns_sliding, rig.rank_sliding);
+      }
+      if (args->force_bounds > 0) {
+        std::printf("force bounds (N / <N>, <N> = %.6g N, %.1f s): contact (i, j): N in [min, max]\n",
+                    fb.mean_force, fb.seconds);
+        for (const ContactForceBound& b : fb.bounds)
+          std::printf("  %d (%d, %d): %.4f in [%.4f, %.4f]%s\n", b.contact, forces.i[b.contact],
+                      forces.j[b.contact], b.actual / fb.mean_force, b.lower / fb.mean_force,
+                      b.upper / fb.mean_force, b.solved ? "" : "  (Ipopt did not converge)");
       }
     }
     return kExitOk;

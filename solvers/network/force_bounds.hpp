@@ -1,0 +1,53 @@
+#pragma once
+// Bounds of a contact force over the admissible force networks of a frozen contact network
+// (the rigid limit; DESIGN.md, solvers/network). With the backbone's geometry fixed, the
+// admissible set is every set of contact forces that
+//   - balances every backbone grain (G f = 0, rigidity.hpp's equilibrium matrix),
+//   - gives the pressure the cell imposes on each axis: (1/Omega) sum_c (f_c)_a (r_c)_a = P
+//     for a = 1, 2, 3 (eq. 5 without the kinetic part; the cell is diagonal, so the shear
+//     stresses are free),
+//   - respects the contact laws' signs: N >= 0 and, with friction, |T| <= mu N.
+// The set is convex; when the network is isostatic it is the one point of the state's own
+// forces, and the wider the range of a contact's N over it, the less the geometry decides
+// that force (force indeterminacy, rigidity.hpp, in units of force). The state's own forces
+// are one admissible point (to its equilibrium tolerance).
+// Each bound is one Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
+// by <N>.
+#include <vector>
+
+#include "analysis/backbone.hpp"
+#include "contact/static_forces.hpp"
+#include "model/packing.hpp"
+
+namespace granpack {
+
+struct ForceBoundsOptions {
+  BackboneOptions backbone;
+  double tolerance = 1e-8;  // Ipopt's tol, on forces in units of <N>. Range (0, 1e-2].
+  int max_iterations = 500; // per solve. Range [1, 1e5].
+  void validate() const;
+};
+
+struct ContactForceBound {
+  int contact = -1;        // row of ContactForces
+  double actual = 0.0;     // the state's N, N
+  double lower = 0.0;      // min N over the admissible set, N
+  double upper = 0.0;      // max N, N
+  bool solved = false;     // both solves converged
+};
+
+struct ForceBounds {
+  std::vector<ContactForceBound> bounds;
+  double mean_force = 0.0;  // <N> over the backbone contacts, N
+  double pressure = 0.0;    // P imposed, Pa: (1/(3 Omega)) sum N |r| over the backbone
+  double seconds = 0.0;
+};
+
+// Bounds of N for the given rows of `forces` (each must be a backbone contact). P is the
+// pressure of the backbone's own normal forces. Throws InputError on invalid options,
+// a row that is not a backbone contact, or a build without Ipopt.
+ForceBounds contact_force_bounds(const Packing& packing, const ContactForces& forces,
+                                 const std::vector<int>& contacts,
+                                 const ForceBoundsOptions& options = {});
+
+}  // namespace granpack

@@ -1,0 +1,84 @@
+// Bounds of a contact force over the admissible force networks of a frozen contact network
+// (solvers/network/force_bounds.hpp): a lattice whose admissible set is known by hand, and
+// a disordered packing whose own forces must lie inside its bounds.
+#include <doctest/doctest.h>
+
+#include "approx.hpp"
+#include "lattice.hpp"
+
+#include <string>
+#include <vector>
+
+#include "contact/static_forces.hpp"
+#include "io/state_io.hpp"
+#include "model/errors.hpp"
+#include "network/force_bounds.hpp"
+
+using namespace granpack;
+using test::rel;
+
+namespace {
+
+constexpr double kDiameter = 1e-3;
+
+Packing simple_cubic(int m, double friction) {
+  Packing p;
+  p.material.friction = friction;
+  const double d = 0.999 * kDiameter;
+  p.cell.length = Vec3::Constant(m * d);
+  p.resize(m * m * m);
+  int k = 0;
+  for (int x = 0; x < m; ++x)
+    for (int y = 0; y < m; ++y)
+      for (int z = 0; z < m; ++z) {
+        p.position[k] = d * Vec3(x + 0.5, y + 0.5, z + 0.5);
+        p.radius[k++] = 0.5 * kDiameter;
+      }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("force bounds: a frictionless simple cubic line may carry all of its direction's stress") {
+  // Each line of contacts along x carries one force N_L (its grains' balance), and
+  // sigma_xx = (1/V) sum N d = P over the m^3 x-contacts: sum over the m^2 lines of N_L is
+  // P V / (m d) = m^2 N0, N0 = P d^2 the lattice's own force. So N of a contact ranges over
+  // [0, m^2 N0]: zero when the other lines carry everything, m^2 N0 when it carries alone.
+  const int m = 3;
+  const Packing p = simple_cubic(m, 0.0);
+  const ContactForces f = compute_static_forces(p);
+  const ForceBounds b = contact_force_bounds(p, f, {0, 5});
+  REQUIRE(b.bounds.size() == 2);
+  for (const ContactForceBound& c : b.bounds) {
+    CAPTURE(c.contact);
+    CHECK(c.solved);
+    CHECK(c.actual == rel(f.normal_force[0], 1e-12));
+    CHECK(c.lower == doctest::Approx(0.0).epsilon(1e-6).scale(c.actual));
+    CHECK(c.upper == rel(m * m * c.actual, 1e-6));
+  }
+}
+
+TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
+  const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const ContactForces f = compute_static_forces(p);
+  const Backbone bb = find_backbone(p, f);
+  std::vector<int> some;
+  for (std::size_t c = 0; c < f.size() && some.size() < 2; ++c)
+    if (bb.contact_active[c]) some.push_back(static_cast<int>(c));
+  const ForceBounds b = contact_force_bounds(p, f, some);
+  for (const ContactForceBound& c : b.bounds) {
+    CAPTURE(c.contact);
+    CHECK(c.solved);
+    CHECK(c.lower >= -1e-6 * b.mean_force);
+    CHECK(c.lower <= c.actual * (1.0 + 1e-4));
+    CHECK(c.upper >= c.actual * (1.0 - 1e-4));
+    CHECK(c.upper > c.lower);  // h = 132 self-stresses: the geometry leaves room
+  }
+  // A rattler's contact is not in the network.
+  int outside = -1;
+  for (std::size_t c = 0; c < f.size(); ++c)
+    if (!bb.contact_active[c]) outside = static_cast<int>(c);
+  if (outside >= 0)
+    CHECK_THROWS_WITH_AS(contact_force_bounds(p, f, {outside}),
+                         doctest::Contains("not a backbone contact"), InputError);
+}
