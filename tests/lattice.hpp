@@ -26,4 +26,20 @@ inline Packing fcc_lattice(int cells, double diameter, double spacing) {
   return p;
 }
 
+// Simple cubic lattice of m^3 grains of the given diameter at spacing `spacing` in a
+// periodic cube of side m spacing: 3 m^3 contacts when spacing < diameter.
+inline Packing simple_cubic_lattice(int m, double diameter, double spacing) {
+  Packing p;
+  p.cell.length = Vec3::Constant(m * spacing);
+  p.resize(m * m * m);
+  int k = 0;
+  for (int x = 0; x < m; ++x)
+    for (int y = 0; y < m; ++y)
+      for (int z = 0; z < m; ++z) {
+        p.position[k] = spacing * Vec3(x + 0.5, y + 0.5, z + 0.5);
+        p.radius[k++] = 0.5 * diameter;
+      }
+  return p;
+}
+
 }  // namespace granpack::test

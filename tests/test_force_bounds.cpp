@@ -21,19 +21,10 @@ namespace {
 
 constexpr double kDiameter = 1e-3;
 
+// Simple cubic lattice, m^3 grains at spacing 0.999 a: 3 m^3 contacts.
 Packing simple_cubic(int m, double friction) {
-  Packing p;
+  Packing p = test::simple_cubic_lattice(m, kDiameter, 0.999 * kDiameter);
   p.material.friction = friction;
-  const double d = 0.999 * kDiameter;
-  p.cell.length = Vec3::Constant(m * d);
-  p.resize(m * m * m);
-  int k = 0;
-  for (int x = 0; x < m; ++x)
-    for (int y = 0; y < m; ++y)
-      for (int z = 0; z < m; ++z) {
-        p.position[k] = d * Vec3(x + 0.5, y + 0.5, z + 0.5);
-        p.radius[k++] = 0.5 * kDiameter;
-      }
   return p;
 }
 
@@ -74,11 +65,26 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
     CHECK(c.upper >= c.actual * (1.0 - 1e-4));
     CHECK(c.upper > c.lower);  // h = 132 self-stresses: the geometry leaves room
   }
-  // A rattler's contact is not in the network.
+  // Contact 128 against an independent bracket (review of 2026-12-20: the same admissible
+  // set built apart, each cone replaced by a 128-gon inside and outside it, solved as LPs
+  // with HiGHS): min in [0.235088, 0.236351] <N>, max in [3.511728, 3.513163] <N>. Without
+  // the cones the max is 15.5 <N>, without the moment rows 11.3 <N>.
+  const ForceBounds c128 = contact_force_bounds(p, f, {128});
+  REQUIRE(c128.bounds.size() == 1);
+  CHECK(c128.bounds[0].lower / c128.mean_force >= 0.2350);
+  CHECK(c128.bounds[0].lower / c128.mean_force <= 0.2364);
+  CHECK(c128.bounds[0].upper / c128.mean_force >= 3.5117);
+  CHECK(c128.bounds[0].upper / c128.mean_force <= 3.5132);
+
+  // A contact below the backbone's force threshold is not in the network (every touching
+  // pair of this state carries force: a threshold of half the mean leaves some out).
+  ForceBoundsOptions strict;
+  strict.backbone.relative_threshold = 0.5;
+  const Backbone sb = find_backbone(f, p.size(), p.material.friction, strict.backbone);
   int outside = -1;
   for (std::size_t c = 0; c < f.size(); ++c)
-    if (!bb.contact_active[c]) outside = static_cast<int>(c);
-  if (outside >= 0)
-    CHECK_THROWS_WITH_AS(contact_force_bounds(p, f, {outside}),
-                         doctest::Contains("not a backbone contact"), InputError);
+    if (!sb.contact_active[c]) outside = static_cast<int>(c);
+  REQUIRE(outside >= 0);
+  CHECK_THROWS_WITH_AS(contact_force_bounds(p, f, {outside}, strict),
+                       doctest::Contains("not a backbone contact"), InputError);
 }

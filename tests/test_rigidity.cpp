@@ -21,20 +21,10 @@ namespace {
 
 constexpr double kDiameter = 1e-3;
 
-// Simple cubic lattice, m^3 grains at spacing 0.999 a in a periodic cube: 3 m^3 contacts.
+// Simple cubic lattice, m^3 grains at spacing 0.999 a: 3 m^3 contacts.
 Packing simple_cubic(int m, double friction) {
-  Packing p;
+  Packing p = test::simple_cubic_lattice(m, kDiameter, 0.999 * kDiameter);
   p.material.friction = friction;
-  const double d = 0.999 * kDiameter;
-  p.cell.length = Vec3::Constant(m * d);
-  p.resize(m * m * m);
-  int k = 0;
-  for (int x = 0; x < m; ++x)
-    for (int y = 0; y < m; ++y)
-      for (int z = 0; z < m; ++z) {
-        p.position[k] = d * Vec3(x + 0.5, y + 0.5, z + 0.5);
-        p.radius[k++] = 0.5 * kDiameter;
-      }
   return p;
 }
 

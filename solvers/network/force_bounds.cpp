@@ -34,9 +34,10 @@ using Ipopt::Number;
 //   linear rows  A x = b: the grain balances (G, without the last grain's three force
 //                rows, which follow from the others: the translations) and the three
 //                diagonal components of (<N> / (Omega P)) sum_c f_c r_c = 1;
-//   cone rows    mu^2 N^2 - T1^2 - T2^2 >= 0 (mu > 0), with N >= 0 the cone; its concave
-//                form mu N - sqrt(|T|^2 + eps^2) >= 0, smoothed at T = 0, was tried and
-//                converged worse (D, n = 1000: 381 s and no convergence, against 30 s);
+//   cone rows    mu^2 N^2 - T1^2 - T2^2 >= 0 (mu > 0), with N >= 0 the cone (no gradient
+//                at N = T = 0: the bounds are approximate there, force_bounds.hpp); its
+//                concave form mu N + eps - sqrt(|T|^2 + eps^2) >= 0 was tried and converged
+//                worse (D, n = 1000: 381 s and no convergence, against 30 s);
 //                bounds N >= 0.
 // Objective: +-x of one contact's N.
 class AdmissibleForces : public Ipopt::TNLP {
@@ -50,6 +51,8 @@ class AdmissibleForces : public Ipopt::TNLP {
   void set_target(int column, double sign) {
     target_ = column;
     sign_ = sign;
+    ok_ = false;  // until finalize_solution says otherwise (Ipopt may not call it)
+    value_ = 0.0;
   }
   double value() const { return value_; }
   bool ok() const { return ok_; }
@@ -187,6 +190,10 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
       out.mean_force += f.normal_force[c];
     }
   if (nc == 0) throw InputError("force bounds: the packing has no backbone");
+  for (int c : contacts)
+    if (c < 0 || c >= static_cast<int>(f.size()) || column[c] < 0)
+      throw InputError("force bounds: contact " + std::to_string(c) +
+                       " is not a backbone contact of this state");
   out.mean_force /= nc;
   // P of the backbone's own forces: (1 / (3 Omega)) sum_c N_c |r_c| (the trace of eq. 5;
   // tangential forces add nothing to it), so that the state's forces are admissible.
@@ -241,7 +248,8 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   if (full.rows() > full.cols())
     throw InputError("force bounds: the network has more equations (" +
                      std::to_string(full.rows()) + ") than force unknowns (" +
-                     std::to_string(full.cols()) + "): it is a mechanism");
+                     std::to_string(full.cols()) + "; z* below 4 with friction, 6 without): "
+                     "not supported");
   const std::vector<int> rows = independent_rows(full);
   Eigen::SparseMatrix<double, Eigen::RowMajor> F = full;
   Eigen::SparseMatrix<double, Eigen::RowMajor> A(static_cast<long>(rows.size()), per * nc);
@@ -267,17 +275,15 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw InputError("force bounds: Ipopt could not be initialised");
   for (int c : contacts) {
-    if (c < 0 || c >= static_cast<int>(f.size()) || column[c] < 0)
-      throw InputError("force bounds: contact " + std::to_string(c) +
-                       " is not a backbone contact of this state");
     ContactForceBound cb;
     cb.contact = c;
     cb.actual = f.normal_force[c];
     bool solved = true;
     for (double sign : {1.0, -1.0}) {
       nlp->set_target(column[c], sign);
-      app->OptimizeTNLP(nlp);
-      solved = solved && nlp->ok();
+      const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+      solved = solved && nlp->ok() &&
+               (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
       (sign > 0 ? cb.lower : cb.upper) = nlp->value() * out.mean_force;
     }
     cb.solved = solved;

@@ -7,12 +7,17 @@
 //     for a = 1, 2, 3 (eq. 5 without the kinetic part; the cell is diagonal, so the shear
 //     stresses are free),
 //   - respects the contact laws' signs: N >= 0 and, with friction, |T| <= mu N.
-// The set is convex; when the network is isostatic it is the one point of the state's own
-// forces, and the wider the range of a contact's N over it, the less the geometry decides
-// that force (force indeterminacy, rigidity.hpp, in units of force). The state's own forces
-// are one admissible point (to its equilibrium tolerance).
+// The set is convex and holds the state's own forces (to its equilibrium tolerance). The
+// three pressure rows fix three of the h self-stresses (rigidity.hpp): with no freedom left
+// the set is a point, and the wider the range of a contact's N over it, the less the
+// geometry decides that force.
 // Each bound is one Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
-// by <N>.
+// by <N>. Frictionless, the problem is a linear program and the bounds are Ipopt's to its
+// tolerance. With friction they are approximate: the squared cone mu^2 N^2 >= |T|^2 has no
+// gradient at N = T = 0, and Ipopt can stop short there while reporting success (D,
+// n = 150: a maximum of 2.5416 <N> where an inscribed-polygon LP finds 2.5431, errors of
+// ~1e-3 <N> on one contact in five; the others within 128-gon brackets). `solved` says that
+// Ipopt converged, not that the bound is certified.
 #include <vector>
 
 #include "analysis/backbone.hpp"
@@ -23,7 +28,7 @@ namespace granpack {
 
 struct ForceBoundsOptions {
   BackboneOptions backbone;
-  double tolerance = 1e-8;  // Ipopt's tol, on forces in units of <N>. Range (0, 1e-2].
+  double tolerance = 1e-8;  // Ipopt's tol (its scaled error measure). Range (0, 1e-2].
   int max_iterations = 500; // per solve. Range [1, 1e5].
   void validate() const;
 };

@@ -25,8 +25,9 @@ namespace {
 #ifdef GRANPACK_HAVE_SUITESPARSE
 using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
-// Columns of A that SuiteSparseQR keeps as independent (the first rank entries of its column
-// permutation E: dead columns go last), A tall or square.
+// Columns of A that SuiteSparseQR keeps as independent: the first rank entries of its column
+// permutation E, since with R requested (and a tolerance >= 0, an ordering other than
+// fixed) it moves the dead columns last (spqr_trapezoidal). A tall or square.
 std::vector<long> independent_columns_of(LongMatrix& A);
 
 // SuiteSparseQR's rank estimate of A (Q and R discarded), with its default tolerance and
