@@ -3,14 +3,13 @@
 // a disordered packing whose own forces must lie inside its bounds.
 #include <doctest/doctest.h>
 
-#include "approx.hpp"
-#include "lattice.hpp"
-
 #include <string>
 #include <vector>
 
+#include "approx.hpp"
 #include "contact/static_forces.hpp"
 #include "io/state_io.hpp"
+#include "lattice.hpp"
 #include "model/errors.hpp"
 #include "network/force_bounds.hpp"
 
@@ -30,7 +29,8 @@ Packing simple_cubic(int m, double friction) {
 
 }  // namespace
 
-TEST_CASE("force bounds: a frictionless simple cubic line may carry all of its direction's stress") {
+TEST_CASE(
+    "force bounds: a frictionless simple cubic line may carry all of its direction's stress") {
   // Each line of contacts along x carries one force N_L (its grains' balance), and
   // sigma_xx = (1/V) sum N d = P over the m^3 x-contacts: sum over the m^2 lines of N_L is
   // P V / (m d) = m^2 N0, N0 = P d^2 the lattice's own force. So N of a contact ranges over

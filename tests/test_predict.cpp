@@ -3,14 +3,13 @@
 // the contacts a brute-force count of the rescaled distances finds.
 #include <doctest/doctest.h>
 
-#include "approx.hpp"
-#include "lattice.hpp"
-
 #include <cmath>
 #include <string>
 
+#include "approx.hpp"
 #include "contact/static_forces.hpp"
 #include "io/state_io.hpp"
+#include "lattice.hpp"
 #include "model/errors.hpp"
 #include "predict/homogeneous_strain.hpp"
 
@@ -195,6 +194,6 @@ TEST_CASE("predict: bad targets and states are refused with the value and the ra
   CHECK_THROWS_WITH_AS(HomogeneousStrainPredictor pred_s(small), doctest::Contains("too small"),
                        InputError);
   Packing empty;
-  CHECK_THROWS_WITH_AS(HomogeneousStrainPredictor pred_e(empty),
-                       doctest::Contains("empty packing"), InputError);
+  CHECK_THROWS_WITH_AS(HomogeneousStrainPredictor pred_e(empty), doctest::Contains("empty packing"),
+                       InputError);
 }

@@ -3,11 +3,10 @@
 // disordered packing, and the equilibrium forces of a packing as one of its self-stresses.
 #include <doctest/doctest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "contact/static_forces.hpp"
 #include "io/state_io.hpp"

@@ -50,7 +50,8 @@ void HomogeneousStrainPredictor::gather(double gap) {
   if (max_radius_sum_ + gap >= 0.5 * p.cell.length.minCoeff())
     throw InputError("homogeneous strain predictor: the prediction needs pairs up to " +
                      short_number((max_radius_sum_ + gap) / a) + " a apart, more than half " +
-                     "the cell's shortest side (" + short_number(0.5 * p.cell.length.minCoeff() / a) +
+                     "the cell's shortest side (" +
+                     short_number(0.5 * p.cell.length.minCoeff() / a) +
                      " a): the cell is too small for this strain (a larger packing is needed)");
   NeighborList list;
   list.build(p.position, p.radius, p.cell, gap * (1.0 + 1e-9) + 1e-12 * p.mean_diameter());
@@ -122,8 +123,8 @@ StrainPrediction HomogeneousStrainPredictor::at_pressure(double pressure) {
   while (evaluate(lo).pressure < pressure) {
     // Widen the listed gaps until the pressure is bracketed, up to lambda = 1/2 (or the
     // largest gap the cell allows).
-    const double widest = std::min(max_radius_sum_, 0.5 * reference_.cell.length.minCoeff() -
-                                                        max_radius_sum_ * (1.0 + 1e-9));
+    const double widest = std::min(
+        max_radius_sum_, 0.5 * reference_.cell.length.minCoeff() - max_radius_sum_ * (1.0 + 1e-9));
     if (lo <= 0.5 || gathered_gap_ >= widest)
       throw InputError("homogeneous strain predictor: pressure = " + short_number(pressure) +
                        " Pa is not reached by shrinking the distances to lambda = " +

@@ -43,14 +43,14 @@ struct HomogeneousStrainOptions {
 
 // One prediction.
 struct StrainPrediction {
-  double phi = 0.0;        // solid fraction
-  double lambda = 1.0;     // distance factor (Phi_ref / Phi)^(1/3)
-  double pressure = 0.0;   // P, Pa (the normal forces' part of eq. (5))
-  double kappa = 0.0;      // (E~ / P)^(2/3); 0 when P = 0
-  double z = 0.0;          // 2 N_c / n
-  long contacts = 0;       // N_c
-  long closed = 0;         // contacts that were gaps in the reference state
-  long opened = 0;         // reference contacts that are gaps here
+  double phi = 0.0;                // solid fraction
+  double lambda = 1.0;             // distance factor (Phi_ref / Phi)^(1/3)
+  double pressure = 0.0;           // P, Pa (the normal forces' part of eq. (5))
+  double kappa = 0.0;              // (E~ / P)^(2/3); 0 when P = 0
+  double z = 0.0;                  // 2 N_c / n
+  long contacts = 0;               // N_c
+  long closed = 0;                 // contacts that were gaps in the reference state
+  long opened = 0;                 // reference contacts that are gaps here
   double mean_normal_force = 0.0;  // <N> over the contacts, N
 };
 
@@ -70,7 +70,7 @@ class HomogeneousStrainPredictor {
   StrainPrediction at_pressure(double pressure);
 
  private:
-  void gather(double gap);  // pairs with gap < gap (m) in the reference state
+  void gather(double gap);               // pairs with gap < gap (m) in the reference state
   double smallest_valid_lambda() const;  // below it, pairs not listed may touch
   StrainPrediction evaluate(double lambda) const;
 
@@ -79,9 +79,9 @@ class HomogeneousStrainPredictor {
   double phi_ref_ = 0.0;
   double volume_ref_ = 0.0;
   double modulus_ = 0.0;
-  double contact_gap_ = 0.0;        // contact_tolerance, m
-  double gathered_gap_ = -1.0;      // m; pairs with larger gaps are not listed
-  double max_radius_sum_ = 0.0;     // 2 max R, m
+  double contact_gap_ = 0.0;     // contact_tolerance, m
+  double gathered_gap_ = -1.0;   // m; pairs with larger gaps are not listed
+  double max_radius_sum_ = 0.0;  // 2 max R, m
   // Listed pairs (struct of arrays): reference distance r, R_i + R_j, R*, and whether they
   // touch in the reference state.
   std::vector<double> distance_, radius_sum_, eff_radius_;

@@ -1,11 +1,10 @@
 #include "network/force_bounds.hpp"
 
+#include <Eigen/Sparse>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/Sparse>
 
 #include "model/errors.hpp"
 #include "network/rigidity.hpp"
@@ -57,7 +56,8 @@ class AdmissibleForces : public Ipopt::TNLP {
   double value() const { return value_; }
   bool ok() const { return ok_; }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = static_cast<Index>(x0_.size());
     m = static_cast<Index>(A_.rows()) + cones_;
     nnz_jac = static_cast<Index>(A_.nonZeros()) + 3 * cones_;
@@ -171,7 +171,8 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   (void)p;
   (void)f;
   (void)contacts;
-  throw InputError("force bounds: this build has no Ipopt; install coinor-libipopt-dev and rebuild");
+  throw InputError(
+      "force bounds: this build has no Ipopt; install coinor-libipopt-dev and rebuild");
 #else
   const auto t0 = std::chrono::steady_clock::now();
   RigidityOptions ro;
@@ -207,7 +208,7 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   // whatever the network carries).
   const int per_grain = frictional ? 6 : 3;
   const long keep = em.G.rows() - 3;
-  std::vector<Eigen::Triplet<double>> t;
+  std::vector<Eigen::Triplet<double> > t;
   Eigen::SparseMatrix<double, Eigen::ColMajor> G = em.G;
   const int last_first = per_grain * (em.grains - 1);  // the last grain's first row
   for (int k = 0; k < G.outerSize(); ++k)
@@ -248,14 +249,15 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   if (full.rows() > full.cols())
     throw InputError("force bounds: the network has more equations (" +
                      std::to_string(full.rows()) + ") than force unknowns (" +
-                     std::to_string(full.cols()) + "; z* below 4 with friction, 6 without): "
+                     std::to_string(full.cols()) +
+                     "; z* below 4 with friction, 6 without): "
                      "not supported");
   const std::vector<int> rows = independent_rows(full);
   Eigen::SparseMatrix<double, Eigen::RowMajor> F = full;
   Eigen::SparseMatrix<double, Eigen::RowMajor> A(static_cast<long>(rows.size()), per * nc);
   Eigen::VectorXd rhs(static_cast<long>(rows.size()));
   {
-    std::vector<Eigen::Triplet<double>> kept;
+    std::vector<Eigen::Triplet<double> > kept;
     for (std::size_t q = 0; q < rows.size(); ++q) {
       for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(F, rows[q]); it; ++it)
         kept.emplace_back(static_cast<int>(q), static_cast<int>(it.col()), it.value());

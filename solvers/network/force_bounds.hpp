@@ -28,17 +28,17 @@ namespace granpack {
 
 struct ForceBoundsOptions {
   BackboneOptions backbone;
-  double tolerance = 1e-8;  // Ipopt's tol (its scaled error measure). Range (0, 1e-2].
-  int max_iterations = 500; // per solve. Range [1, 1e5].
+  double tolerance = 1e-8;   // Ipopt's tol (its scaled error measure). Range (0, 1e-2].
+  int max_iterations = 500;  // per solve. Range [1, 1e5].
   void validate() const;
 };
 
 struct ContactForceBound {
-  int contact = -1;        // row of ContactForces
-  double actual = 0.0;     // the state's N, N
-  double lower = 0.0;      // min N over the admissible set, N
-  double upper = 0.0;      // max N, N
-  bool solved = false;     // both solves converged
+  int contact = -1;     // row of ContactForces
+  double actual = 0.0;  // the state's N, N
+  double lower = 0.0;   // min N over the admissible set, N
+  double upper = 0.0;   // max N, N
+  bool solved = false;  // both solves converged
 };
 
 struct ForceBounds {

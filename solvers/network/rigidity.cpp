@@ -1,11 +1,10 @@
 #include "network/rigidity.hpp"
 
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Sparse>
 
 #include "model/errors.hpp"
 
@@ -168,8 +167,9 @@ RigidityReport rigidity(const Packing& p, const ContactForces& f, const Rigidity
   if (p.size() < 1) throw InputError("rigidity: empty packing");
 #ifndef GRANPACK_HAVE_SUITESPARSE
   (void)f;
-  throw InputError("rigidity: this build has no SuiteSparse (SPQR); install libsuitesparse-dev "
-                   "and rebuild");
+  throw InputError(
+      "rigidity: this build has no SuiteSparse (SPQR); install libsuitesparse-dev "
+      "and rebuild");
 #else
   const auto t0 = std::chrono::steady_clock::now();
   // rank G = rank G^T; SuiteSparseQR's estimate is taken of the tall one (more rows than

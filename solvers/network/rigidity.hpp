@@ -25,9 +25,8 @@
 // The rank is SuiteSparseQR's estimate (Heath's method, not a full rank-revealing QR), with
 // its default tolerance 20 (m + n) eps max_j |column j| (Davis, ACM TOMS 38(1), 2011), taken
 // of whichever of G and G^T is tall: tested against a dense SVD (tests/test_rigidity.cpp).
-#include <vector>
-
 #include <Eigen/Sparse>
+#include <vector>
 
 #include "analysis/backbone.hpp"
 #include "contact/static_forces.hpp"
@@ -36,18 +35,18 @@
 namespace granpack {
 
 struct RigidityOptions {
-  BackboneOptions backbone;          // which contacts and grains form the network
-  double sliding_tolerance = 1e-6;   // |T| >= (1 - this) mu N: sliding. Range [0, 1).
+  BackboneOptions backbone;         // which contacts and grains form the network
+  double sliding_tolerance = 1e-6;  // |T| >= (1 - this) mu N: sliding. Range [0, 1).
   void validate() const;
 };
 
 struct RigidityReport {
-  int grains = 0;          // backbone grains n_b
-  int contacts = 0;        // backbone contacts N_c
-  int sliding = 0;         // of them, at the Coulomb limit (mu > 0)
-  long unknowns = 0;       // N_f: N_c (mu = 0) or 3 N_c
-  long dofs = 0;           // N_dof: 3 n_b (mu = 0) or 6 n_b
-  long rank = 0;           // rank G
+  int grains = 0;                // backbone grains n_b
+  int contacts = 0;              // backbone contacts N_c
+  int sliding = 0;               // of them, at the Coulomb limit (mu > 0)
+  long unknowns = 0;             // N_f: N_c (mu = 0) or 3 N_c
+  long dofs = 0;                 // N_dof: 3 n_b (mu = 0) or 6 n_b
+  long rank = 0;                 // rank G
   long force_indeterminacy = 0;  // h = N_f - rank
   long mechanisms = 0;           // k = N_dof - rank (3 of them translations)
   // Sliding contacts as one unknown each (mu > 0; equal to the above when none slides).
@@ -55,7 +54,7 @@ struct RigidityReport {
   long rank_sliding = 0;
   long force_indeterminacy_sliding = 0;
   long mechanisms_sliding = 0;
-  double seconds = 0.0;    // of the rank computations
+  double seconds = 0.0;  // of the rank computations
 };
 
 // G of the backbone (rows: 3 or 6 per backbone grain in index order; columns: the force

@@ -78,8 +78,8 @@ void predict_targets(const PredictArgs& a, std::ostream& out) {
       << (a.push ? ",zII" : "") << '\n';
   auto row = [&](const char* kind, const StrainPrediction& s, double zII) {
     out << kind << ',' << number(s.phi) << ',' << number(s.pressure) << ',' << number(s.kappa)
-        << ',' << number(s.lambda) << ',' << number(s.z) << ',' << s.contacts << ','
-        << s.closed << ',' << s.opened << ',' << number(s.mean_normal_force);
+        << ',' << number(s.lambda) << ',' << number(s.z) << ',' << s.contacts << ',' << s.closed
+        << ',' << s.opened << ',' << number(s.mean_normal_force);
     if (a.push) out << ',' << number(zII);
     out << '\n';
   };
@@ -98,8 +98,8 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
   if (rows.empty()) throw InputError(table + ": no level in the table");
   // Columns of the cycle table (docs/cycle.md): level, branch, pressure, kappa, phi, z.
   auto state_of = [&](const std::vector<std::string>& r) {
-    return a.cycle + "/states/level-" + std::string(3 - std::min<std::size_t>(3, r[0].size()), '0') +
-           r[0] + ".gps";
+    return a.cycle + "/states/level-" +
+           std::string(3 - std::min<std::size_t>(3, r[0].size()), '0') + r[0] + ".gps";
   };
   auto value = [&](const std::vector<std::string>& r, int column, long line) {
     try {
@@ -152,8 +152,8 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
     const double phi = state.solid_fraction();
     const StrainPrediction at_phi = ref.z->at_phi(phi), at_p = ref.z->at_pressure(P);
     const double z0 = touching_z(state);
-    out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z)
-        << ',' << number(z0) << ',' << rows[ref.row][0] << ',' << number(at_phi.z) << ','
+    out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z) << ','
+        << number(z0) << ',' << rows[ref.row][0] << ',' << number(at_phi.z) << ','
         << number(at_phi.pressure) << ',' << number(at_p.phi) << ',' << number(at_p.z);
     if (a.push)
       out << ',' << number(pushed_z(pushed_state(state, a.push_options))) << ','
@@ -184,21 +184,25 @@ Command add_predict(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--phi", args->phi,
                   "Solid fractions to predict at (z, P, contacts closed and opened)")
-      ->delimiter(',')->check(CLI::Range(1e-9, 0.999999));
+      ->delimiter(',')
+      ->check(CLI::Range(1e-9, 0.999999));
   sub->add_option("--pressure,-p", args->pressure,
                   "Pressures to predict at, Pa (the Phi with that P, and z there)")
-      ->delimiter(',')->check(CLI::PositiveNumber);
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
   sub->add_option("--cycle", args->cycle,
                   "A cycle directory (granpack cycle --out DIR): every level's measured P, "
                   "Phi and z beside the prediction from the lowest-pressure level of the up "
                   "branch (shrinking) or from the highest-pressure level (expansion, for the "
                   "down branch), at the level's Phi and at its P")
       ->check(CLI::ExistingDirectory);
-  CLI::Option* push = sub->add_flag("--push", args->push,
-                "Also predict z^II(0): the same rescaling of the state with its rattlers pushed "
-                "against the backbone (analyze --zh); with --cycle, each level's z^II(0) too");
+  CLI::Option* push = sub->add_flag(
+      "--push", args->push,
+      "Also predict z^II(0): the same rescaling of the state with its rattlers pushed "
+      "against the backbone (analyze --zh); with --cycle, each level's z^II(0) too");
   sub->add_option("--push-seed", args->push_options.seed, "Seed of the random push directions")
-      ->capture_default_str()->needs(push);
+      ->capture_default_str()
+      ->needs(push);
   sub->add_option("-o,--output", args->output, "CSV file (default: standard output)");
   sub->add_flag("-q,--quiet", args->quiet, "No summary or progress lines on stderr");
 
@@ -211,7 +215,8 @@ Command add_predict(CLI::App& app) {
     if (!a.input.empty() && a.phi.empty() && a.pressure.empty())
       throw InputError("predict " + a.input + ": give the targets, --phi and/or --pressure");
     if (!a.cycle.empty() && !(a.phi.empty() && a.pressure.empty()))
-      throw InputError("predict --cycle: the targets are the cycle's levels (no --phi, --pressure)");
+      throw InputError(
+          "predict --cycle: the targets are the cycle's levels (no --phi, --pressure)");
     std::ostringstream text;
     if (a.cycle.empty())
       predict_targets(a, text);
