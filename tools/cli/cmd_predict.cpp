@@ -1,8 +1,9 @@
 // granpack predict: the homogeneous-strain predictions of paper II section III.D
 // (lib/predict/homogeneous_strain.hpp): z and P against Phi, or Phi and z against P, of a
 // reference state whose distances are rescaled homogeneously; with --cycle, every level of
-// a pressure cycle beside its prediction (shrinking from the first level on the way up,
-// expansion from the top level on the way down), as in the paper's Figs. 10-13.
+// a pressure cycle beside its prediction (shrinking from the lowest-pressure level on the
+// way up, expansion from the highest-pressure level on the way down), as in the paper's
+// Figs. 10-13.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -91,7 +92,8 @@ void predict_targets(const PredictArgs& a, std::ostream& out) {
                  pred.reference_phi(), a.phi.size() + a.pressure.size());
 }
 
-// Every level of a cycle beside the prediction from the first level (up) or the top (down).
+// Every level of a cycle beside the prediction from the lowest-pressure level of the up
+// branch (up) or from the highest-pressure level (down).
 void predict_cycle(const PredictArgs& a, std::ostream& out) {
   const std::string table = a.cycle + "/cycle.csv";
   const auto rows = read_cycle_table(table);
