@@ -28,8 +28,9 @@ inline Packing fcc_lattice(int cells, double diameter, double spacing) {
 
 // Simple cubic lattice of m^3 grains of the given diameter at spacing `spacing` in a
 // periodic cube of side m spacing: 3 m^3 contacts when spacing < diameter.
-inline Packing simple_cubic_lattice(int m, double diameter, double spacing) {
+inline Packing simple_cubic_lattice(int m, double diameter, double spacing, double friction) {
   Packing p;
+  p.material.friction = friction;
   p.cell.length = Vec3::Constant(m * spacing);
   p.resize(m * m * m);
   int k = 0;

@@ -22,9 +22,7 @@ constexpr double kDiameter = 1e-3;
 
 // Simple cubic lattice, m^3 grains at spacing 0.999 a: 3 m^3 contacts.
 Packing simple_cubic(int m, double friction) {
-  Packing p = test::simple_cubic_lattice(m, kDiameter, 0.999 * kDiameter);
-  p.material.friction = friction;
-  return p;
+  return test::simple_cubic_lattice(m, kDiameter, 0.999 * kDiameter, friction);
 }
 
 }  // namespace

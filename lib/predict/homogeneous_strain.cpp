@@ -23,7 +23,9 @@ void HomogeneousStrainOptions::validate() const {
   require_range("homogeneous_strain.initial_gap", initial_gap, 0.0, 1.0 + 1e-12, false);
   require_range("homogeneous_strain.contact_tolerance", contact_tolerance, 0.0, 1e-3, true);
   if (!(initial_gap > contact_tolerance))
-    throw InputError("homogeneous_strain.initial_gap must exceed contact_tolerance");
+    throw InputError("homogeneous_strain.initial_gap = " + short_number(initial_gap) +
+                     ": must exceed contact_tolerance (" + short_number(contact_tolerance) +
+                     ")");
 }
 
 HomogeneousStrainPredictor::HomogeneousStrainPredictor(const Packing& reference,

@@ -178,19 +178,14 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   RigidityOptions ro;
   ro.backbone = o.backbone;
   const EquilibriumMatrix em = equilibrium_matrix(p, f, ro, false);
-  const Backbone b = find_backbone(p, f, o.backbone);
+  const std::vector<int>& column = em.column;  // N's column of each backbone contact
   const bool frictional = p.material.friction > 0.0;
   const int per = frictional ? 3 : 1;
-  // Column of each backbone contact's N (ContactForces row -> column / per).
-  std::vector<int> column(f.size(), -1);
-  int nc = 0;
+  const int nc = em.contacts;
   ForceBounds out;
-  for (std::size_t c = 0; c < f.size(); ++c)
-    if (b.contact_active[c]) {
-      column[c] = per * nc++;
-      out.mean_force += f.normal_force[c];
-    }
   if (nc == 0) throw InputError("force bounds: the packing has no backbone");
+  for (std::size_t c = 0; c < f.size(); ++c)
+    if (column[c] >= 0) out.mean_force += f.normal_force[c];
   for (int c : contacts)
     if (c < 0 || c >= static_cast<int>(f.size()) || column[c] < 0)
       throw InputError("force bounds: contact " + std::to_string(c) +
@@ -209,10 +204,9 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   const int per_grain = frictional ? 6 : 3;
   const long keep = em.G.rows() - 3;
   std::vector<Eigen::Triplet<double> > t;
-  Eigen::SparseMatrix<double, Eigen::ColMajor> G = em.G;
   const int last_first = per_grain * (em.grains - 1);  // the last grain's first row
-  for (int k = 0; k < G.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(G, k); it; ++it) {
+  for (int k = 0; k < em.G.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(em.G, k); it; ++it) {
       long r = it.row();
       if (r >= last_first && r < last_first + 3) continue;
       if (r >= last_first + 3) r -= 3;

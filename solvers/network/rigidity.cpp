@@ -110,6 +110,7 @@ EquilibriumMatrix equilibrium_matrix(const Packing& p, const ContactForces& f,
   const int per_grain = frictional ? 6 : 3;
   const double a = p.mean_diameter();
   EquilibriumMatrix out;
+  out.column.assign(f.size(), -1);
   std::vector<int> row(p.size(), -1);  // first equation of each backbone grain
   for (int k = 0; k < p.size(); ++k)
     if (!b.is_rattler[k]) row[k] = per_grain * out.grains++;
@@ -141,6 +142,7 @@ EquilibriumMatrix equilibrium_matrix(const Packing& p, const ContactForces& f,
     const int i = f.i[c], j = f.j[c];
     const Vec3& n = f.normal[c];
     ++out.contacts;
+    out.column[c] = col;
     if (!frictional) {
       add_column(i, j, n, n, 0.0, 0.0);
       continue;

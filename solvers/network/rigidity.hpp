@@ -64,6 +64,7 @@ struct RigidityReport {
 struct EquilibriumMatrix {
   Eigen::SparseMatrix<double> G;
   int grains = 0, contacts = 0, sliding = 0;
+  std::vector<int> column;  // per ContactForces row: its first column (N), -1 off the backbone
 };
 EquilibriumMatrix equilibrium_matrix(const Packing& packing, const ContactForces& forces,
                                      const RigidityOptions& options, bool sliding_as_one);

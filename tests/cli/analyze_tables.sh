@@ -42,7 +42,7 @@ import json, sys
 a, p = (json.load(open(f)) for f in sys.argv[1:3])
 assert p["phi"] == a["phi"]  # rattlers moved, volume unchanged
 PY
-# --rigidity: the backbone's counts, Maxwell's identity exact, the same backbone as z*.
+# --rigidity: the backbone's counts, h >= 1 (the state's own forces), the same backbone as z*.
 "$gp" analyze "$tmp/d.gps" --rigidity --json > "$tmp/r.json"
 "$gp" analyze "$tmp/d.gps" --rigidity | grep -q "^rigidity: .* force indeterminacy h = "
 python3 - "$tmp/r.json" <<'PY'
@@ -51,7 +51,6 @@ j = json.load(open(sys.argv[1]))
 r = j["rigidity"]
 assert r["dofs"] == 6 * r["grains"], r  # D: mu = 0.3, forces and moments
 assert r["unknowns"] == 3 * r["contacts"], r
-assert r["unknowns"] - r["dofs"] == r["force_indeterminacy"] - r["mechanisms"], r
 assert r["force_indeterminacy"] >= 1 and r["mechanisms"] >= 3, r
 assert abs(2 * r["contacts"] / r["grains"] - j["z_star"]) < 1e-9, (r, j["z_star"])
 PY

@@ -112,11 +112,13 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
   };
   // References: the lowest pressure of the up branch (shrinking), the highest pressure of
   // the table (expansion, for the down branch).
+  std::vector<double> pressure(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    pressure[k] = value(rows[k], 2, static_cast<long>(k) + 2);  // line k + 2 of the table
   std::size_t low = rows.size(), top = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    const double P = value(rows[k], 2, static_cast<long>(k) + 2);
-    if (rows[k][1] == "up" && (low == rows.size() || P < value(rows[low], 2, 0))) low = k;
-    if (P > value(rows[top], 2, 0)) top = k;
+    if (rows[k][1] == "up" && (low == rows.size() || pressure[k] < pressure[low])) low = k;
+    if (pressure[k] > pressure[top]) top = k;
   }
   if (low == rows.size()) throw InputError(table + ": no level on the up branch");
   struct Reference {
@@ -146,7 +148,7 @@ void predict_cycle(const PredictArgs& a, std::ostream& out) {
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto& r = rows[k];
     const long line = static_cast<long>(k) + 2;
-    const double P = value(r, 2, line), z = value(r, 5, line);
+    const double P = pressure[k], z = value(r, 5, line);
     const Reference& ref = r[1] == "up" ? *up : *down;
     const Packing state = read_state(state_of(r));
     // The state's own Phi, not the table's rounded one: at the reference level the
