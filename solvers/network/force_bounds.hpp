@@ -1,16 +1,10 @@
 #pragma once
 // Bounds of a contact force over the admissible force networks of a frozen contact network
-// (the rigid limit; DESIGN.md, solvers/network). With the backbone's geometry fixed, the
-// admissible set is every set of contact forces that
-//   - balances every backbone grain (G f = 0, rigidity.hpp's equilibrium matrix),
-//   - gives the pressure the cell imposes on each axis: (1/Omega) sum_c (f_c)_a (r_c)_a = P
-//     for a = 1, 2, 3 (eq. 5 without the kinetic part; the cell is diagonal, so the shear
-//     stresses are free),
-//   - respects the contact laws' signs: N >= 0 and, with friction, |T| <= mu N.
-// The set is convex and holds the state's own forces (to its equilibrium tolerance). The
-// three pressure rows fix three of the h self-stresses (rigidity.hpp): with no freedom left
-// the set is a point, and the wider the range of a contact's N over it, the less the
-// geometry decides that force.
+// (the rigid limit; DESIGN.md, solvers/network): the set of admissible_forces.hpp (grain
+// balance, the cell's pressure on each axis, N >= 0, |T| <= mu N). It holds the state's own
+// forces. The three pressure rows fix three of the h self-stresses (rigidity.hpp): with no
+// freedom left the set is a point, and the wider the range of a contact's N over it, the
+// less the geometry decides that force.
 // Each bound is one Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
 // by <N>. Frictionless, the problem is a linear program and the bounds are Ipopt's to its
 // tolerance. With friction they are approximate: the squared cone mu^2 N^2 >= |T|^2 has no

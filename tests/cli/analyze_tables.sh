@@ -65,4 +65,28 @@ for c in b["contacts"]:
     assert -1e-6 * b["mean_force"] <= c["N_min"] <= c["N"] * (1 + 1e-4), c
     assert c["N"] * (1 - 1e-4) <= c["N_max"], c
 PY
+# --min-energy-csv: the minimum-energy network over the same backbone as z*, admissible
+# (N >= 0, |T| <= mu N), costing no more than the state's own forces; one CSV row per
+# backbone contact, the state's forces beside it.
+"$gp" analyze "$tmp/d.gps" --min-energy-csv "$tmp/me.csv" --json > "$tmp/me.json"
+"$gp" analyze "$tmp/d.gps" --min-energy | grep -q "^minimum-energy forces (.* W\* = "
+python3 - "$tmp" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(f"{d}/me.json"))
+m = j["min_energy"]
+assert m["solved"] and m["equality_residual"] < 1e-8, m
+assert 0 < m["energy"] <= m["actual_energy"], m
+rows = list(csv.DictReader(open(f"{d}/me.csv")))
+assert list(rows[0]) == ["contact", "i", "j", "N", "N_min_energy", "T", "T_min_energy"], rows[0]
+assert len(rows) == m["contacts"], (len(rows), m["contacts"])
+assert abs(2 * len(rows) / (j["n"] * (1 - j["x0"])) - j["z_star"]) < 1e-9, (len(rows), j)
+mean = sum(float(r["N"]) for r in rows) / len(rows)
+assert abs(mean / m["mean_force"] - 1) < 1e-9, (mean, m)
+for r in rows:
+    n, t = float(r["N_min_energy"]), float(r["T_min_energy"])
+    assert n >= 0 and t <= 0.3 * n + 1e-6 * mean, r
+diff = sum(abs(float(r["N_min_energy"]) - float(r["N"])) for r in rows) / len(rows) / mean
+assert abs(diff - m["mean_abs_difference"]) < 1e-6, (diff, m)
+PY
 echo "analyze_tables: ok"

@@ -14,6 +14,7 @@
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "network/force_bounds.hpp"
+#include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
 #include "shared_options.hpp"
 
@@ -26,6 +27,8 @@ struct AnalyzeArgs {
   bool json = false;
   bool rigidity = false;
   int force_bounds = 0;
+  bool min_energy = false;
+  std::string min_energy_file;
   AnalysisOptions analysis;
   std::string pf_file, gr_file, zh_file, pushed_file;
   double phi0 = 0.0;
@@ -78,6 +81,14 @@ Command add_analyze(CLI::App& app) {
                   "balance, the cell's pressure on each axis, N >= 0, |T| <= mu N (Ipopt; two "
                   "solves per contact); see docs/analysis.md")
       ->check(CLI::Range(1, 100000));
+  sub->add_flag("--min-energy", args->min_energy,
+                "Also the minimum-elastic-energy force network of the frozen backbone (least "
+                "complementary Hertz energy, linear tangential springs at the state's "
+                "stiffness, over the same admissible set; Ipopt) and its distance to the "
+                "state's own forces; see docs/analysis.md");
+  sub->add_option("--min-energy-csv", args->min_energy_file,
+                  "Write that network per backbone contact as CSV "
+                  "(contact,i,j,N,N_min_energy,T,T_min_energy, forces in N); implies --min-energy");
   sub->add_option("--pf", args->pf_file,
                   "Write the normal force distribution P(f), f = N/<N> over the backbone "
                   "contacts, as CSV (f_center,density,count); density integrates to 1");
@@ -175,6 +186,24 @@ Command add_analyze(CLI::App& app) {
       o.backbone = args->analysis.backbone;
       fb = contact_force_bounds(p, forces, pick, o);
     }
+    MinEnergyForces me;
+    const bool min_energy = args->min_energy || !args->min_energy_file.empty();
+    if (min_energy) {
+      MinEnergyForcesOptions o;
+      o.backbone = args->analysis.backbone;
+      me = min_energy_forces(p, forces, o);
+      if (!args->min_energy_file.empty()) {
+        std::ofstream out = open_csv(args->min_energy_file);
+        out << "contact,i,j,N,N_min_energy,T,T_min_energy\n";
+        for (std::size_t q = 0; q < me.contact.size(); ++q) {
+          const int c = me.contact[q];
+          out << c << ',' << forces.i[c] << ',' << forces.j[c] << ',' << forces.normal_force[c]
+              << ',' << me.normal[q] << ',' << forces.tangential[c].norm() << ','
+              << me.tangential[q].norm() << '\n';
+        }
+        close_csv(out, args->min_energy_file);
+      }
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
@@ -212,6 +241,22 @@ Command add_analyze(CLI::App& app) {
         j["force_bounds"] = {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
                              {"seconds", fb.seconds}, {"contacts", list}};
       }
+      if (min_energy)
+        j["min_energy"] = {{"energy", me.energy},
+                           {"actual_energy", me.actual_energy},
+                           {"mean_force", me.mean_force},
+                           {"pressure", me.pressure},
+                           {"mean_abs_difference", me.mean_abs_difference},
+                           {"rms_difference", me.rms_difference},
+                           {"max_abs_difference", me.max_abs_difference},
+                           {"mean_tangential_difference", me.mean_tangential_difference},
+                           {"sliding", me.sliding},
+                           {"actual_sliding", me.actual_sliding},
+                           {"contacts", me.contact.size()},
+                           {"equality_residual", me.equality_residual},
+                           {"solved", me.solved},
+                           {"iterations", me.iterations},
+                           {"seconds", me.seconds}};
       std::cout << j.dump(2) << std::endl;
     } else {
       print_result(r, nullptr, false, wall);
@@ -244,6 +289,15 @@ Command add_analyze(CLI::App& app) {
                       forces.j[b.contact], b.actual / fb.mean_force, b.lower / fb.mean_force,
                       b.upper / fb.mean_force, b.solved ? "" : "  (Ipopt did not converge)");
       }
+      if (min_energy)
+        std::printf("minimum-energy forces (%zu contacts, %d iterations, %.1f s%s): W* = %.6g J "
+                    "against the state's %.6g J (ratio %.6f); |N* - N| / <N>: mean %.3g, rms "
+                    "%.3g, max %.3g; |T* - T| / <N>: mean %.3g; sliding %d (the state: %d)\n",
+                    me.contact.size(), me.iterations, me.seconds,
+                    me.solved ? "" : ", Ipopt did not converge", me.energy, me.actual_energy,
+                    me.actual_energy / me.energy, me.mean_abs_difference, me.rms_difference,
+                    me.max_abs_difference, me.mean_tangential_difference, me.sliding,
+                    me.actual_sliding);
     }
     return kExitOk;
   };

@@ -1,0 +1,375 @@
+#include "network/admissible_forces.hpp"
+
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "model/errors.hpp"
+#include "network/rigidity.hpp"
+
+#ifdef GRANPACK_HAVE_IPOPT
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
+#include <IpTNLP.hpp>
+#endif
+
+namespace granpack {
+
+using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+#ifdef GRANPACK_HAVE_IPOPT
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// The admissible set of admissible_forces.hpp as an Ipopt problem:
+//   linear rows  A x = b;
+//   cone rows    mu^2 N^2 - T1^2 - T2^2 >= 0 (mu > 0); its concave form
+//                mu N + eps - sqrt(|T|^2 + eps^2) >= 0 was tried for the bounds and
+//                converged worse (D, n = 1000: 381 s and no convergence, against 30 s);
+//   bounds       N >= 0.
+// Objective, one of
+//   linear   sign x[target] (a bound of one force);
+//   energy   sum_c wn_c (3/5) |N_c|^{5/3} + wt_c (T1_c^2 + T2_c^2) / 2 (min_energy_forces.hpp;
+//            |N| because Ipopt relaxes N >= 0 by ~1e-8: convex and C^1 through 0).
+class AdmissibleNlp : public Ipopt::TNLP {
+ public:
+  AdmissibleNlp(const RowMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& start,
+                int per_contact, double mu)
+      : A_(A), b_(b), x0_(start), per_(per_contact), mu_(mu) {
+    contacts_ = static_cast<int>(x0_.size()) / per_;
+    cones_ = per_ == 3 ? contacts_ : 0;
+  }
+  void set_linear(int column, double sign) {
+    energy_ = false;
+    target_ = column;
+    sign_ = sign;
+    reset();
+  }
+  void set_energy(const Eigen::VectorXd& wn, const Eigen::VectorXd& wt) {
+    energy_ = true;
+    wn_ = wn;
+    wt_ = wt;
+    reset();
+  }
+  const Eigen::VectorXd& x() const { return x_; }
+  bool ok() const { return ok_; }
+  int iterations() const { return iterations_; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = static_cast<Index>(x0_.size());
+    m = static_cast<Index>(A_.rows()) + cones_;
+    nnz_jac = static_cast<Index>(A_.nonZeros()) + 3 * cones_;
+    nnz_h = static_cast<Index>(x0_.size());  // diagonal: the cones' and the energy's
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (Index k = 0; k < n; ++k) {
+      xl[k] = k % per_ == 0 ? 0.0 : -2e19;  // N >= 0; T free
+      xu[k] = 2e19;
+    }
+    const Index rows = static_cast<Index>(A_.rows());
+    for (Index r = 0; r < rows; ++r) gl[r] = gu[r] = b_[r];
+    for (Index r = rows; r < m; ++r) {
+      gl[r] = 0.0;
+      gu[r] = 2e19;
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    for (Index k = 0; k < n; ++k) x[k] = x0_[k];
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    if (!energy_) {
+      f = sign_ * x[target_];
+      return true;
+    }
+    f = 0.0;
+    for (Index k = 0; k < n; ++k) {
+      const int c = static_cast<int>(k) / per_;
+      if (k % per_ == 0)
+        f += wn_[c] * 0.6 * std::pow(std::abs(x[k]), 5.0 / 3.0);
+      else
+        f += 0.5 * wt_[c] * x[k] * x[k];
+    }
+    return true;
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    for (Index k = 0; k < n; ++k) g[k] = 0.0;
+    if (!energy_) {
+      g[target_] = sign_;
+      return true;
+    }
+    for (Index k = 0; k < n; ++k) {
+      const int c = static_cast<int>(k) / per_;
+      if (k % per_ == 0)
+        g[k] = wn_[c] * std::copysign(std::cbrt(x[k] * x[k]), x[k]);  // d/dN (3/5)|N|^{5/3}
+      else
+        g[k] = wt_[c] * x[k];
+    }
+    return true;
+  }
+  bool eval_g(Index n, const Number* x, bool, Index, Number* g) override {
+    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
+    Eigen::Map<Eigen::VectorXd>(g, A_.rows()) = A_ * xv;
+    for (int c = 0; c < cones_; ++c) {
+      const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
+      g[A_.rows() + c] = mu_ * mu_ * N * N - t1 * t1 - t2 * t2;
+    }
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* row, Index* col,
+                  Number* v) override {
+    Index k = 0;
+    if (v == nullptr) {
+      for (int r = 0; r < A_.outerSize(); ++r)
+        for (RowMatrix::InnerIterator it(A_, r); it; ++it) {
+          row[k] = r;
+          col[k++] = static_cast<Index>(it.col());
+        }
+      for (int c = 0; c < cones_; ++c)
+        for (int q = 0; q < 3; ++q) {
+          row[k] = static_cast<Index>(A_.rows()) + c;
+          col[k++] = 3 * c + q;
+        }
+      return true;
+    }
+    for (int r = 0; r < A_.outerSize(); ++r)
+      for (RowMatrix::InnerIterator it(A_, r); it; ++it) v[k++] = it.value();
+    for (int c = 0; c < cones_; ++c) {
+      v[k++] = 2.0 * mu_ * mu_ * x[3 * c];
+      v[k++] = -2.0 * x[3 * c + 1];
+      v[k++] = -2.0 * x[3 * c + 2];
+    }
+    return true;
+  }
+  bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
+              Index, Index* row, Index* col, Number* v) override {
+    // Diagonal: the cones diag(2 mu^2, -2, -2) per contact times their multiplier, and
+    // sigma times the energy's (wn (2/3) |N|^{-1/3}, wt).
+    for (Index k = 0; k < n; ++k) {
+      if (v == nullptr) {
+        row[k] = col[k] = k;
+        continue;
+      }
+      const int c = static_cast<int>(k) / per_;
+      const bool normal = k % per_ == 0;
+      Number h = 0.0;
+      if (cones_ > 0) h += (normal ? 2.0 * mu_ * mu_ : -2.0) * lambda[A_.rows() + c];
+      if (energy_) {
+        // |N|^{-1/3} is unbounded at 0; 1e-12 <N> is far below any force that matters.
+        h += sigma * (normal ? wn_[c] * (2.0 / 3.0) / std::cbrt(std::max(std::abs(x[k]), 1e-12))
+                             : wt_[c]);
+      }
+      v[k] = h;
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities*) override {
+    ok_ = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    iterations_ = data != nullptr ? static_cast<int>(data->iter_count()) : 0;
+  }
+
+ private:
+  void reset() {
+    ok_ = false;  // until finalize_solution says otherwise (Ipopt may not call it)
+    x_ = x0_;
+    iterations_ = 0;
+  }
+  const RowMatrix& A_;
+  const Eigen::VectorXd& b_;
+  const Eigen::VectorXd& x0_;
+  int per_, contacts_ = 0, cones_ = 0;
+  double mu_;
+  bool energy_ = false;
+  int target_ = 0;
+  double sign_ = 1.0;
+  Eigen::VectorXd wn_, wt_, x_;
+  bool ok_ = false;
+  int iterations_ = 0;
+};
+
+}  // namespace
+#endif
+
+struct AdmissibleForces::Impl {
+  RowMatrix A;
+  Eigen::VectorXd b, x0;
+  std::vector<int> column;
+  int contacts = 0, per = 1;
+  double mu = 0.0, mean_force = 0.0, pressure = 0.0;
+  std::string who;
+#ifdef GRANPACK_HAVE_IPOPT
+  Ipopt::SmartPtr<AdmissibleNlp> nlp;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+
+  AdmissibleSolution solve(const AdmissibleSolveOptions& o) {
+    if (!(o.tolerance > 0.0 && o.tolerance <= 1e-2 * (1.0 + 1e-12)))
+      throw InputError(who + ": Ipopt's tolerance must be in (0, 1e-2], got " +
+                       std::to_string(o.tolerance));
+    if (o.max_iterations < 1 || o.max_iterations > 100000)
+      throw InputError(who + ": Ipopt's iteration limit must be in [1, 1e5], got " +
+                       std::to_string(o.max_iterations));
+    if (Ipopt::IsNull(app)) {
+      app = IpoptApplicationFactory();
+      app->Options()->SetIntegerValue("print_level", 0);
+      app->Options()->SetStringValue("sb", "yes");
+      app->Options()->SetStringValue("mu_strategy", "adaptive");
+      if (app->Initialize() != Ipopt::Solve_Succeeded)
+        throw InputError(who + ": Ipopt could not be initialised");
+    }
+    app->Options()->SetNumericValue("tol", o.tolerance);
+    app->Options()->SetIntegerValue("max_iter", o.max_iterations);
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    AdmissibleSolution s;
+    s.x = nlp->x();
+    s.iterations = nlp->iterations();
+    s.solved = nlp->ok() &&
+               (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+    return s;
+  }
+#endif
+};
+
+AdmissibleForces::AdmissibleForces(const Packing& p, const ContactForces& f,
+                                   const BackboneOptions& backbone, const std::string& who)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.who = who;
+  RigidityOptions ro;
+  ro.backbone = backbone;
+  const EquilibriumMatrix em = equilibrium_matrix(p, f, ro, false);
+  m.column = em.column;  // N's column of each backbone contact
+  m.mu = p.material.friction;
+  const bool frictional = m.mu > 0.0;
+  m.per = frictional ? 3 : 1;
+  m.contacts = em.contacts;
+  if (m.contacts == 0) throw InputError(who + ": the packing has no backbone");
+  for (std::size_t c = 0; c < f.size(); ++c)
+    if (m.column[c] >= 0) {
+      m.mean_force += f.normal_force[c];
+      m.pressure += f.normal_force[c] * f.branch[c].norm();
+    }
+  m.mean_force /= m.contacts;
+  m.pressure /= 3.0 * p.cell.volume();
+  if (!(m.pressure > 0.0)) throw InputError(who + ": the state carries no pressure");
+
+  // Linear rows: G without the last grain's three force rows, then the three diagonal
+  // stress rows (the cell is diagonal: it imposes sigma_aa = P, and the shear stresses are
+  // whatever the network carries), scaled so that the state's forces give 1.
+  const int per_grain = frictional ? 6 : 3;
+  const long keep = em.G.rows() - 3;
+  std::vector<Eigen::Triplet<double> > t;
+  const int last_first = per_grain * (em.grains - 1);  // the last grain's first row
+  for (int k = 0; k < em.G.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(em.G, k); it; ++it) {
+      long r = it.row();
+      if (r >= last_first && r < last_first + 3) continue;
+      if (r >= last_first + 3) r -= 3;
+      t.emplace_back(static_cast<int>(r), k, it.value());
+    }
+  const double scale = m.mean_force / (p.cell.volume() * m.pressure);
+  m.x0.resize(m.per * m.contacts);
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    if (m.column[c] < 0) continue;
+    const Vec3& n = f.normal[c];
+    const Vec3& r = f.branch[c];
+    Vec3 t1, t2;
+    tangent_basis(n, t1, t2);
+    const Vec3 e[3] = {n, t1, t2};
+    for (int q = 0; q < m.per; ++q)
+      for (int d = 0; d < 3; ++d) {
+        const double v = e[q][d] * r[d] * scale;
+        if (v != 0.0) t.emplace_back(static_cast<int>(keep) + d, m.column[c] + q, v);
+      }
+    m.x0[m.column[c]] = f.normal_force[c] / m.mean_force;
+    if (frictional) {
+      m.x0[m.column[c] + 1] = f.tangential[c].dot(t1) / m.mean_force;
+      m.x0[m.column[c] + 2] = f.tangential[c].dot(t2) / m.mean_force;
+    }
+  }
+  Eigen::SparseMatrix<double> full(keep + 3, m.per * m.contacts);
+  full.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd full_rhs = Eigen::VectorXd::Zero(keep + 3);
+  full_rhs.tail(3).setOnes();
+  // Ipopt needs independent equality rows. G's dependent rows are the network's mechanisms
+  // beyond the translations (a grain on two frictional contacts spinning about their line;
+  // the sliding lines of a simple cubic lattice): their rows are 0 = 0, kept out.
+  if (full.rows() > full.cols())
+    throw InputError(who + ": the network has more equations (" + std::to_string(full.rows()) +
+                     ") than force unknowns (" + std::to_string(full.cols()) +
+                     "; z* below 4 with friction, 6 without): not supported");
+  const std::vector<int> rows = independent_rows(full);
+  const RowMatrix F = full;
+  m.A.resize(static_cast<long>(rows.size()), m.per * m.contacts);
+  m.b.resize(static_cast<long>(rows.size()));
+  std::vector<Eigen::Triplet<double> > kept;
+  for (std::size_t q = 0; q < rows.size(); ++q) {
+    for (RowMatrix::InnerIterator it(F, rows[q]); it; ++it)
+      kept.emplace_back(static_cast<int>(q), static_cast<int>(it.col()), it.value());
+    m.b[static_cast<long>(q)] = full_rhs[rows[q]];
+  }
+  m.A.setFromTriplets(kept.begin(), kept.end());
+#ifdef GRANPACK_HAVE_IPOPT
+  m.nlp = new AdmissibleNlp(m.A, m.b, m.x0, m.per, m.mu);
+#endif
+}
+
+AdmissibleForces::~AdmissibleForces() = default;
+
+int AdmissibleForces::contacts() const { return impl_->contacts; }
+int AdmissibleForces::per_contact() const { return impl_->per; }
+const std::vector<int>& AdmissibleForces::column() const { return impl_->column; }
+double AdmissibleForces::mean_force() const { return impl_->mean_force; }
+double AdmissibleForces::pressure() const { return impl_->pressure; }
+const Eigen::VectorXd& AdmissibleForces::actual() const { return impl_->x0; }
+
+double AdmissibleForces::equality_residual(const Eigen::VectorXd& x) const {
+  return (impl_->A * x - impl_->b).cwiseAbs().maxCoeff();
+}
+
+#ifndef GRANPACK_HAVE_IPOPT
+namespace {
+[[noreturn]] void no_ipopt(const std::string& who) {
+  throw InputError(who + ": this build has no Ipopt; install coinor-libipopt-dev and rebuild");
+}
+}  // namespace
+#endif
+
+AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
+                                              const AdmissibleSolveOptions& o) {
+#ifndef GRANPACK_HAVE_IPOPT
+  (void)column, (void)sign, (void)o;
+  no_ipopt(impl_->who);
+#else
+  impl_->nlp->set_linear(column, sign);
+  return impl_->solve(o);
+#endif
+}
+
+AdmissibleSolution AdmissibleForces::minimum_energy(const Eigen::VectorXd& wn,
+                                                    const Eigen::VectorXd& wt,
+                                                    const AdmissibleSolveOptions& o) {
+  if (wn.size() != impl_->contacts || (impl_->per == 3 && wt.size() != impl_->contacts))
+    throw InputError(impl_->who + ": one energy weight per backbone contact is needed");
+#ifndef GRANPACK_HAVE_IPOPT
+  (void)o;
+  no_ipopt(impl_->who);
+#else
+  impl_->nlp->set_energy(wn, impl_->per == 3 ? wt : Eigen::VectorXd::Zero(impl_->contacts));
+  return impl_->solve(o);
+#endif
+}
+
+}  // namespace granpack
