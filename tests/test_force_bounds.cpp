@@ -44,6 +44,9 @@ TEST_CASE(
     CHECK(c.actual == rel(f.normal_force[0], 1e-12));
     CHECK(c.lower == doctest::Approx(0.0).epsilon(1e-6).scale(c.actual));
     CHECK(c.upper == rel(m * m * c.actual, 1e-6));
+    CHECK(c.lower_certified <= c.lower + 1e-9 * c.actual);
+    CHECK(c.lower_certified >= -1e-6 * c.actual);
+    CHECK(c.upper_certified == rel(m * m * c.actual, 1e-6));
   }
 }
 
@@ -62,7 +65,21 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
     CHECK(c.lower <= c.actual * (1.0 + 1e-4));
     CHECK(c.upper >= c.actual * (1.0 - 1e-4));
     CHECK(c.upper > c.lower);  // h = 132 self-stresses: the geometry leaves room
+    // Certified by weak duality: min >= lower_certified, max <= upper_certified, and the
+    // two sides meet (they did not with the squared cone: contact 0 below).
+    CHECK(c.lower_certified <= c.lower + 1e-9 * b.mean_force);
+    CHECK(c.upper_certified >= c.upper - 1e-9 * b.mean_force);
+    CHECK(c.lower - c.lower_certified < 1e-5 * b.mean_force);
+    CHECK(c.upper_certified - c.upper < 1e-5 * b.mean_force);
   }
+  // Contact 0's max, where the squared cone stopped at 2.5416 <N> (a contact of the optimum
+  // at the apex, another outside its cone by 0.3 %): a 128-gon around each cone and one
+  // inside it (linear programs in generator form, Ipopt, 2026-12-20) bracket it in
+  // [2.546140, 2.547972] <N>.
+  REQUIRE(b.bounds[0].contact == 0);
+  CHECK(b.bounds[0].upper / b.mean_force >= 2.546140);
+  CHECK(b.bounds[0].upper / b.mean_force <= 2.547972);
+  CHECK(b.bounds[0].upper_certified / b.mean_force <= 2.547972);
   // Contact 128 against an independent bracket (review of 2026-12-20: the same admissible
   // set built apart, each cone replaced by a 128-gon inside and outside it, solved as LPs
   // with HiGHS): min in [0.235088, 0.236351] <N>, max in [3.511728, 3.513163] <N>. Without
@@ -73,6 +90,8 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
   CHECK(c128.bounds[0].lower / c128.mean_force <= 0.2364);
   CHECK(c128.bounds[0].upper / c128.mean_force >= 3.5117);
   CHECK(c128.bounds[0].upper / c128.mean_force <= 3.5132);
+  CHECK(c128.bounds[0].lower_certified / c128.mean_force >= 0.2350);
+  CHECK(c128.bounds[0].upper_certified / c128.mean_force <= 3.5132);
 
   // A contact below the backbone's force threshold is not in the network (every touching
   // pair of this state carries force: a threshold of half the mean leaves some out).

@@ -67,7 +67,8 @@ TEST_CASE("minimum-energy forces: an FCC lattice under pressure carries its unif
   }
 }
 
-TEST_CASE("minimum-energy forces: frictionless, the deflections are compatible, the state's are not") {
+TEST_CASE(
+    "minimum-energy forces: frictionless, the deflections are compatible, the state's are not") {
   // With mu = 0 the least complementary energy's stationarity is h(N*) = G^T u + sum_a e_a D_a
   // on every contact that carries force (Lagrange multipliers u of the grain balances, e of
   // the pressure rows): the deflections h = (N*/k)^{2/3} come from a motion of the grains and

@@ -27,9 +27,13 @@ using Ipopt::Number;
 
 // The admissible set of admissible_forces.hpp as an Ipopt problem:
 //   linear rows  A x = b;
-//   cone rows    mu^2 N^2 - T1^2 - T2^2 >= 0 (mu > 0); its concave form
-//                mu N + eps - sqrt(|T|^2 + eps^2) >= 0 was tried for the bounds and
-//                converged worse (D, n = 1000: 381 s and no convergence, against 30 s);
+//   cone rows    mu^2 N - (T1^2 + T2^2) / N >= 0 (mu > 0; N > 0 inside Ipopt's bounds,
+//                which it keeps unrelaxed): concave, values O(N), and a gradient that
+//                does not vanish at the apex N = T = 0. The squared form
+//                mu^2 N^2 - |T|^2 >= 0 has none there and values O(N^2): Ipopt stopped
+//                short on it (D n = 150: a contact at the apex, another outside its cone
+//                by 0.3 %, a maximum 5e-3 <N> short). mu N + eps - sqrt(|T|^2 + eps^2)
+//                >= 0 converged worse still (D, n = 1000: 381 s and no convergence);
 //   bounds       N >= 0.
 // Objective, one of
 //   linear   sign x[target] (a bound of one force);
@@ -56,6 +60,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
     reset();
   }
   const Eigen::VectorXd& x() const { return x_; }
+  const Eigen::VectorXd& equality_multipliers() const { return lambda_; }
   bool ok() const { return ok_; }
   int iterations() const { return iterations_; }
 
@@ -64,7 +69,8 @@ class AdmissibleNlp : public Ipopt::TNLP {
     n = static_cast<Index>(x0_.size());
     m = static_cast<Index>(A_.rows()) + cones_;
     nnz_jac = static_cast<Index>(A_.nonZeros()) + 3 * cones_;
-    nnz_h = static_cast<Index>(x0_.size());  // diagonal: the cones' and the energy's
+    // The diagonal, and per cone the two (T, N) entries below it.
+    nnz_h = static_cast<Index>(x0_.size()) + 2 * cones_;
     style = C_STYLE;
     return true;
   }
@@ -122,7 +128,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd>(g, A_.rows()) = A_ * xv;
     for (int c = 0; c < cones_; ++c) {
       const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
-      g[A_.rows() + c] = mu_ * mu_ * N * N - t1 * t1 - t2 * t2;
+      g[A_.rows() + c] = mu_ * mu_ * N - (t1 * t1 + t2 * t2) / N;
     }
     return true;
   }
@@ -145,39 +151,58 @@ class AdmissibleNlp : public Ipopt::TNLP {
     for (int r = 0; r < A_.outerSize(); ++r)
       for (RowMatrix::InnerIterator it(A_, r); it; ++it) v[k++] = it.value();
     for (int c = 0; c < cones_; ++c) {
-      v[k++] = 2.0 * mu_ * mu_ * x[3 * c];
-      v[k++] = -2.0 * x[3 * c + 1];
-      v[k++] = -2.0 * x[3 * c + 2];
+      const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
+      v[k++] = mu_ * mu_ + (t1 * t1 + t2 * t2) / (N * N);
+      v[k++] = -2.0 * t1 / N;
+      v[k++] = -2.0 * t2 / N;
     }
     return true;
   }
   bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
               Index, Index* row, Index* col, Number* v) override {
-    // Diagonal: the cones diag(2 mu^2, -2, -2) per contact times their multiplier, and
-    // sigma times the energy's (wn (2/3) |N|^{-1/3}, wt).
+    // The diagonal: sigma times the energy's (wn (2/3) |N|^{-1/3}, wt) and the cones'; then
+    // per cone the (T1, N) and (T2, N) entries. The cone mu^2 N - |T|^2 / N has the Hessian
+    //   d2/dN2 = -2 |T|^2 / N^3,  d2/dN dT_i = 2 T_i / N^2,  d2/dT_i^2 = -2 / N,
+    // times its multiplier.
+    if (v == nullptr) {
+      for (Index k = 0; k < n; ++k) row[k] = col[k] = k;
+      for (int c = 0; c < cones_; ++c)
+        for (int q = 1; q <= 2; ++q) {
+          const Index k = n + 2 * c + (q - 1);
+          row[k] = 3 * c + q;
+          col[k] = 3 * c;
+        }
+      return true;
+    }
     for (Index k = 0; k < n; ++k) {
-      if (v == nullptr) {
-        row[k] = col[k] = k;
-        continue;
-      }
       const int c = static_cast<int>(k) / per_;
       const bool normal = k % per_ == 0;
       Number h = 0.0;
-      if (cones_ > 0) h += (normal ? 2.0 * mu_ * mu_ : -2.0) * lambda[A_.rows() + c];
       if (energy_) {
         // |N|^{-1/3} is unbounded at 0; 1e-12 <N> is far below any force that matters.
-        h += sigma * (normal ? wn_[c] * (2.0 / 3.0) / std::cbrt(std::max(std::abs(x[k]), 1e-12))
-                             : wt_[c]);
+        h += sigma *
+             (normal ? wn_[c] * (2.0 / 3.0) / std::cbrt(std::max(std::abs(x[k]), 1e-12)) : wt_[c]);
+      }
+      if (cones_ > 0) {
+        const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
+        const Number l = lambda[A_.rows() + c];
+        h += l * (normal ? -2.0 * (t1 * t1 + t2 * t2) / (N * N * N) : -2.0 / N);
       }
       v[k] = h;
+    }
+    for (int c = 0; c < cones_; ++c) {
+      const Number N = x[3 * c], l = lambda[A_.rows() + c];
+      v[n + 2 * c] = l * 2.0 * x[3 * c + 1] / (N * N);
+      v[n + 2 * c + 1] = l * 2.0 * x[3 * c + 2] / (N * N);
     }
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
+                         const Number*, Index, const Number*, const Number* lambda, Number,
                          const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities*) override {
     ok_ = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
     x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, A_.rows());
     iterations_ = data != nullptr ? static_cast<int>(data->iter_count()) : 0;
   }
 
@@ -185,6 +210,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
   void reset() {
     ok_ = false;  // until finalize_solution says otherwise (Ipopt may not call it)
     x_ = x0_;
+    lambda_ = Eigen::VectorXd::Zero(A_.rows());
     iterations_ = 0;
   }
   const RowMatrix& A_;
@@ -195,7 +221,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
   bool energy_ = false;
   int target_ = 0;
   double sign_ = 1.0;
-  Eigen::VectorXd wn_, wt_, x_;
+  Eigen::VectorXd wn_, wt_, x_, lambda_;
   bool ok_ = false;
   int iterations_ = 0;
 };
@@ -206,6 +232,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
 struct AdmissibleForces::Impl {
   RowMatrix A;
   Eigen::VectorXd b, x0;
+  Eigen::VectorXd trace_weight;  // per backbone contact: the sum of its N's pressure rows
   std::vector<int> column;
   int contacts = 0, per = 1;
   double mu = 0.0, mean_force = 0.0, pressure = 0.0;
@@ -226,6 +253,9 @@ struct AdmissibleForces::Impl {
       app->Options()->SetIntegerValue("print_level", 0);
       app->Options()->SetStringValue("sb", "yes");
       app->Options()->SetStringValue("mu_strategy", "adaptive");
+      // N >= 0 kept as it is (Ipopt relaxes bounds by 1e-8 by default): the cone rows
+      // divide by N.
+      app->Options()->SetNumericValue("bound_relax_factor", 0.0);
       if (app->Initialize() != Ipopt::Solve_Succeeded)
         throw InputError(who + ": Ipopt could not be initialised");
     }
@@ -235,8 +265,8 @@ struct AdmissibleForces::Impl {
     AdmissibleSolution s;
     s.x = nlp->x();
     s.iterations = nlp->iterations();
-    s.solved = nlp->ok() &&
-               (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+    s.solved =
+        nlp->ok() && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
     return s;
   }
 #endif
@@ -281,6 +311,7 @@ AdmissibleForces::AdmissibleForces(const Packing& p, const ContactForces& f,
     }
   const double scale = m.mean_force / (p.cell.volume() * m.pressure);
   m.x0.resize(m.per * m.contacts);
+  m.trace_weight.resize(m.contacts);
   for (std::size_t c = 0; c < f.size(); ++c) {
     if (m.column[c] < 0) continue;
     const Vec3& n = f.normal[c];
@@ -294,6 +325,7 @@ AdmissibleForces::AdmissibleForces(const Packing& p, const ContactForces& f,
         if (v != 0.0) t.emplace_back(static_cast<int>(keep) + d, m.column[c] + q, v);
       }
     m.x0[m.column[c]] = f.normal_force[c] / m.mean_force;
+    m.trace_weight[m.column[c] / m.per] = scale * r.norm();  // (n . r) scale, r along n
     if (frictional) {
       m.x0[m.column[c] + 1] = f.tangential[c].dot(t1) / m.mean_force;
       m.x0[m.column[c] + 2] = f.tangential[c].dot(t2) / m.mean_force;
@@ -354,7 +386,27 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
   no_ipopt(impl_->who);
 #else
   impl_->nlp->set_linear(column, sign);
-  return impl_->solve(o);
+  AdmissibleSolution s = impl_->solve(o);
+  // Weak duality. For min c.x over A x = b, x in K (per contact the cone {|T| <= mu N}, or
+  // {N >= 0} without friction), any y gives c.x = b.y + s.x, s = c - A^T y. Per contact
+  // s_c . x_c >= (u_c - mu |v_c|) N_c (u, v: s's normal and tangential parts), so with
+  // d_c = max(0, mu |v_c| - u_c), the distance of s_c to the dual cone {u >= mu |v|},
+  //   c.x >= b.y - sum_c d_c N_c >= b.y - 3 max_c (d_c / w_c),
+  // since every admissible network has sum_c w_c N_c = 3 (the trace of the pressure rows,
+  // w_c = (n_c . r_c) scale). y = -(Ipopt's equality multipliers): nearly dual feasible when
+  // Ipopt converged, and a valid bound whatever it is.
+  const Impl& m = *impl_;
+  const Eigen::VectorXd y = -impl_->nlp->equality_multipliers();
+  Eigen::VectorXd r = -(m.A.transpose() * y);
+  r[column] += sign;
+  double worst = 0.0;
+  for (int c = 0; c < m.contacts; ++c) {
+    const double u = r[m.per * c];
+    const double v = m.per == 3 ? std::hypot(r[m.per * c + 1], r[m.per * c + 2]) : 0.0;
+    worst = std::max(worst, std::max(0.0, m.mu * v - u) / m.trace_weight[c]);
+  }
+  s.dual_bound = m.b.dot(y) - 3.0 * worst;
+  return s;
 #endif
 }
 

@@ -18,9 +18,10 @@
 // n, t1, t2 of rigidity.hpp's tangent_basis (N only when mu = 0). The equality rows are G
 // without the last grain's three force rows (the translations), then the three pressure
 // rows, minus the rows SuiteSparseQR finds dependent (one per further mechanism): Ipopt
-// needs independent rows. The cone is the squared form mu^2 N^2 - |T|^2 >= 0 with N >= 0,
-// which has no gradient at N = T = 0 (force_bounds.hpp says what that costs).
+// needs independent rows. The cone is mu^2 N - |T|^2 / N >= 0 with N >= 0 (concave, a
+// gradient at the apex; admissible_forces.cpp says why not the squared form).
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,11 @@ struct AdmissibleSolution {
   Eigen::VectorXd x;    // the optimum, in <N> (layout of AdmissibleForces::column)
   bool solved = false;  // Ipopt converged (to its tolerance or its acceptable level)
   int iterations = 0;
+  // extremum(): a certified lower bound of the minimised objective sign x[column] (weak
+  // duality from Ipopt's multipliers, admissible_forces.cpp): valid whether or not Ipopt
+  // converged, equal to sign x[column] to Ipopt's tolerance when it did. NaN for
+  // minimum_energy().
+  double dual_bound = std::numeric_limits<double>::quiet_NaN();
 };
 
 class AdmissibleForces {
@@ -59,8 +65,8 @@ class AdmissibleForces {
   int per_contact() const;  // 1 (mu = 0) or 3 unknowns per contact
   // Per ContactForces row: the index of its N in x (T1, T2 follow), -1 off the backbone.
   const std::vector<int>& column() const;
-  double mean_force() const;  // <N>, N
-  double pressure() const;    // P, Pa
+  double mean_force() const;              // <N>, N
+  double pressure() const;                // P, Pa
   const Eigen::VectorXd& actual() const;  // the state's own forces, in <N>
   // max_k |A x - b|_k over the equality rows (0 for an exactly admissible x), in the rows'
   // scale: grain balances in <N>, pressure rows relative to P.

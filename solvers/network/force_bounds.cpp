@@ -42,6 +42,8 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
       const AdmissibleSolution s = set.extremum(column[c], sign, so);
       solved = solved && s.solved;
       (sign > 0 ? cb.lower : cb.upper) = s.x[column[c]] * out.mean_force;
+      // The dual bound is of min sign N: a lower bound of min N, minus an upper one of max N.
+      (sign > 0 ? cb.lower_certified : cb.upper_certified) = sign * s.dual_bound * out.mean_force;
     }
     cb.solved = solved;
     out.bounds.push_back(cb);

@@ -6,12 +6,13 @@
 // freedom left the set is a point, and the wider the range of a contact's N over it, the
 // less the geometry decides that force.
 // Each bound is one Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
-// by <N>. Frictionless, the problem is a linear program and the bounds are Ipopt's to its
-// tolerance. With friction they are approximate: the squared cone mu^2 N^2 >= |T|^2 has no
-// gradient at N = T = 0, and Ipopt can stop short there while reporting success (D,
-// n = 150: a maximum of 2.5416 <N> where an inscribed-polygon LP finds 2.5431, errors of
-// ~1e-3 <N> on one contact in five; the others within 128-gon brackets). `solved` says that
-// Ipopt converged, not that the bound is certified.
+// by <N>, from the state's forces. Each comes with a certificate: weak duality turns
+// Ipopt's multipliers into a bound on the other side (admissible_forces.cpp), so the min lies
+// in [lower_certified, lower] and the max in [upper, upper_certified], whatever Ipopt
+// reported (`lower` and `upper` are Ipopt's networks, admissible to its tolerance, ~1e-9).
+// With the cone written mu^2 N - |T|^2 / N >= 0 the two sides meet to ~1e-7 <N>; with the
+// squared form of the first version they did not where a contact of the optimum sat at
+// the apex (D, n = 150: a maximum 2.5416 <N> against 2.5472, now certified).
 #include <vector>
 
 #include "analysis/backbone.hpp"
@@ -28,11 +29,13 @@ struct ForceBoundsOptions {
 };
 
 struct ContactForceBound {
-  int contact = -1;     // row of ContactForces
-  double actual = 0.0;  // the state's N, N
-  double lower = 0.0;   // min N over the admissible set, N
-  double upper = 0.0;   // max N, N
-  bool solved = false;  // both solves converged
+  int contact = -1;              // row of ContactForces
+  double actual = 0.0;           // the state's N, N
+  double lower = 0.0;            // min N over the admissible set, N
+  double upper = 0.0;            // max N, N
+  double lower_certified = 0.0;  // <= min N (weak duality), N
+  double upper_certified = 0.0;  // >= max N, N
+  bool solved = false;           // both solves converged
 };
 
 struct ForceBounds {

@@ -59,7 +59,8 @@ MinEnergyForces min_energy_forces(const Packing& p, const ContactForces& f,
     double w = 0.0;
     for (int q = 0; q < nc; ++q) {
       w += wn[q] * 0.6 * std::pow(std::abs(x[q * per]), 5.0 / 3.0);
-      if (per == 3) w += 0.5 * wt[q] * (x[q * per + 1] * x[q * per + 1] + x[q * per + 2] * x[q * per + 2]);
+      if (per == 3)
+        w += 0.5 * wt[q] * (x[q * per + 1] * x[q * per + 1] + x[q * per + 2] * x[q * per + 2]);
     }
     return w * w_unit;
   };

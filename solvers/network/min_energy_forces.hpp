@@ -37,30 +37,30 @@
 namespace granpack {
 
 struct MinEnergyForcesOptions {
-  BackboneOptions backbone;          // which contacts and grains form the network
-  double tolerance = 1e-10;          // Ipopt's tol. Range (0, 1e-2].
-  int max_iterations = 1000;         // Range [1, 1e5].
-  double sliding_tolerance = 1e-6;   // |T| >= (1 - this) mu N counts as sliding. Range [0, 1).
+  BackboneOptions backbone;         // which contacts and grains form the network
+  double tolerance = 1e-10;         // Ipopt's tol. Range (0, 1e-2].
+  int max_iterations = 1000;        // Range [1, 1e5].
+  double sliding_tolerance = 1e-6;  // |T| >= (1 - this) mu N counts as sliding. Range [0, 1).
   void validate() const;
 };
 
 struct MinEnergyForces {
-  std::vector<int> contact;       // the backbone's ContactForces rows
-  std::vector<double> normal;     // N of the minimum-energy network, per row of `contact`, N
-  std::vector<Vec3> tangential;   // T, N (zero when mu = 0)
-  double energy = 0.0;            // W* of the network, J
-  double actual_energy = 0.0;     // W* of the state's own forces (>= energy), J
-  double mean_force = 0.0;        // <N> over the backbone, N
-  double pressure = 0.0;          // P imposed, Pa (admissible_forces.hpp)
+  std::vector<int> contact;      // the backbone's ContactForces rows
+  std::vector<double> normal;    // N of the minimum-energy network, per row of `contact`, N
+  std::vector<Vec3> tangential;  // T, N (zero when mu = 0)
+  double energy = 0.0;           // W* of the network, J
+  double actual_energy = 0.0;    // W* of the state's own forces (>= energy), J
+  double mean_force = 0.0;       // <N> over the backbone, N
+  double pressure = 0.0;         // P imposed, Pa (admissible_forces.hpp)
   // Distance to the state's forces, in <N>, over the backbone contacts:
-  double mean_abs_difference = 0.0;  // <|N* - N|>
-  double rms_difference = 0.0;       // sqrt <(N* - N)^2>
-  double max_abs_difference = 0.0;   // max |N* - N|
+  double mean_abs_difference = 0.0;         // <|N* - N|>
+  double rms_difference = 0.0;              // sqrt <(N* - N)^2>
+  double max_abs_difference = 0.0;          // max |N* - N|
   double mean_tangential_difference = 0.0;  // <|T* - T|>
-  int sliding = 0;         // contacts of the network at the Coulomb limit
-  int actual_sliding = 0;  // the state's contacts at the limit
-  double equality_residual = 0.0;  // of the network, in <N> (and relative to P)
-  bool solved = false;             // Ipopt converged
+  int sliding = 0;                          // contacts of the network at the Coulomb limit
+  int actual_sliding = 0;                   // the state's contacts at the limit
+  double equality_residual = 0.0;           // of the network, in <N> (and relative to P)
+  bool solved = false;                      // Ipopt converged
   int iterations = 0;
   double seconds = 0.0;
 };

@@ -64,6 +64,12 @@ for c in b["contacts"]:
     assert c["solved"], c
     assert -1e-6 * b["mean_force"] <= c["N_min"] <= c["N"] * (1 + 1e-4), c
     assert c["N"] * (1 - 1e-4) <= c["N_max"], c
+    # certified by weak duality, and the two sides meet
+    m = b["mean_force"]
+    assert c["N_min_certified"] <= c["N_min"] + 1e-9 * m, c
+    assert c["N_max_certified"] >= c["N_max"] - 1e-9 * m, c
+    assert c["N_min"] - c["N_min_certified"] < 1e-5 * m, c
+    assert c["N_max_certified"] - c["N_max"] < 1e-5 * m, c
 PY
 # --min-energy-csv: the minimum-energy network over the same backbone as z*, admissible
 # (N >= 0, |T| <= mu N), costing no more than the state's own forces; one CSV row per

@@ -237,7 +237,8 @@ Command add_analyze(CLI::App& app) {
         for (const ContactForceBound& b : fb.bounds)
           list.push_back({{"contact", b.contact}, {"i", forces.i[b.contact]},
                           {"j", forces.j[b.contact]}, {"N", b.actual}, {"N_min", b.lower},
-                          {"N_max", b.upper}, {"solved", b.solved}});
+                          {"N_max", b.upper}, {"N_min_certified", b.lower_certified},
+                          {"N_max_certified", b.upper_certified}, {"solved", b.solved}});
         j["force_bounds"] = {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
                              {"seconds", fb.seconds}, {"contacts", list}};
       }
@@ -282,12 +283,15 @@ Command add_analyze(CLI::App& app) {
                       rig.unknowns_sliding, rig.rank_sliding);
       }
       if (args->force_bounds > 0) {
-        std::printf("force bounds (N / <N>, <N> = %.6g N, %.1f s): contact (i, j): N in [min, max]\n",
+        std::printf("force bounds (N / <N>, <N> = %.6g N, %.1f s): contact (i, j): N in [min, max]; "
+                    "certified: min >= ..., max <= ...\n",
                     fb.mean_force, fb.seconds);
+        const double m = fb.mean_force;
         for (const ContactForceBound& b : fb.bounds)
-          std::printf("  %d (%d, %d): %.4f in [%.4f, %.4f]%s\n", b.contact, forces.i[b.contact],
-                      forces.j[b.contact], b.actual / fb.mean_force, b.lower / fb.mean_force,
-                      b.upper / fb.mean_force, b.solved ? "" : "  (Ipopt did not converge)");
+          std::printf("  %d (%d, %d): %.4f in [%.6f, %.6f]; certified: min >= %.6f, max <= %.6f%s\n",
+                      b.contact, forces.i[b.contact], forces.j[b.contact], b.actual / m,
+                      b.lower / m, b.upper / m, b.lower_certified / m, b.upper_certified / m,
+                      b.solved ? "" : "  (Ipopt did not converge)");
       }
       if (min_energy)
         std::printf("minimum-energy forces (%zu contacts, %d iterations, %.1f s%s): W* = %.6g J "
