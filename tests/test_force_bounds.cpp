@@ -50,6 +50,29 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("force bounds: the certificates hold when Ipopt is stopped early") {
+  // With 1 to 4 iterations Ipopt's multipliers are far from dual feasible: the certificate
+  // is then b.y minus its correction (3 max_c d_c / w_c) or the trivial range [0, 3 / w],
+  // and must still bracket the lattice's exact bounds [0, m^2 N0] (test above).
+  const int m = 3;
+  for (double mu : {0.0, 0.3}) {
+    const Packing p = simple_cubic(m, mu);
+    const ContactForces f = compute_static_forces(p);
+    for (int iterations = 1; iterations <= 4; ++iterations) {
+      CAPTURE(mu);
+      CAPTURE(iterations);
+      ForceBoundsOptions o;
+      o.max_iterations = iterations;
+      const ForceBounds b = contact_force_bounds(p, f, {0}, o);
+      const ContactForceBound& c = b.bounds[0];
+      CHECK(c.lower_certified <= 1e-9 * c.actual);
+      CHECK(c.upper_certified >= m * m * c.actual * (1.0 - 1e-9));
+      CHECK(c.upper_certified <=
+            3.0 * p.cell.volume() * b.pressure / f.branch[0].norm() * (1.0 + 1e-12));
+    }
+  }
+}
+
 TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
   const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
   const ContactForces f = compute_static_forces(p);
@@ -77,6 +100,7 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
   // inside it (linear programs in generator form, Ipopt, 2026-12-20) bracket it in
   // [2.546140, 2.547972] <N>.
   REQUIRE(b.bounds[0].contact == 0);
+  CHECK(b.bounds[0].solved);
   CHECK(b.bounds[0].upper / b.mean_force >= 2.546140);
   CHECK(b.bounds[0].upper / b.mean_force <= 2.547972);
   CHECK(b.bounds[0].upper_certified / b.mean_force <= 2.547972);
@@ -92,6 +116,13 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
   CHECK(c128.bounds[0].upper / c128.mean_force <= 3.5132);
   CHECK(c128.bounds[0].lower_certified / c128.mean_force >= 0.2350);
   CHECK(c128.bounds[0].upper_certified / c128.mean_force <= 3.5132);
+  // Contact 280, whose max the hyperbolic cone alone did not reach (2.9665 <N>, certificate
+  // 320 <N>; review of 2026-12-20): the review's 128-gon LPs (HiGHS) bracket it in
+  // [2.995843, 2.997412] <N>. The squared cone, tried first, closes it.
+  const ForceBounds c280 = contact_force_bounds(p, f, {280});
+  CHECK(c280.bounds[0].solved);
+  CHECK(c280.bounds[0].upper / c280.mean_force >= 2.995843);
+  CHECK(c280.bounds[0].upper_certified / c280.mean_force <= 2.997412);
 
   // A contact below the backbone's force threshold is not in the network (every touching
   // pair of this state carries force: a threshold of half the mean leaves some out).

@@ -3,7 +3,9 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/errors.hpp"
@@ -27,18 +29,22 @@ using Ipopt::Number;
 
 // The admissible set of admissible_forces.hpp as an Ipopt problem:
 //   linear rows  A x = b;
-//   cone rows    mu^2 N - (T1^2 + T2^2) / N >= 0 (mu > 0; N > 0 inside Ipopt's bounds,
-//                which it keeps unrelaxed): concave, values O(N), and a gradient that
-//                does not vanish at the apex N = T = 0. The squared form
-//                mu^2 N^2 - |T|^2 >= 0 has none there and values O(N^2): Ipopt stopped
-//                short on it (D n = 150: a contact at the apex, another outside its cone
-//                by 0.3 %, a maximum 5e-3 <N> short). mu N + eps - sqrt(|T|^2 + eps^2)
-//                >= 0 converged worse still (D, n = 1000: 381 s and no convergence);
+//   cone rows    (mu > 0) one of two forms, tried in turn (AdmissibleForces::extremum):
+//                squared mu^2 N^2 - |T|^2 >= 0: robust, but its gradient vanishes at the
+//                apex N = T = 0 and its values are O(N^2), so Ipopt can stop short there
+//                (D n = 150: a maximum 5e-3 <N> short, a contact outside its cone by 0.3 %);
+//                hyperbolic mu^2 N - |T|^2 / N >= 0: concave, O(N), a gradient at the apex,
+//                but 1/N^3 in its Hessian when a contact nears the apex (7 of 48 solves on
+//                D n = 150 failed with it alone, review of 2026-12-20), and void for N < 0,
+//                which Ipopt's slack safeguard can reach (slack_move = 0 for it);
+//                mu N + eps - sqrt(|T|^2 + eps^2) >= 0 converged worse than both (D,
+//                n = 1000: 381 s and no convergence);
 //   bounds       N >= 0.
 // Objective, one of
 //   linear   sign x[target] (a bound of one force);
 //   energy   sum_c wn_c (3/5) |N_c|^{5/3} + wt_c (T1_c^2 + T2_c^2) / 2 (min_energy_forces.hpp;
-//            |N| because Ipopt relaxes N >= 0 by ~1e-8: convex and C^1 through 0).
+//            |N| because Ipopt relaxes N >= 0 by ~1e-8 with the squared cone: convex and C^1
+//            through 0).
 class AdmissibleNlp : public Ipopt::TNLP {
  public:
   AdmissibleNlp(const RowMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& start,
@@ -53,6 +59,8 @@ class AdmissibleNlp : public Ipopt::TNLP {
     sign_ = sign;
     reset();
   }
+  // The cone row's form: hyperbolic mu^2 N - |T|^2 / N, or squared mu^2 N^2 - |T|^2.
+  void set_hyperbolic(bool on) { hyperbolic_ = on; }
   void set_energy(const Eigen::VectorXd& wn, const Eigen::VectorXd& wt) {
     energy_ = true;
     wn_ = wn;
@@ -128,7 +136,8 @@ class AdmissibleNlp : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd>(g, A_.rows()) = A_ * xv;
     for (int c = 0; c < cones_; ++c) {
       const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
-      g[A_.rows() + c] = mu_ * mu_ * N - (t1 * t1 + t2 * t2) / N;
+      g[A_.rows() + c] = hyperbolic_ ? mu_ * mu_ * N - (t1 * t1 + t2 * t2) / N
+                                     : mu_ * mu_ * N * N - t1 * t1 - t2 * t2;
     }
     return true;
   }
@@ -152,9 +161,10 @@ class AdmissibleNlp : public Ipopt::TNLP {
       for (RowMatrix::InnerIterator it(A_, r); it; ++it) v[k++] = it.value();
     for (int c = 0; c < cones_; ++c) {
       const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
-      v[k++] = mu_ * mu_ + (t1 * t1 + t2 * t2) / (N * N);
-      v[k++] = -2.0 * t1 / N;
-      v[k++] = -2.0 * t2 / N;
+      const Number d = hyperbolic_ ? 1.0 / N : 1.0;  // the squared form's row is N times this
+      v[k++] = hyperbolic_ ? mu_ * mu_ + (t1 * t1 + t2 * t2) / (N * N) : 2.0 * mu_ * mu_ * N;
+      v[k++] = -2.0 * t1 * d;
+      v[k++] = -2.0 * t2 * d;
     }
     return true;
   }
@@ -163,7 +173,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
     // The diagonal: sigma times the energy's (wn (2/3) |N|^{-1/3}, wt) and the cones'; then
     // per cone the (T1, N) and (T2, N) entries. The cone mu^2 N - |T|^2 / N has the Hessian
     //   d2/dN2 = -2 |T|^2 / N^3,  d2/dN dT_i = 2 T_i / N^2,  d2/dT_i^2 = -2 / N,
-    // times its multiplier.
+    // mu^2 N^2 - |T|^2 the Hessian diag(2 mu^2, -2, -2), times its multiplier.
     if (v == nullptr) {
       for (Index k = 0; k < n; ++k) row[k] = col[k] = k;
       for (int c = 0; c < cones_; ++c)
@@ -186,14 +196,17 @@ class AdmissibleNlp : public Ipopt::TNLP {
       if (cones_ > 0) {
         const Number N = x[3 * c], t1 = x[3 * c + 1], t2 = x[3 * c + 2];
         const Number l = lambda[A_.rows() + c];
-        h += l * (normal ? -2.0 * (t1 * t1 + t2 * t2) / (N * N * N) : -2.0 / N);
+        if (hyperbolic_)
+          h += l * (normal ? -2.0 * (t1 * t1 + t2 * t2) / (N * N * N) : -2.0 / N);
+        else
+          h += l * (normal ? 2.0 * mu_ * mu_ : -2.0);
       }
       v[k] = h;
     }
     for (int c = 0; c < cones_; ++c) {
       const Number N = x[3 * c], l = lambda[A_.rows() + c];
-      v[n + 2 * c] = l * 2.0 * x[3 * c + 1] / (N * N);
-      v[n + 2 * c + 1] = l * 2.0 * x[3 * c + 2] / (N * N);
+      v[n + 2 * c] = hyperbolic_ ? l * 2.0 * x[3 * c + 1] / (N * N) : 0.0;
+      v[n + 2 * c + 1] = hyperbolic_ ? l * 2.0 * x[3 * c + 2] / (N * N) : 0.0;
     }
     return true;
   }
@@ -219,6 +232,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
   int per_, contacts_ = 0, cones_ = 0;
   double mu_;
   bool energy_ = false;
+  bool hyperbolic_ = false;
   int target_ = 0;
   double sign_ = 1.0;
   Eigen::VectorXd wn_, wt_, x_, lambda_;
@@ -241,7 +255,9 @@ struct AdmissibleForces::Impl {
   Ipopt::SmartPtr<AdmissibleNlp> nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 
-  AdmissibleSolution solve(const AdmissibleSolveOptions& o) {
+  // One Ipopt solve of the current objective, the cone in the hyperbolic or squared form,
+  // the barrier parameter monotone or adaptive.
+  AdmissibleSolution solve(const AdmissibleSolveOptions& o, bool hyperbolic, bool monotone) {
     if (!(o.tolerance > 0.0 && o.tolerance <= 1e-2 * (1.0 + 1e-12)))
       throw InputError(who + ": Ipopt's tolerance must be in (0, 1e-2], got " +
                        std::to_string(o.tolerance));
@@ -253,23 +269,37 @@ struct AdmissibleForces::Impl {
       app->Options()->SetIntegerValue("print_level", 0);
       app->Options()->SetStringValue("sb", "yes");
       app->Options()->SetStringValue("mu_strategy", "adaptive");
-      // N >= 0 kept as it is (Ipopt relaxes bounds by 1e-8 by default): the cone rows
-      // divide by N.
-      app->Options()->SetNumericValue("bound_relax_factor", 0.0);
       if (app->Initialize() != Ipopt::Solve_Succeeded)
         throw InputError(who + ": Ipopt could not be initialised");
     }
     app->Options()->SetNumericValue("tol", o.tolerance);
     app->Options()->SetIntegerValue("max_iter", o.max_iterations);
+    app->Options()->SetStringValue("mu_strategy", monotone ? "monotone" : "adaptive");
+    // The hyperbolic row divides by N: N >= 0 kept as it is (Ipopt relaxes bounds by 1e-8
+    // and moves them when a slack underflows, by default).
+    app->Options()->SetNumericValue("bound_relax_factor", hyperbolic ? 0.0 : 1e-8);
+    app->Options()->SetNumericValue("slack_move", hyperbolic ? 0.0 : 1.81898940354586e-12);
+    nlp->set_hyperbolic(hyperbolic);
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     AdmissibleSolution s;
     s.x = nlp->x();
     s.iterations = nlp->iterations();
     s.solved =
         nlp->ok() && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+    s.violation = violation(s.x);
     return s;
   }
 #endif
+  // How far x is from the set, in <N>: the equality rows, N >= 0, |T| <= mu N.
+  double violation(const Eigen::VectorXd& x) const {
+    double v = (A * x - b).cwiseAbs().maxCoeff();
+    for (int c = 0; c < contacts; ++c) {
+      const double n = x[per * c];
+      v = std::max(v, -n);
+      if (per == 3) v = std::max(v, std::hypot(x[3 * c + 1], x[3 * c + 2]) - mu * std::max(n, 0.0));
+    }
+    return v;
+  }
 };
 
 AdmissibleForces::AdmissibleForces(const Packing& p, const ContactForces& f,
@@ -385,28 +415,60 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
   (void)column, (void)sign, (void)o;
   no_ipopt(impl_->who);
 #else
-  impl_->nlp->set_linear(column, sign);
-  AdmissibleSolution s = impl_->solve(o);
+  Impl& m = *impl_;
+  m.nlp->set_linear(column, sign);
   // Weak duality. For min c.x over A x = b, x in K (per contact the cone {|T| <= mu N}, or
   // {N >= 0} without friction), any y gives c.x = b.y + s.x, s = c - A^T y. Per contact
   // s_c . x_c >= (u_c - mu |v_c|) N_c (u, v: s's normal and tangential parts), so with
-  // d_c = max(0, mu |v_c| - u_c), the distance of s_c to the dual cone {u >= mu |v|},
+  // d_c = max(0, mu |v_c| - u_c), by how much s_c misses the dual cone {u >= mu |v|},
   //   c.x >= b.y - sum_c d_c N_c >= b.y - 3 max_c (d_c / w_c),
   // since every admissible network has sum_c w_c N_c = 3 (the trace of the pressure rows,
-  // w_c = (n_c . r_c) scale). y = -(Ipopt's equality multipliers): nearly dual feasible when
-  // Ipopt converged, and a valid bound whatever it is.
-  const Impl& m = *impl_;
-  const Eigen::VectorXd y = -impl_->nlp->equality_multipliers();
-  Eigen::VectorXd r = -(m.A.transpose() * y);
-  r[column] += sign;
-  double worst = 0.0;
-  for (int c = 0; c < m.contacts; ++c) {
-    const double u = r[m.per * c];
-    const double v = m.per == 3 ? std::hypot(r[m.per * c + 1], r[m.per * c + 2]) : 0.0;
-    worst = std::max(worst, std::max(0.0, m.mu * v - u) / m.trace_weight[c]);
+  // w_c = (n_c . r_c) scale) and N >= 0. y = -(Ipopt's equality multipliers): nearly dual
+  // feasible when Ipopt converged, and a valid bound whatever it is. The same trace bounds
+  // every N_t by [0, 3 / w_t]: the certificate is clamped to that range (a NaN y gives it).
+  auto certificate = [&]() {
+    const Eigen::VectorXd y = -m.nlp->equality_multipliers();
+    Eigen::VectorXd r = -(m.A.transpose() * y);
+    r[column] += sign;
+    double worst = 0.0;
+    for (int c = 0; c < m.contacts; ++c) {
+      const double u = r[m.per * c];
+      const double v = m.per == 3 ? std::hypot(r[m.per * c + 1], r[m.per * c + 2]) : 0.0;
+      worst = std::max(worst, std::max(0.0, m.mu * v - u) / m.trace_weight[c]);
+    }
+    const double trivial = sign > 0 ? 0.0 : -3.0 / m.trace_weight[column / m.per];
+    const double bound = m.b.dot(y) - 3.0 * worst;
+    return std::isfinite(bound) ? std::max(bound, trivial) : trivial;
+  };
+  // Attempts until Ipopt's network is admissible and meets its certificate: the squared
+  // cone (robust, may stop short), then the hyperbolic one with a monotone barrier, then the
+  // squared one monotone, then the hyperbolic one adaptive. The best certificate of all and
+  // the best admissible network are kept; `solved` says that the two meet.
+  const double feasible = 1e-8, meet = 1e-5;  // in <N>
+  AdmissibleSolution best;
+  best.dual_bound = -std::numeric_limits<double>::infinity();
+  double best_value = std::numeric_limits<double>::infinity();  // of sign x[column]
+  const std::pair<bool, bool> forms[] = {
+      {false, false}, {true, true}, {false, true}, {true, false}};
+  for (const auto& [hyperbolic, monotone] : forms) {
+    if (m.per == 1 && hyperbolic) continue;  // no cone: one linear program
+    AdmissibleSolution s = m.solve(o, hyperbolic, monotone);
+    best.iterations += s.iterations;
+    ++best.attempts;
+    best.dual_bound = std::max(best.dual_bound, certificate());
+    const double value = sign * s.x[column];
+    const bool admissible = s.violation <= feasible;
+    const bool best_admissible = best.x.size() > 0 && best.violation <= feasible;
+    if (best.x.size() == 0 || (admissible && (!best_admissible || value < best_value)) ||
+        (!admissible && !best_admissible && s.violation < best.violation)) {
+      best.x = s.x;
+      best.violation = s.violation;
+      best_value = value;
+    }
+    best.solved = best.violation <= feasible && best_value - best.dual_bound <= meet;
+    if (best.solved || m.per == 1) break;
   }
-  s.dual_bound = m.b.dot(y) - 3.0 * worst;
-  return s;
+  return best;
 #endif
 }
 
@@ -420,7 +482,16 @@ AdmissibleSolution AdmissibleForces::minimum_energy(const Eigen::VectorXd& wn,
   no_ipopt(impl_->who);
 #else
   impl_->nlp->set_energy(wn, impl_->per == 3 ? wt : Eigen::VectorXd::Zero(impl_->contacts));
-  return impl_->solve(o);
+  // The squared cone, then, if Ipopt failed or left the set, the hyperbolic one.
+  AdmissibleSolution s = impl_->solve(o, false, false);
+  s.attempts = 1;
+  if (impl_->per == 3 && !(s.solved && s.violation <= 1e-6)) {
+    AdmissibleSolution h = impl_->solve(o, true, true);
+    h.iterations += s.iterations;
+    h.attempts = 2;
+    if (h.solved && h.violation <= 1e-6) return h;
+  }
+  return s;
 #endif
 }
 

@@ -39,12 +39,16 @@ struct AdmissibleSolveOptions {
 };
 
 struct AdmissibleSolution {
-  Eigen::VectorXd x;    // the optimum, in <N> (layout of AdmissibleForces::column)
-  bool solved = false;  // Ipopt converged (to its tolerance or its acceptable level)
-  int iterations = 0;
+  Eigen::VectorXd x;  // the optimum, in <N> (layout of AdmissibleForces::column)
+  // extremum(): x is admissible (violation <= 1e-8 <N>) and meets dual_bound to 1e-5 <N>.
+  // minimum_energy(): Ipopt converged.
+  bool solved = false;
+  double violation = 0.0;  // of x: equality rows, N >= 0, |T| <= mu N, in <N>
+  int iterations = 0;      // Ipopt's, over the attempts
+  int attempts = 0;        // Ipopt solves (the cone's forms tried in turn)
   // extremum(): a certified lower bound of the minimised objective sign x[column] (weak
-  // duality from Ipopt's multipliers, admissible_forces.cpp): valid whether or not Ipopt
-  // converged, equal to sign x[column] to Ipopt's tolerance when it did. NaN for
+  // duality from Ipopt's multipliers, admissible_forces.cpp), the best over the attempts:
+  // valid whether or not Ipopt converged, within [0, 3 / w] of the trivial bound. NaN for
   // minimum_energy().
   double dual_bound = std::numeric_limits<double>::quiet_NaN();
 };

@@ -5,14 +5,13 @@
 // forces. The three pressure rows fix three of the h self-stresses (rigidity.hpp): with no
 // freedom left the set is a point, and the wider the range of a contact's N over it, the
 // less the geometry decides that force.
-// Each bound is one Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
+// Each bound is an Ipopt solve (interior point, MUMPS): min and max of N_c, forces scaled
 // by <N>, from the state's forces. Each comes with a certificate: weak duality turns
-// Ipopt's multipliers into a bound on the other side (admissible_forces.cpp), so the min lies
-// in [lower_certified, lower] and the max in [upper, upper_certified], whatever Ipopt
-// reported (`lower` and `upper` are Ipopt's networks, admissible to its tolerance, ~1e-9).
-// With the cone written mu^2 N - |T|^2 / N >= 0 the two sides meet to ~1e-7 <N>; with the
-// squared form of the first version they did not where a contact of the optimum sat at
-// the apex (D, n = 150: a maximum 2.5416 <N> against 2.5472, now certified).
+// Ipopt's multipliers into a bound on the other side (admissible_forces.cpp), valid whatever
+// Ipopt did, so the min lies in [lower_certified, lower] and the max in [upper,
+// upper_certified] (`lower`, `upper`: the best admissible network Ipopt found, to 1e-8 <N>).
+// Until the two sides meet (to 1e-5 <N>) the cone's forms are tried in turn
+// (admissible_forces.cpp): on D n = 150, 47 of 48 bounds closed, the last to 2e-6 <N>.
 #include <vector>
 
 #include "analysis/backbone.hpp"

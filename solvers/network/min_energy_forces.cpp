@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
@@ -18,7 +19,8 @@ void MinEnergyForcesOptions::validate() const {
   require_range("min_energy_forces.max_iterations", max_iterations, 1.0, 1e5 + 1e-9, true);
   require_range("min_energy_forces.sliding_tolerance", sliding_tolerance, 0.0, 1.0, true);
   if (!(sliding_tolerance < 1.0))
-    throw InputError("min_energy_forces.sliding_tolerance must be below 1");
+    throw InputError("min_energy_forces.sliding_tolerance must be below 1, got " +
+                     std::to_string(sliding_tolerance));
 }
 
 MinEnergyForces min_energy_forces(const Packing& p, const ContactForces& f,

@@ -18,11 +18,11 @@
 //     hyperstatic and its overlaps carry a misfit that no motion closes. The two networks
 //     balance the same loads, so they differ by a self-stress, the one the misfit of the
 //     contact geometry sets; an isostatic network leaves no room and they coincide.
-//   mu > 0: the network an elastic packing of this geometry would carry if its contacts had
-//     no memory (a linear tangential spring at each contact, sliding only where the cone
-//     binds, as for associated plasticity). Coulomb sliding is not associated and T is
-//     built along the loading path, so the distance to the state's forces also measures how
-//     much that history set them.
+//   mu > 0: a reference, not the packing's physics: the least energy if every contact were
+//     a linear tangential spring frozen at the state's K_T,c, free of history, sliding only
+//     on its cone by the rule of associated plasticity (under which a sliding contact would
+//     also open by mu per unit of slip, which a Coulomb contact does not). The distance to
+//     the state's forces mixes the misfit of the geometry with the tangential history.
 //
 // Objective in units of <N>^{5/3} k_ref^{-2/3} (k_ref of the first backbone contact), forces
 // in <N>: weights (k_ref/k_c)^{2/3} on the normal terms and <N>^2 / (K_T,c W_unit) on the

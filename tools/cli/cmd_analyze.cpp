@@ -291,7 +291,7 @@ Command add_analyze(CLI::App& app) {
           std::printf("  %d (%d, %d): %.4f in [%.6f, %.6f]; certified: min >= %.6f, max <= %.6f%s\n",
                       b.contact, forces.i[b.contact], forces.j[b.contact], b.actual / m,
                       b.lower / m, b.upper / m, b.lower_certified / m, b.upper_certified / m,
-                      b.solved ? "" : "  (Ipopt did not converge)");
+                      b.solved ? "" : "  (not closed: no admissible network reached the certified bound)");
       }
       if (min_energy)
         std::printf("minimum-energy forces (%zu contacts, %d iterations, %.1f s%s): W* = %.6g J "
