@@ -157,6 +157,74 @@ TEST_CASE("minimum-energy forces: a frictional packing's own forces cost more an
   CHECK(sum_n / me.contact.size() == rel(me.mean_force, 1e-3));
 }
 
+TEST_CASE("minimum-energy forces: with friction, the deflections are compatible off the cones") {
+  // The stationarity of W* with friction: on every contact that carries force,
+  //   (h(N*), T*_1 / K_T, T*_2 / K_T) = (G^T u + sum_a e_a D_a)_c + s_c grad g_c,
+  // the normal deflection and the tangential spring's stretch come from a motion of the grains
+  // (rotations included) and a strain of the cell, plus, on a contact at the Coulomb limit, a
+  // multiple s_c of its cone's normal (mu^2 N, -T_1, -T_2). Checked by least squares apart
+  // from Ipopt on the D packing; the same check with the tangential springs taken twice as
+  // stiff or half as stiff must fail (review of 2026-12-20: 1.5e-10 against 2-5e-2).
+  const Packing p = d_packing();
+  const ContactForces f = compute_static_forces(p);
+  const MinEnergyForces me = min_energy_forces(p, f);
+  REQUIRE(me.solved);
+  RigidityOptions ro;
+  const EquilibriumMatrix em = equilibrium_matrix(p, f, ro, false);
+  const double mu = p.material.friction;
+  const Eigen::MatrixXd Gt = Eigen::MatrixXd(em.G).transpose();
+  std::vector<int> kept, sliding;
+  for (std::size_t q = 0; q < me.contact.size(); ++q) {
+    if (me.normal[q] < 1e-3 * me.mean_force) continue;  // the apex: N >= 0 active
+    kept.push_back(static_cast<int>(q));
+    if (me.tangential[q].norm() > (1.0 - 1e-4) * mu * me.normal[q])
+      sliding.push_back(static_cast<int>(q));
+  }
+  REQUIRE(!sliding.empty());
+  const long rows = 3 * static_cast<long>(kept.size());
+  const long cols = Gt.cols() + 3 + static_cast<long>(sliding.size());
+  // The residual of the fit with the tangential springs scaled by `stiffer`.
+  auto misfit = [&](double stiffer) {
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows, cols);
+    Eigen::VectorXd v(rows);
+    int next_slide = 0;
+    for (std::size_t r = 0; r < kept.size(); ++r) {
+      const int q = kept[r];
+      const int c = me.contact[q];
+      const int col = em.column[c];
+      Vec3 t1, t2;
+      tangent_basis(f.normal[c], t1, t2);
+      const Vec3 e[3] = {f.normal[c], t1, t2};
+      const double T[3] = {0.0, me.tangential[q].dot(t1), me.tangential[q].dot(t2)};
+      const PairParams pp = PairParams::make(p.material, p.radius[f.i[c]], p.radius[f.j[c]],
+                                             p.mass(f.i[c]), p.mass(f.j[c]));
+      const double k = (2.0 / 3.0) * pp.modulus * std::sqrt(pp.eff_radius);
+      const double kt = stiffer * pp.tangential_ratio *
+                        hertz_normal_stiffness(pp.modulus, pp.eff_radius, f.overlap[c]);
+      for (int a = 0; a < 3; ++a) {
+        const long row = 3 * static_cast<long>(r) + a;
+        M.row(row).head(Gt.cols()) = Gt.row(col + a);
+        for (int d = 0; d < 3; ++d) M(row, Gt.cols() + d) = e[a][d] * f.branch[c][d];
+        v[row] = a == 0 ? std::cbrt((me.normal[q] / k) * (me.normal[q] / k)) : T[a] / kt;
+      }
+      if (next_slide < static_cast<int>(sliding.size()) && sliding[next_slide] == q) {
+        const long sc = Gt.cols() + 3 + next_slide++;
+        M(3 * static_cast<long>(r), sc) = mu * mu * me.normal[q];
+        M(3 * static_cast<long>(r) + 1, sc) = -T[1];
+        M(3 * static_cast<long>(r) + 2, sc) = -T[2];
+      }
+    }
+    return incompatibility(M, v);
+  };
+  const double right = misfit(1.0), stiff = misfit(2.0), soft = misfit(0.5);
+  CAPTURE(right);
+  CAPTURE(stiff);
+  CAPTURE(soft);
+  CHECK(right < 1e-6);
+  CHECK(stiff > 1e3 * right);
+  CHECK(soft > 1e3 * right);
+}
+
 TEST_CASE("minimum-energy forces: bad options are refused") {
   const Packing p = d_packing();
   const ContactForces f = compute_static_forces(p);
