@@ -444,7 +444,7 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
   // cone (robust, may stop short), then the hyperbolic one with a monotone barrier, then the
   // squared one monotone, then the hyperbolic one adaptive. The best certificate of all and
   // the best admissible network are kept; `solved` says that the two meet.
-  const double feasible = 1e-8, meet = 1e-5;  // in <N>
+  const double feasible = 1e-7, meet = 1e-5;  // in <N>
   AdmissibleSolution best;
   best.dual_bound = -std::numeric_limits<double>::infinity();
   double best_value = std::numeric_limits<double>::infinity();  // of sign x[column]

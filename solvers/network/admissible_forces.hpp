@@ -40,7 +40,7 @@ struct AdmissibleSolveOptions {
 
 struct AdmissibleSolution {
   Eigen::VectorXd x;  // the optimum, in <N> (layout of AdmissibleForces::column)
-  // extremum(): x is admissible (violation <= 1e-8 <N>) and meets dual_bound to 1e-5 <N>.
+  // extremum(): x is admissible (violation <= 1e-7 <N>) and meets dual_bound to 1e-5 <N>.
   // minimum_energy(): Ipopt converged.
   bool solved = false;
   double violation = 0.0;  // of x: equality rows, N >= 0, |T| <= mu N, in <N>
