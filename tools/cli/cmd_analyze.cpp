@@ -78,8 +78,9 @@ Command add_analyze(CLI::App& app) {
   sub->add_option("--force-bounds", args->force_bounds,
                   "Also the range of the normal force of K backbone contacts (spread over the "
                   "contact list) over every force network the frozen backbone admits: grain "
-                  "balance, the cell's pressure on each axis, N >= 0, |T| <= mu N (Ipopt; two "
-                  "solves per contact); see docs/analysis.md")
+                  "balance, the cell's pressure on each axis, N >= 0, |T| <= mu N (Ipopt), each "
+                  "bound with its certificate from weak duality (one to four solves a bound); "
+                  "see docs/analysis.md")
       ->check(CLI::Range(1, 100000));
   sub->add_flag("--min-energy", args->min_energy,
                 "Also the minimum-elastic-energy force network of the frozen backbone (least "
