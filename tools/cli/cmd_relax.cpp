@@ -9,6 +9,7 @@
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "progress.hpp"
+#include "protocol/preparation.hpp"
 #include "relax/relaxer.hpp"
 #include "shared_options.hpp"
 
@@ -19,6 +20,8 @@ struct RelaxArgs {
   std::string input, output;
   double pressure = 0.0;
   double mu = -1.0;  // < 0: keep the state's
+  double dilate = 0.0, agitate = 0.0;  // applied to the input first (0: not)
+  std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false;
   std::string solver = "dem";
   QuasistaticArgs quasistatic;
@@ -48,6 +51,23 @@ Command add_relax(CLI::App& app) {
                   "(mu = 0 only)");
   add_quasistatic_options(sub, args->relax.newton, args->relax.automatic, args->relax.minimize,
                           args->quasistatic);
+  sub->add_option("--dilate", args->dilate,
+                  "Before relaxing, dilate the state homogeneously: cell lengths and positions "
+                  "times (1 + this), every contact opened (protocol C's tap, on any state). "
+                  "With a small --imax the cell then contracts at that strain-rate bound "
+                  "until the grains jam again: an assembly from below at a bounded rate. "
+                  "Not applied to a checkpoint: to resume, run relax on OUT without it")
+      ->check(CLI::Range(0.0, 0.2));
+  sub->add_option("--agitate", args->agitate,
+                  "With --dilate: random velocities of this rms speed, in sqrt(a^3 P/m) "
+                  "(Gaussian, zero total momentum; 0: at rest)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
+  sub->add_option("--seed", args->seed, "Random seed of --agitate")->capture_default_str();
+  sub->add_option("--checkpoint-seconds", args->relax.dem.checkpoint_seconds,
+                  "Wall time between checkpoints: OUT is rewritten with the current state "
+                  "of the DEM stage (.gps keeps velocities and contact history; relax OUT "
+                  "goes on from there after a crash or a kill)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--newton-log", args->newton_log, "Trace every Newton iteration on stderr");
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
@@ -57,6 +77,9 @@ Command add_relax(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     Packing p = read_state(args->input);
     if (args->mu >= 0.0) p.material.friction = args->mu;
+    if (args->agitate > 0.0 && args->dilate <= 0.0)
+      throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
+    if (args->dilate > 0.0) dilate_and_agitate(p, args->dilate, args->agitate, args->pressure, args->seed);
     RelaxOptions o = args->relax;
     o.solver = solver_kind_from_string(args->solver);
     apply_quasistatic_args(args->quasistatic, o.newton, o.minimize);
@@ -65,6 +88,8 @@ Command add_relax(CLI::App& app) {
     o.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
     o.dem.progress_seconds = printer.interval_seconds();
     o.dem.interrupted = interrupted;
+    const std::string out = args->output;
+    o.dem.checkpoint = [out](const Packing& state, long) { write_state(state, out); };
     const bool quiet = args->quiet;
     o.minimize.progress = [quiet](long it, double res) {
       if (!quiet) std::fprintf(stderr, "relax: %ld evaluations, force residual %.3g P a^2\n", it, res);
