@@ -131,7 +131,7 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
       "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
       "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
       "wall_seconds", "dem_steps", "iterations", "factorizations", "krylov_iterations",
-      "newton_attempts"};
+      "newton_attempts", "min_stress_ratio"};
   CHECK(cycle_columns() == expected);
   CycleRow r;
   r.level = {3, Branch::Down, 31622.77};
@@ -144,16 +144,19 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
   r.newton_attempts = 1;
   std::string line = format_cycle_row(r);
   CHECK(line.rfind("3,down,31622.77,", 0) == 0);
-  CHECK(std::count(line.begin(), line.end(), ',') == 20);
+  CHECK(std::count(line.begin(), line.end(), ',') == 21);
   auto ends_with = [&](const std::string& tail) {
     return line.size() >= tail.size() &&
            line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
   };
-  CHECK(ends_with(",42,1.500,30,12,2,57,1"));
+  CHECK(ends_with(",42,1.500,30,12,2,57,1,"));  // min_stress_ratio NaN: not recorded
+  r.min_stress_ratio = 2.5e-4;
+  line = format_cycle_row(r);
+  CHECK(ends_with(",42,1.500,30,12,2,57,1,0.00025"));
   // Costs not recorded (-1) are empty fields.
   r.krylov_iterations = -1;
   line = format_cycle_row(r);
-  CHECK(ends_with(",42,1.500,30,12,2,,1"));
+  CHECK(ends_with(",42,1.500,30,12,2,,1,0.00025"));
 }
 
 TEST_CASE("cycle: an elastic frictionless lattice cycle is reversible, Delta Phi_irr = 0") {
@@ -271,32 +274,56 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   }
 
   const std::string full_text = slurp(full / "cycle.csv");
-  // A table from before the cost columns (written up to 2026-12-20): resumed; its rows
-  // keep their fields with the costs empty, the new rows have them.
-  {
+  const auto& columns = cycle_columns();
+  auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
+                                    columns.begin());
+  };
+  // The table cut to its first `width` columns, header + levels 0-3, and level 3 made
+  // unfinished: the table of an older granpack, to be resumed.
+  auto cut_table = [&](std::size_t width) {
     std::ifstream in(full / "cycle.csv");
     std::string text, line;
-    const std::size_t legacy = cycle_columns().size() - cycle_cost_columns().size();
-    for (int k = 0; k < 5 && std::getline(in, line); ++k) {  // header + 4, legacy columns
+    for (int k = 0; k < 5 && std::getline(in, line); ++k) {
       std::size_t cut = 0;
-      for (std::size_t c = 0; c < legacy; ++c) cut = line.find(',', cut) + 1;
+      for (std::size_t c = 0; c < width; ++c) cut = line.find(',', cut) + 1;
       text += line.substr(0, cut - 1) + "\n";
     }
     in.close();
     std::ofstream(full / "cycle.csv") << text;
     fs::remove(full / "states" / "level-003.gps");
-  }
+  };
+  // A table from before the cost columns (written up to 2026-12-20): resumed; its rows
+  // keep their fields with the costs empty, the new rows have them.
+  cut_table(column("dem_steps"));
   again = run_cycle(ro);
   CHECK(again.levels_resumed == 3);
   {
     const auto rows = read_cycle_table((full / "cycle.csv").string());
     REQUIRE(rows.size() == 5);
-    CHECK(rows[0].back().empty());   // level 0: from the old table, not recorded
-    CHECK(!rows[4].back().empty());  // level 4: run now
+    CHECK(rows[0][column("dem_steps")].empty());   // level 0: from the old table, not recorded
+    CHECK(!rows[4][column("dem_steps")].empty());  // level 4: run now
     const nlohmann::json s2 = nlohmann::json::parse(slurp(full / "summary.json"));
     CHECK(s2["initial"]["dem_steps"].is_null());
     CHECK(s2["final"]["dem_steps"].is_number());
     CHECK(s2["total_steps"] == s["total_steps"]);
+  }
+  // A table with the costs but from before min_stress_ratio (up to 2026-12-21).
+  std::ofstream(full / "cycle.csv") << full_text;
+  REQUIRE(column("min_stress_ratio") + 1 == columns.size());
+  cut_table(column("min_stress_ratio"));
+  again = run_cycle(ro);
+  CHECK(again.levels_resumed == 3);
+  {
+    const auto rows = read_cycle_table((full / "cycle.csv").string());
+    REQUIRE(rows.size() == 5);
+    CHECK(!rows[0][column("dem_steps")].empty());
+    CHECK(rows[0][column("min_stress_ratio")].empty());
+    CHECK(!rows[4][column("min_stress_ratio")].empty());
+    const nlohmann::json s2 = nlohmann::json::parse(slurp(full / "summary.json"));
+    CHECK(s2["initial"]["min_stress_ratio"].is_null());
+    CHECK(s2["collapses"] == nlohmann::json::array());  // a rigid network: none
+    CHECK(again.collapses.empty());
   }
   std::ofstream(full / "cycle.csv") << full_text;  // back to the new table for what follows
 

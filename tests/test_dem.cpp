@@ -2,10 +2,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 
 #include "analysis/equilibrium.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "dem/dem_solver.hpp"
+#include "io/state_io.hpp"
 #include "approx.hpp"
 #include "lattice.hpp"
 
@@ -180,4 +182,34 @@ TEST_CASE("dem: the threaded force loop gives the serial result to round-off, an
   CHECK(dx < 1e-12 * a);
   CHECK(dv < 1e-9 * vmax);
   CHECK(same_bits);
+}
+
+TEST_CASE("dem: the least mean stress of a run tells a collapse from a rigid network's step") {
+  // A D state (mu = 0.3, z* ~ 4.6) at 10 kPa. A rigid network's sqrt(10) step keeps the
+  // mean static stress of order P: loading starts at P/sqrt(10) and rises; unloading
+  // starts at sqrt(10) P and falls to P, overshooting little. The same network made
+  // frictionless is hypostatic (z* < 6): it loses its rigidity at once and the stress
+  // falls far below P (DemSummary::min_stress_ratio; cycle.csv's collapse column).
+  const Packing start = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const double P0 = 1e4, f = std::sqrt(10.0);
+  auto run = [&](double pressure, double friction, long max_steps) {
+    Packing p = start;
+    p.material.friction = friction;
+    DemOptions o;
+    o.pressure = pressure;
+    o.inertia_max = 1e-3;
+    o.max_steps = max_steps;
+    return DemSolver(o).run(p);
+  };
+  const DemSummary up = run(P0 * f, 0.3, 200000);
+  CHECK(up.equilibrium());
+  CHECK(up.min_stress_ratio == rel(1.0 / f, 2e-4));  // the start: sigma = P0 to 1e-4
+  const DemSummary down = run(P0 / f, 0.3, 200000);
+  CHECK(down.equilibrium());
+  CHECK(down.min_stress_ratio > 0.5);
+  CHECK(down.min_stress_ratio < 1.0);  // the expansion overshoots a little
+  const DemSummary frictionless = run(P0, 0.0, 5000);
+  CHECK(frictionless.min_stress_ratio < 1e-2);
+  MESSAGE("min stress / P: up ", up.min_stress_ratio, ", down ", down.min_stress_ratio, ", mu = 0 ",
+          frictionless.min_stress_ratio);
 }

@@ -312,7 +312,13 @@ DemSummary DemSolver::run(Packing& p) {
   };
 
   auto last_progress = t0, last_checkpoint = t0;
+  // The mean static stress relative to P at each check (DemSummary::min_stress_ratio).
+  auto track_stress = [&] {
+    const double ratio = static_stress_.trace() / (3.0 * P);
+    if (!(sum.min_stress_ratio <= ratio)) sum.min_stress_ratio = ratio;  // NaN at first
+  };
   sum.residual = check(p);
+  track_stress();
   long step = 0;
   double sim_time = 0.0;
   auto report_progress = [&] {
@@ -368,6 +374,7 @@ DemSummary DemSolver::run(Packing& p) {
 
     if (step % opt_.check_interval == 0) {
       sum.residual = check(p);
+      track_stress();
       if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
         sum.quenched += quench_free_grains(p);
       if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,10 +41,22 @@ const std::vector<std::string>& cycle_columns() {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> c = legacy_columns();
     c.insert(c.end(), cycle_cost_columns().begin(), cycle_cost_columns().end());
+    c.push_back("min_stress_ratio");  // added 2026-12-21
     return c;
   }();
   return columns;
 }
+
+namespace {
+// The widths of the tables granpack has written, oldest first: the legacy columns, then
+// the cost columns, then min_stress_ratio. An older table has a prefix of today's columns.
+const std::vector<std::size_t>& table_widths() {
+  static const std::vector<std::size_t> widths = {
+      legacy_columns().size(), legacy_columns().size() + cycle_cost_columns().size(),
+      cycle_columns().size()};
+  return widths;
+}
+}  // namespace
 
 namespace {
 
@@ -53,9 +66,10 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string header_line(const std::vector<std::string>& columns = cycle_columns()) {
+// The header of the first `width` columns (all by default).
+std::string header_line(std::size_t width = cycle_columns().size()) {
   std::string h;
-  for (const auto& c : columns) h += (h.empty() ? "" : ",") + c;
+  for (std::size_t c = 0; c < width; ++c) h += (h.empty() ? "" : ",") + cycle_columns()[c];
   return h;
 }
 
@@ -112,6 +126,7 @@ std::string format_cycle_row(const CycleRow& r) {
   for (long v :
        {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
     s += "," + (v >= 0 ? std::to_string(v) : std::string());
+  s += "," + (std::isnan(r.min_stress_ratio) ? std::string() : fmt(r.min_stress_ratio));
   return s;
 }
 
@@ -194,11 +209,12 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
   std::string line;
   std::vector<std::vector<std::string>> rows;
   if (!std::getline(in, line)) return rows;  // empty file: no rows
-  // A table of an older run lacks the cost columns: its rows get them empty.
-  const bool legacy = line == header_line(legacy_columns());
-  if (line != header_line() && !legacy)
+  // A table of an older run lacks the later columns: its rows get them empty.
+  std::size_t fields = 0;
+  for (std::size_t w : table_widths())
+    if (line == header_line(w)) fields = w;
+  if (fields == 0)
     throw FileError(csv_path, 1, "header is not the cycle table's (" + header_line() + ")");
-  const std::size_t fields = (legacy ? legacy_columns() : cycle_columns()).size();
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
@@ -216,6 +232,9 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
 CycleRunResult run_cycle(const CycleRunOptions& ro) {
   const CycleOptions& o = ro.cycle;
   o.validate();
+  if (!(ro.collapse_stress_ratio >= 0.0 && ro.collapse_stress_ratio < 1.0))
+    throw InputError("collapse stress ratio " + fmt(ro.collapse_stress_ratio) +
+                     ": must be in [0, 1) (a fraction of the level's pressure)");
   if (ro.out_dir.empty()) throw InputError("out: the cycle needs an output directory");
   Packing input = read_state(ro.input);
   const double p0 = o.initial_pressure > 0.0 ? o.initial_pressure : input.pressure;
@@ -297,6 +316,15 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   result.levels_resumed = static_cast<int>(lines.size());
   result.levels_done = result.levels_resumed;
 
+  // Finished levels whose network collapsed (CycleRunOptions::collapse_stress_ratio).
+  auto collapsed_levels = [&] {
+    std::vector<int> levels_collapsed;
+    for (const auto& r : row_objects)
+      if (r["min_stress_ratio"].is_number() &&
+          r["min_stress_ratio"].get<double>() < ro.collapse_stress_ratio)
+        levels_collapsed.push_back(r["level"].get<int>());
+    return levels_collapsed;
+  };
   auto write_table = [&] {
     std::string text = header_line() + "\n";
     for (const auto& l : lines) text += l + "\n";
@@ -329,6 +357,8 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     }
     s["total_steps"] = steps;
     s["total_wall_seconds"] = wall;
+    s["collapse_stress_ratio"] = ro.collapse_stress_ratio;
+    s["collapses"] = collapsed_levels();
     s["initial"] = row_objects.empty() ? nlohmann::json() : row_objects.front();
     const int top = n_levels / 2;  // index of the Pmax level
     s["top"] = static_cast<int>(row_objects.size()) > top ? row_objects[top] : nlohmann::json();
@@ -374,6 +404,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
       result.termination = Termination::Interrupted;
       result.message = "interrupted before level " + std::to_string(k);
       write_summary(to_string(result.termination), result.message);
+      result.collapses = collapsed_levels();
       return result;
     }
     if (ro.on_level_start) ro.on_level_start(level, n_levels);
@@ -387,6 +418,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
       result.message = "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
                        " Pa): " + out.summary.message;
       write_summary(to_string(out.summary.termination), result.message);
+      result.collapses = collapsed_levels();
       return result;
     }
     const fs::path state = states / state_name(k);
@@ -408,6 +440,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   }
   result.termination = Termination::Converged;
   result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";
+  result.collapses = collapsed_levels();
   return result;
 }
 

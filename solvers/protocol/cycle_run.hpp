@@ -37,10 +37,20 @@ const std::vector<std::string>& cycle_cost_columns();
 // "level,branch,...\n" row text of the table (no newline).
 std::string format_cycle_row(const CycleRow& row);
 
+// A level whose min_stress_ratio (the least mean static stress of its DEM stages over
+// P) falls below this collapsed: its network lost rigidity on the way and jammed again
+// (D, n = 1000, unloading at I <= 1e-5: 1e-4). A sqrt(10) loading step starts at 0.32 and
+// an unloading one overshoots P a little (0.93, tests/test_dem.cpp), so a rigid network
+// stays far above.
+constexpr double kCollapseStressRatio = 1e-2;
+
 struct CycleRunOptions {
   std::string input;    // state file of the initial packing
   std::string out_dir;  // DIR
   CycleOptions cycle;
+  // The collapse threshold (kCollapseStressRatio) of summary.json's "collapses" and of
+  // the progress lines. Reporting only: not a parameter of the run.
+  double collapse_stress_ratio = kCollapseStressRatio;
   // Called before each level is relaxed (progress output); may be empty.
   std::function<void(const CycleLevel&, int n_levels)> on_level_start;
   // Called after each finished level with its row and what its relaxation did
@@ -55,6 +65,7 @@ struct CycleRunResult {
   int levels_done = 0;     // finished levels, resumed ones included
   int levels_resumed = 0;  // found finished in DIR at start
   std::vector<CycleRow> rows_run;  // rows computed by this call
+  std::vector<int> collapses;      // finished levels that collapsed (collapse_stress_ratio)
 };
 
 // Runs (or resumes) the cycle. Throws InputError on bad options, an unreadable input, a

@@ -21,11 +21,13 @@ std::string sample_dir_name(int sample) { return "sample-" + std::to_string(samp
 namespace {
 
 // Columns of the cycle table averaged over the samples: every numeric one (pressure too,
-// whose sd is 0 within one series, so that every quantity has its _mean and _sd).
+// whose sd is 0 within one series, so that every quantity has its _mean and _sd) but
+// min_stress_ratio, which mean.csv reduces to a count of collapsed samples instead (a
+// mean would hide one collapse among rigid samples).
 std::vector<std::string> averaged_columns() {
   std::vector<std::string> c;
   for (const auto& name : cycle_columns())
-    if (name != "level" && name != "branch") c.push_back(name);
+    if (name != "level" && name != "branch" && name != "min_stress_ratio") c.push_back(name);
   return c;
 }
 
@@ -63,6 +65,7 @@ std::vector<std::string> ensemble_mean_columns() {
     c.push_back(name + "_mean");
     c.push_back(name + "_sd");
   }
+  c.push_back("collapses");  // samples whose min_stress_ratio < kCollapseStressRatio
   return c;
 }
 
@@ -96,6 +99,7 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
     double pressure = 0;
     int first_sample = 0;
     std::vector<std::vector<double>> values;  // per averaged column
+    int collapses = 0;
   };
   std::map<int, Level> levels;
   std::map<std::string, std::vector<double>> prep;
@@ -150,6 +154,9 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
         // Empty: a cost column of a table from before they existed (not recorded).
         if (!v.empty()) it->second.values[c].push_back(std::strtod(v.c_str(), nullptr));
       }
+      const std::string& m = f[col_index("min_stress_ratio")];
+      if (!m.empty() && std::strtod(m.c_str(), nullptr) < kCollapseStressRatio)
+        ++it->second.collapses;
     }
   }
   if (agg.samples.empty() && agg.prepared == 0)
@@ -166,7 +173,7 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
       const Stat st = mean_sd(v);
       text += "," + fmt(st.mean) + "," + fmt(st.sd);
     }
-    text += "\n";
+    text += "," + std::to_string(l.collapses) + "\n";
   }
   agg.levels = static_cast<int>(levels.size());
   write_text_atomic((dir / "mean.csv").string(), text);

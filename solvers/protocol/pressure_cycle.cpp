@@ -91,6 +91,7 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   r.factorizations = summary.factorizations;
   r.krylov_iterations = summary.krylov_iterations;
   r.newton_attempts = summary.newton_attempts;
+  r.min_stress_ratio = summary.min_stress_ratio;
   return r;
 }
 

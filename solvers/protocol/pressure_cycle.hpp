@@ -89,6 +89,9 @@ struct CycleRow {
   // to DEM). -1: not recorded (a table written before these columns existed).
   long dem_steps = -1, iterations = -1, factorizations = -1, krylov_iterations = -1;
   long newton_attempts = -1;
+  // RelaxSummary::min_stress_ratio: the least mean static stress of the level's DEM
+  // stages relative to P (NaN: no DEM ran, or a table written before the column).
+  double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LevelOutcome {

@@ -71,6 +71,8 @@ void add(RelaxSummary& r, const DemSummary& s) {
   r.dem_rebuilds += s.rebuilds;
   r.dem_simulated_time += s.simulated_time;
   r.dem_seconds += s.wall_seconds;
+  if (!std::isnan(s.min_stress_ratio) && !(r.min_stress_ratio <= s.min_stress_ratio))
+    r.min_stress_ratio = s.min_stress_ratio;  // the first DEM stage, or a lower one
   r.residual = s.residual;
   r.termination = s.termination;
 }

@@ -6,6 +6,7 @@
 //   auto    DEM until the network is settled, then Newton; back to DEM if Newton fails
 //   lbfgs   enthalpy minimisation, mu = 0 only (solvers/minimize, NLopt)
 //   fire    the same with FIRE 2.0
+#include <limits>
 #include <string>
 
 #include "dem/dem_options.hpp"
@@ -92,6 +93,8 @@ struct RelaxSummary {
   // that ended the run started (the switch tolerance when the minimisers' path, mu = 0,
   // ended it); 0 when none did (DEM finished).
   double newton_switch_tol = 0.0;
+  // The least DemSummary::min_stress_ratio of the DEM stages; NaN when no DEM ran.
+  double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();
   double wall_seconds = 0.0;
   // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,
   // factorisations), s.

@@ -38,7 +38,7 @@ grep -q '"switch_tol_force": 0.003' "$T/ens-auto/sample-0/summary.json" \
 grep -q "3 samples with a cycle table (3 complete), 3 prepared; 3 levels" "$T/agg.out" \
   || fail "$(cat "$T/agg.out")"
 head -1 "$T/ens/mean.csv" | grep -q \
-  "^level,branch,pressure,samples,pressure_mean,pressure_sd,kappa_mean,kappa_sd,phi_mean,phi_sd,z_mean,z_sd,z_star_mean,z_star_sd,x0_mean,x0_sd,Z2_mean,Z2_sd,M1_mean,M1_sd,M2_mean,M2_sd,w_tilde_mean,w_tilde_sd,Z53_tilde_mean,Z53_tilde_sd,max_force_residual_mean,max_force_residual_sd,steps_mean,steps_sd,wall_seconds_mean,wall_seconds_sd,dem_steps_mean,dem_steps_sd,iterations_mean,iterations_sd,factorizations_mean,factorizations_sd,krylov_iterations_mean,krylov_iterations_sd,newton_attempts_mean,newton_attempts_sd$" \
+  "^level,branch,pressure,samples,pressure_mean,pressure_sd,kappa_mean,kappa_sd,phi_mean,phi_sd,z_mean,z_sd,z_star_mean,z_star_sd,x0_mean,x0_sd,Z2_mean,Z2_sd,M1_mean,M1_sd,M2_mean,M2_sd,w_tilde_mean,w_tilde_sd,Z53_tilde_mean,Z53_tilde_sd,max_force_residual_mean,max_force_residual_sd,steps_mean,steps_sd,wall_seconds_mean,wall_seconds_sd,dem_steps_mean,dem_steps_sd,iterations_mean,iterations_sd,factorizations_mean,factorizations_sd,krylov_iterations_mean,krylov_iterations_sd,newton_attempts_mean,newton_attempts_sd,collapses$" \
   || fail "mean.csv header: $(head -1 "$T/ens/mean.csv")"
 head -1 "$T/ens/prepare-mean.csv" | grep -q "^samples,pressure_mean,pressure_sd,kappa_mean,kappa_sd,phi_mean,phi_sd,z_mean,z_sd,z_star_mean,z_star_sd,x0_mean,x0_sd,Z2_mean,Z2_sd,M1_mean,M1_sd,M2_mean,M2_sd$" \
   || fail "prepare-mean.csv header: $(head -1 "$T/ens/prepare-mean.csv")"

@@ -57,6 +57,12 @@ Command add_cycle(CLI::App& app) {
                 "auto: start every level's DEM stage at --switch-tol, "
                 "instead of ten times looser than the one from which the level before on the "
                 "same branch converged by Newton (docs/solvers.md; for comparison)");
+  sub->add_option("--collapse-ratio", args->run.collapse_stress_ratio,
+                  "A level whose mean static stress fell below this fraction of P during its "
+                  "DEM relaxation collapsed (its network lost rigidity and jammed again): "
+                  "said on stderr, listed in summary.json \"collapses\" (column "
+                  "min_stress_ratio); reporting only")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
@@ -82,9 +88,13 @@ Command add_cycle(CLI::App& app) {
       if (!quiet) std::fprintf(stderr, "cycle %s relaxing\n", label);
       *printer = std::make_unique<ProgressPrinter>(quiet, label);
     };
-    run.on_level_done = [printer, quiet](const CycleRow& r, const std::string& message, int n) {
+    const double collapse = run.collapse_stress_ratio;
+    run.on_level_done = [printer, quiet, collapse](const CycleRow& r, const std::string& message, int n) {
       printer->reset();
       if (quiet) return;
+      if (r.min_stress_ratio < collapse)
+        std::fprintf(stderr, "cycle level %d/%d: COLLAPSE: the mean stress fell to %.2g P on the way "
+                     "(the network lost rigidity and jammed again)\n", r.level.index, n - 1, r.min_stress_ratio);
       std::fprintf(stderr,
                    "cycle level %d/%d %s P %.4g Pa: phi %.6f  z* %.3f  x0 %.2f %%  |F| %.2e  "
                    "%ld steps  %.1f s\n  %s\n",
@@ -102,6 +112,12 @@ Command add_cycle(CLI::App& app) {
       std::printf("cycle: %s (%s); %d of %d levels done (%d resumed), table %s/cycle.csv\n",
                   to_string(r.termination).c_str(), r.message.c_str(), r.levels_done,
                   r.levels_total, r.levels_resumed, run.out_dir.c_str());
+      if (!r.collapses.empty()) {
+        std::string list;
+        for (int l : r.collapses) list += (list.empty() ? "" : ", ") + std::to_string(l);
+        std::printf("cycle: %zu level(s) collapsed (mean stress below %.3g P on the way): %s\n",
+                    r.collapses.size(), collapse, list.c_str());
+      }
     }
     if (r.termination == Termination::Converged) return kExitOk;
     if (r.termination == Termination::Interrupted || interrupted()) return kExitInterrupted;

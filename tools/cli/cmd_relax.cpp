@@ -1,6 +1,7 @@
 // granpack relax: bring a state to equilibrium at pressure P with the chosen back-end
 // (solvers/relax): DEM, Newton, DEM then Newton (auto), or an enthalpy minimiser (mu = 0).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -114,6 +115,7 @@ Command add_relax(CLI::App& app) {
       j["minimizer_steps"] = s.minimizer_steps;
       j["steps"] = s.dem_steps;
       j["newton_attempts"] = s.newton_attempts;
+      j["min_stress_ratio"] = std::isnan(s.min_stress_ratio) ? nlohmann::json() : nlohmann::json(s.min_stress_ratio);
       j["solver_seconds"] = s.wall_seconds;
       j["seconds"] = {{"dem", s.dem_seconds},
                       {"newton", s.newton_seconds},
@@ -135,6 +137,9 @@ Command add_relax(CLI::App& app) {
                     "factorisations %.3f s)\n",
                     s.dem_seconds, s.newton_seconds, s.assembly_seconds, s.linear_seconds,
                     s.factorization_seconds);
+      if (!std::isnan(s.min_stress_ratio))
+        std::printf("least mean static stress on the way: %.3g P%s\n", s.min_stress_ratio,
+                    s.min_stress_ratio < 1e-2 ? " (the network collapsed and jammed again)" : "");
       std::printf("wall time: %.3f s\n", wall);
     }
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
