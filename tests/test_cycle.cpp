@@ -124,6 +124,26 @@ TEST_CASE("cycle: options are validated") {
   o = CycleOptions{};
   o.factor = 0.5;
   CHECK_THROWS_AS(o.validate(), InputError);
+  o = CycleOptions{};
+  o.inertia_down_contraction = -1e-3;
+  CHECK_THROWS_AS(o.validate(), InputError);
+  o.inertia_down_contraction = 2.0;
+  CHECK_THROWS_AS(o.validate(), InputError);
+}
+
+TEST_CASE("cycle: the down branch's contraction bound applies to down levels only") {
+  CycleOptions o;
+  o.inertia_up = 1e-3;
+  o.inertia_down = 1e-5;
+  o.inertia_down_contraction = 1e-3;
+  const RelaxOptions up = level_relax_options(o, {1, Branch::Up, 1e5});
+  const RelaxOptions down = level_relax_options(o, {3, Branch::Down, 1e4});
+  CHECK(up.dem.inertia_max == 1e-3);
+  CHECK(up.dem.inertia_max_contraction == 0.0);  // inertia_up both ways
+  CHECK(down.dem.inertia_max == 1e-5);
+  CHECK(down.dem.inertia_max_contraction == 1e-3);
+  CHECK(cycle_parameters(o, 1e3, "0")["imax_down_contraction"] == 1e-3);
+  CHECK(cycle_parameters(CycleOptions{}, 1e3, "0")["imax_down_contraction"] == 0.0);
 }
 
 TEST_CASE("cycle: table columns are exactly the documented ones") {
@@ -343,6 +363,15 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
     std::ofstream(full / "summary.json") << old.dump(2);
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
+  {  // from before the down branch's contraction bound (2026-12-21): 0, both ways
+    nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
+    old["parameters"].erase("imax_down_contraction");
+    std::ofstream(full / "summary.json") << old.dump(2);
+  }
+  CHECK(run_cycle(ro).levels_resumed == 5);
+  CycleRunOptions contraction = ro;  // but a run with one is another cycle
+  contraction.cycle.inertia_down_contraction = 1e-3;
+  CHECK_THROWS_AS(run_cycle(contraction), InputError);
 
   // Other parameters: refused, the directory is untouched.
   CycleRunOptions other = ro;

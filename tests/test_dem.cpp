@@ -213,3 +213,34 @@ TEST_CASE("dem: the least mean stress of a run tells a collapse from a rigid net
   MESSAGE("min stress / P: up ", up.min_stress_ratio, ", down ", down.min_stress_ratio, ", mu = 0 ",
           frictionless.min_stress_ratio);
 }
+
+TEST_CASE("dem: unloaded at I <= 1e-5, a D network collapses unless the cell may contract faster") {
+  // The paper's D unloading bound, 1e-5, on a sqrt(10) decompression of a D state: with
+  // the bound on both ways the network fails within 20 000 steps (its sliding contacts
+  // let the stress fall below P and the cell, bounded, cannot contract to catch it: the
+  // mean stress drops to ~1e-6 P, z from 4.1 to < 1); with the contraction bounded at
+  // 1e-3 only, the step ends as the same step at I <= 1e-4 does (docs/validation.md).
+  const Packing start = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const double P = 1e4 / std::sqrt(10.0);
+  auto run = [&](double imax, double contraction, long max_steps, Packing& p) {
+    p = start;
+    DemOptions o;
+    o.pressure = P;
+    o.inertia_max = imax;
+    o.inertia_max_contraction = contraction;
+    o.max_steps = max_steps;
+    return DemSolver(o).run(p);
+  };
+  Packing sym, asym, ref;
+  const DemSummary s = run(1e-5, 0.0, 30000, sym);
+  CHECK(s.min_stress_ratio < 1e-2);
+  const DemSummary a = run(1e-5, 1e-3, 400000, asym);
+  CHECK(a.equilibrium());
+  CHECK(a.min_stress_ratio > 0.5);
+  const DemSummary r = run(1e-4, 0.0, 400000, ref);
+  CHECK(r.equilibrium());
+  CHECK(std::fabs(asym.solid_fraction() - ref.solid_fraction()) < 2e-4);
+  MESSAGE("min stress / P: both ways ", s.min_stress_ratio, ", contraction 1e-3 ",
+          a.min_stress_ratio, " (", a.steps, " steps); Phi ", asym.solid_fraction(), " vs ",
+          ref.solid_fraction(), " at 1e-4");
+}

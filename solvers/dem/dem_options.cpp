@@ -10,6 +10,7 @@ void DemOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
   criteria.validate();
   require_range("inertia_max", inertia_max, 0.0, 1.0, false);
+  require_range("inertia_max_contraction", inertia_max_contraction, 0.0, 1.0, true);
   require_range("max_steps", static_cast<double>(max_steps), 0.0, INFINITY, true);
   require_range("time_step_fraction", time_step_fraction, 0.0, 0.5, false);
   require_range("skin", skin, 0.0, 1.0, false);

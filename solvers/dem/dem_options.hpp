@@ -32,6 +32,11 @@ struct DemOptions {
   // Bound on the inertia number I = eps_dot sqrt(m/(aP)), eq. (8): |eps_dot_alpha| is
   // clamped to inertia_max sqrt(aP/m). Paper: 1e-3 on compression, 1e-4 on decompression.
   double inertia_max = 1e-3;
+  // The bound on contraction alone (eps_dot < 0), if > 0; 0: inertia_max both ways.
+  // An unloading step expands the cell; when its network starts to fail (sliding, the
+  // stress falling below P) the cell must contract to catch it, and a bound of 1e-5 on
+  // that contraction lets a D network collapse (docs/validation.md). For comparison.
+  double inertia_max_contraction = 0.0;
   // Step budget; the run stops (status NoConvergence) after this many steps.
   long max_steps = 20'000'000;
   // dt = time_step_fraction * sqrt(m_min / K_N,max), K_N,max over the current contacts and

@@ -268,6 +268,8 @@ DemSummary DemSolver::run(Packing& p) {
   const double m = m_total / n;
   const double time_unit = std::sqrt(m / (a * P));           // sqrt(m/(aP)), s
   const double rate_max = opt_.inertia_max / time_unit;     // eq. (8)
+  const double contraction_max =
+      opt_.inertia_max_contraction > 0.0 ? opt_.inertia_max_contraction / time_unit : rate_max;
   const double skin = opt_.skin * a;
   const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
   const double cell_mass = opt_.cell_mass_factor * m_total;
@@ -307,7 +309,7 @@ DemSummary DemSolver::run(Packing& p) {
     if (stress_control)
       for (int ax = 0; ax < 3; ++ax) {
         double& e = p.cell.strain_rate[ax];
-        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -rate_max, rate_max);
+        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -contraction_max, rate_max);
       }
   };
 

@@ -188,6 +188,7 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
              {"factor", o.factor},
              {"imax_up", o.inertia_up},
              {"imax_down", o.inertia_down},
+             {"imax_down_contraction", o.inertia_down_contraction},
              {"mu", o.friction},
              {"solver", to_string(o.solver)},
              {"tol_force", d.criteria.tol_force},
@@ -261,6 +262,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     // Parameters added since a directory was started take their default there.
     nlohmann::json added = quasistatic_parameters({}, {}, {});
     added["carry_switch_tol"] = true;
+    added["imax_down_contraction"] = 0.0;  // before 2026-12-21: inertia_down both ways
     // Before it was a parameter, Newton bounded rotations as translations (1x): a
     // frictional auto or newton directory from then resumes only with
     // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for

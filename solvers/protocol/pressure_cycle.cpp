@@ -47,6 +47,7 @@ void CycleOptions::validate() const {
   require_range("factor", factor, 1.0, INFINITY, false);
   require_range("imax_up", inertia_up, 0.0, 1.0, false);
   require_range("imax_down", inertia_down, 0.0, 1.0, false);
+  require_range("imax_down_contraction", inertia_down_contraction, 0.0, 1.0, true);
   require_range("mu", friction, 0.0, INFINITY, true);
   // The pressure is set per level; any valid level checks the rest.
   level_relax_options(*this, {0, Branch::Up, max_pressure}).validate();
@@ -58,6 +59,7 @@ RelaxOptions level_relax_options(const CycleOptions& o, const CycleLevel& level)
   ro.dem = o.dem;
   ro.dem.pressure = level.pressure;
   ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
+  ro.dem.inertia_max_contraction = level.branch == Branch::Up ? 0.0 : o.inertia_down_contraction;
   ro.dem.cell_control = CellControl::Stress;
   ro.newton = o.newton;
   ro.automatic = o.automatic;

@@ -48,6 +48,11 @@ struct CycleOptions {
   // 1e-4 (1e-5 down for D).
   double inertia_up = 1e-3;
   double inertia_down = 1e-4;
+  // The down branch's bound on contraction alone, if > 0 (0: inertia_down both ways, the
+  // default). With inertia_down = 1e-5 on both ways every D sample (n = 1000) collapsed on
+  // unloading; the same state unloaded with contraction bounded at 1e-4 did not
+  // (docs/validation.md, "The unloading bound"): the paper bounds the expansion.
+  double inertia_down_contraction = 0.0;
   // Friction coefficient of every level, level 0 included. Paper: 0.3; 0 gives the A0
   // series.
   double friction = 0.3;

@@ -46,6 +46,12 @@ Command add_cycle(CLI::App& app) {
   sub->add_option("--imax-down", c.inertia_down,
                   "Bound on I on the way down (paper: 1e-4; 1e-5 for D)")
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
+  sub->add_option("--imax-down-contraction", c.inertia_down_contraction,
+                  "On the way down, the bound on I while the cell contracts, if > 0 (0: "
+                  "--imax-down both ways). An unloading network that starts to fail needs "
+                  "the cell to contract: D at --imax-down 1e-5 collapses unless this is "
+                  "looser (docs/validation.md)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--mu", c.friction,
                   "Friction coefficient of every level, level 0 included (paper: 0.3; 0 for "
                   "the A0 series)")

@@ -143,6 +143,7 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--tap-mu", x(p.vibration.friction), "--prep-imax", x(a.prep_imax),
       "--pmax", x(c.max_pressure), "--factor", x(c.factor),
       "--imax-up", x(c.inertia_up), "--imax-down", x(c.inertia_down),
+      "--imax-down-contraction", x(c.inertia_down_contraction),
       "--mu", x(c.friction), "--solver", a.solver,
       "--tol-force", x(d.criteria.tol_force), "--tol-energy", x(d.criteria.tol_energy),
       "--max-steps", std::to_string(d.max_steps), "--dt-fraction", x(d.time_step_fraction),
@@ -289,6 +290,10 @@ Command add_ensemble(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
   sub->add_option("--imax-down", c.inertia_down, "Bound on I on the way down")
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
+  sub->add_option("--imax-down-contraction", c.inertia_down_contraction,
+                  "On the way down, the bound on I while the cell contracts (0: --imax-down "
+                  "both ways; as for cycle)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--mu", c.friction, "Friction coefficient of the cycle (0: series A0)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   add_solver_option(sub, a.solver, "Back-end of each level's relaxation (as for cycle)");

@@ -73,6 +73,12 @@ Command add_relax(CLI::App& app) {
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
   add_dem_options(sub, args->relax.dem, 1e-3);
+  sub->add_option("--imax-contraction", args->relax.dem.inertia_max_contraction,
+                  "Bound on I while the cell contracts, if > 0 (0: --imax both ways). An "
+                  "unloading step whose network starts to fail needs the cell to contract: "
+                  "a D state unloaded at --imax 1e-5 collapses, with --imax-contraction 1e-4 "
+                  "it does not (docs/validation.md)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
 
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
