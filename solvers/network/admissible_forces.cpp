@@ -106,14 +106,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
       f = sign_ * x[target_];
       return true;
     }
-    f = 0.0;
-    for (Index k = 0; k < n; ++k) {
-      const int c = static_cast<int>(k) / per_;
-      if (k % per_ == 0)
-        f += wn_[c] * 0.6 * std::pow(std::abs(x[k]), 5.0 / 3.0);
-      else
-        f += 0.5 * wt_[c] * x[k] * x[k];
-    }
+    f = scaled_complementary_energy(x, n, per_, wn_, wt_);
     return true;
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
@@ -493,6 +486,21 @@ AdmissibleSolution AdmissibleForces::minimum_energy(const Eigen::VectorXd& wn,
   }
   return s;
 #endif
+}
+
+double scaled_complementary_energy(const double* x, Eigen::Index n, int per,
+                                   const Eigen::VectorXd& wn, const Eigen::VectorXd& wt) {
+  // Hertz: N = k h^{3/2} stores (2/5) N h = (3/5) k^{-2/3} N^{5/3}; a linear tangential
+  // spring K_T stores |T|^2 / (2 K_T) (min_energy_forces.hpp: the weights in <N> units).
+  double f = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Index c = k / per;
+    if (k % per == 0)
+      f += wn[c] * 0.6 * std::pow(std::abs(x[k]), 5.0 / 3.0);
+    else
+      f += 0.5 * wt[c] * x[k] * x[k];
+  }
+  return f;
 }
 
 }  // namespace granpack

@@ -89,4 +89,9 @@ class AdmissibleForces {
   std::unique_ptr<Impl> impl_;
 };
 
+// The objective of minimum_energy(): sum_c wn_c (3/5) |N_c|^{5/3} + wt_c |T_c|^2 / 2 of
+// the n values of x, per (1 or 3) a contact in column order (N_c, then T1_c, T2_c).
+double scaled_complementary_energy(const double* x, Eigen::Index n, int per,
+                                   const Eigen::VectorXd& wn, const Eigen::VectorXd& wt);
+
 }  // namespace granpack

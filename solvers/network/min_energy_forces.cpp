@@ -58,13 +58,7 @@ MinEnergyForces min_energy_forces(const Packing& p, const ContactForces& f,
   }
   // W* of a network x (in <N>), J.
   auto energy = [&](const Eigen::VectorXd& x) {
-    double w = 0.0;
-    for (int q = 0; q < nc; ++q) {
-      w += wn[q] * 0.6 * std::pow(std::abs(x[q * per]), 5.0 / 3.0);
-      if (per == 3)
-        w += 0.5 * wt[q] * (x[q * per + 1] * x[q * per + 1] + x[q * per + 2] * x[q * per + 2]);
-    }
-    return w * w_unit;
+    return scaled_complementary_energy(x.data(), x.size(), per, wn, wt) * w_unit;
   };
 
   AdmissibleSolveOptions so;
