@@ -133,17 +133,20 @@ TEST_CASE("cycle: options are validated") {
 
 TEST_CASE("cycle: the down branch's contraction bound applies to down levels only") {
   CycleOptions o;
+  CHECK(o.inertia_down_contraction == 1e-3);  // the default: the paper's compression bound
   o.inertia_up = 1e-3;
   o.inertia_down = 1e-5;
-  o.inertia_down_contraction = 1e-3;
+  o.inertia_down_contraction = 2e-3;
   const RelaxOptions up = level_relax_options(o, {1, Branch::Up, 1e5});
   const RelaxOptions down = level_relax_options(o, {3, Branch::Down, 1e4});
   CHECK(up.dem.inertia_max == 1e-3);
   CHECK(up.dem.inertia_max_contraction == 0.0);  // inertia_up both ways
   CHECK(down.dem.inertia_max == 1e-5);
-  CHECK(down.dem.inertia_max_contraction == 1e-3);
-  CHECK(cycle_parameters(o, 1e3, "0")["imax_down_contraction"] == 1e-3);
-  CHECK(cycle_parameters(CycleOptions{}, 1e3, "0")["imax_down_contraction"] == 0.0);
+  CHECK(down.dem.inertia_max_contraction == 2e-3);
+  CHECK(cycle_parameters(o, 1e3, "0")["imax_down_contraction"] == 2e-3);
+  o.inertia_down_contraction = 0.0;  // both ways, as before 2026-12-21
+  CHECK(level_relax_options(o, {3, Branch::Down, 1e4}).dem.inertia_max_contraction == 0.0);
+  CHECK(cycle_parameters(o, 1e3, "0")["imax_down_contraction"] == 0.0);
 }
 
 TEST_CASE("cycle: table columns are exactly the documented ones") {
@@ -363,15 +366,19 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
     std::ofstream(full / "summary.json") << old.dump(2);
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
-  {  // from before the down branch's contraction bound (2026-12-21): 0, both ways
-    nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
+  {  // from before the down branch's contraction bound (2026-12-21), which bounded both
+     // ways: refused with today's default, the message naming it; resumed with 0
+    const std::string kept = slurp(full / "summary.json");
+    nlohmann::json old = nlohmann::json::parse(kept);
     old["parameters"].erase("imax_down_contraction");
     std::ofstream(full / "summary.json") << old.dump(2);
+    CHECK_THROWS_WITH_AS(run_cycle(ro), doctest::Contains("imax_down_contraction"), InputError);
+    CycleRunOptions both_ways = ro;
+    both_ways.cycle.inertia_down_contraction = 0.0;
+    CHECK(run_cycle(both_ways).levels_resumed == 5);
+    std::ofstream(full / "summary.json") << kept;
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
-  CycleRunOptions contraction = ro;  // but a run with one is another cycle
-  contraction.cycle.inertia_down_contraction = 1e-3;
-  CHECK_THROWS_AS(run_cycle(contraction), InputError);
 
   // Other parameters: refused, the directory is untouched.
   CycleRunOptions other = ro;

@@ -263,6 +263,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     nlohmann::json added = quasistatic_parameters({}, {}, {});
     added["carry_switch_tol"] = true;
     added["imax_down_contraction"] = 0.0;  // before 2026-12-21: inertia_down both ways
+    // (such a directory resumes with --imax-down-contraction 0, and the message says so)
     // Before it was a parameter, Newton bounded rotations as translations (1x): a
     // frictional auto or newton directory from then resumes only with
     // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for

@@ -48,11 +48,14 @@ struct CycleOptions {
   // 1e-4 (1e-5 down for D).
   double inertia_up = 1e-3;
   double inertia_down = 1e-4;
-  // The down branch's bound on contraction alone, if > 0 (0: inertia_down both ways, the
-  // default). With inertia_down = 1e-5 on both ways every D sample (n = 1000) collapsed on
-  // unloading; the same state unloaded with contraction bounded at 1e-4 did not
-  // (docs/validation.md, "The unloading bound"): the paper bounds the expansion.
-  double inertia_down_contraction = 0.0;
+  // The down branch's bound on the cell's contraction alone, if > 0 (0: inertia_down both
+  // ways, as before 2026-12-21). Default: the paper's compression bound, 1e-3. Unloading
+  // expands the cell; when the network starts to fail (sliding, the stress below P) the
+  // cell must contract to hold it. With inertia_down = 1e-5 both ways every D sample
+  // (n = 1000) collapsed on unloading, with the contraction at 1e-3 none did; at 1e-4
+  // (A, C) the contraction never reaches the bound (the same bits either way;
+  // docs/validation.md, "The unloading bound"). The paper warns against the expansion.
+  double inertia_down_contraction = 1e-3;
   // Friction coefficient of every level, level 0 included. Paper: 0.3; 0 gives the A0
   // series.
   double friction = 0.3;

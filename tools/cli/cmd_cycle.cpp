@@ -47,10 +47,11 @@ Command add_cycle(CLI::App& app) {
                   "Bound on I on the way down (paper: 1e-4; 1e-5 for D)")
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
   sub->add_option("--imax-down-contraction", c.inertia_down_contraction,
-                  "On the way down, the bound on I while the cell contracts, if > 0 (0: "
-                  "--imax-down both ways). An unloading network that starts to fail needs "
-                  "the cell to contract: D at --imax-down 1e-5 collapses unless this is "
-                  "looser (docs/validation.md)")
+                  "On the way down, the bound on I while the cell contracts, if > 0 "
+                  "(default: the paper's compression bound; 0: --imax-down both ways, as "
+                  "before 2026-12-21, with which a directory of then resumes). Unloading "
+                  "expands the cell; a network that starts to fail needs it to contract: D "
+                  "at --imax-down 1e-5 both ways collapses (docs/validation.md)")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--mu", c.friction,
                   "Friction coefficient of every level, level 0 included (paper: 0.3; 0 for "
