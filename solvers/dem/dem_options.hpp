@@ -35,7 +35,8 @@ struct DemOptions {
   // The bound on contraction alone (eps_dot < 0), if > 0; 0: inertia_max both ways.
   // An unloading step expands the cell; when its network starts to fail (sliding, the
   // stress falling below P) the cell must contract to catch it, and a bound of 1e-5 on
-  // that contraction lets a D network collapse (docs/validation.md). For comparison.
+  // that contraction lets a D network collapse (docs/validation.md). A cycle's down
+  // levels set it (CycleOptions::inertia_down_contraction, 1e-3).
   double inertia_max_contraction = 0.0;
   // Step budget; the run stops (status NoConvergence) after this many steps.
   long max_steps = 20'000'000;

@@ -56,9 +56,6 @@ const std::vector<std::size_t>& table_widths() {
       cycle_columns().size()};
   return widths;
 }
-}  // namespace
-
-namespace {
 
 std::string fmt(double v) {
   char buf[40];
