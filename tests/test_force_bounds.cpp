@@ -136,3 +136,42 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
   CHECK_THROWS_WITH_AS(contact_force_bounds(p, f, {outside}, strict),
                        doctest::Contains("not a backbone contact"), InputError);
 }
+
+TEST_CASE("force bounds: an interrupt stops them where they are, the finished bounds kept") {
+  const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const ContactForces f = compute_static_forces(p);
+  const Backbone bb = find_backbone(p, f);
+  std::vector<int> some;
+  for (std::size_t c = 0; c < f.size() && some.size() < 3; ++c)
+    if (bb.contact_active[c]) some.push_back(static_cast<int>(c));
+  // Stopped during the first solve: nothing bounded.
+  int polls = 0;
+  ForceBoundsOptions o;
+  o.interrupted = [&polls] { return ++polls > 3; };
+  const ForceBounds none = contact_force_bounds(p, f, some, o);
+  CHECK(none.interrupted);
+  CHECK(none.bounds.empty());
+  CHECK(polls == 4);  // Ipopt asked once more and stopped at once
+  // Stopped once the first contact is done (its log line): that bound kept and the same
+  // as an uninterrupted run's, the other two not reported.
+  bool first_done = false;
+  std::vector<std::string> lines;
+  o.interrupted = [&first_done] { return first_done; };
+  o.log = [&](const std::string& line) {
+    lines.push_back(line);
+    if (line.rfind("force bounds: contact", 0) == 0) first_done = true;
+  };
+  const ForceBounds one = contact_force_bounds(p, f, some, o);
+  CHECK(one.interrupted);
+  REQUIRE(one.bounds.size() == 1);
+  const ForceBounds full = contact_force_bounds(p, f, {some[0]});
+  CHECK(!full.interrupted);
+  CHECK(one.bounds[0].lower == full.bounds[0].lower);
+  CHECK(one.bounds[0].upper == full.bounds[0].upper);
+  CHECK(one.bounds[0].solved == full.bounds[0].solved);
+  // The log: a line per Ipopt attempt, then the contact's, then the interrupted attempt.
+  REQUIRE(lines.size() >= 4);
+  CHECK(lines[0].find("min of column") != std::string::npos);
+  CHECK(lines[lines.size() - 2].find("(1 of 3)") != std::string::npos);
+  CHECK(lines.back().find("(interrupted)") != std::string::npos);
+}

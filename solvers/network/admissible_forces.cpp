@@ -2,7 +2,9 @@
 
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -66,6 +68,13 @@ class AdmissibleNlp : public Ipopt::TNLP {
     wn_ = wn;
     wt_ = wt;
     reset();
+  }
+  // Checked at every iteration: true stops the solve (USER_REQUESTED_STOP).
+  void set_interrupt(std::function<bool()> interrupted) { interrupted_ = std::move(interrupted); }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !(interrupted_ && interrupted_());
   }
   const Eigen::VectorXd& x() const { return x_; }
   const Eigen::VectorXd& equality_multipliers() const { return lambda_; }
@@ -229,6 +238,7 @@ class AdmissibleNlp : public Ipopt::TNLP {
   int target_ = 0;
   double sign_ = 1.0;
   Eigen::VectorXd wn_, wt_, x_, lambda_;
+  std::function<bool()> interrupted_;
   bool ok_ = false;
   int iterations_ = 0;
 };
@@ -273,8 +283,10 @@ struct AdmissibleForces::Impl {
     app->Options()->SetNumericValue("bound_relax_factor", hyperbolic ? 0.0 : 1e-8);
     app->Options()->SetNumericValue("slack_move", hyperbolic ? 0.0 : 1.81898940354586e-12);
     nlp->set_hyperbolic(hyperbolic);
+    nlp->set_interrupt(o.interrupted);
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     AdmissibleSolution s;
+    s.interrupted = st == Ipopt::User_Requested_Stop;
     s.x = nlp->x();
     s.iterations = nlp->iterations();
     s.solved =
@@ -445,10 +457,34 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
       {false, false}, {true, true}, {false, true}, {true, false}};
   for (const auto& [hyperbolic, monotone] : forms) {
     if (m.per == 1 && hyperbolic) continue;  // no cone: one linear program
+    const auto t0 = std::chrono::steady_clock::now();
     AdmissibleSolution s = m.solve(o, hyperbolic, monotone);
     best.iterations += s.iterations;
     ++best.attempts;
-    best.dual_bound = std::max(best.dual_bound, certificate());
+    const double cert = certificate();
+    best.dual_bound = std::max(best.dual_bound, cert);
+    if (o.log) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "  %s of column %d, cone %s, barrier %s: %d iterations%s, value %.9g, "
+                    "certificate %.9g, violation %.2e <N>, %.1f s",
+                    sign > 0 ? "min" : "max", column,
+                    m.per == 1   ? "none"
+                    : hyperbolic ? "hyperbolic"
+                                 : "squared",
+                    monotone ? "monotone" : "adaptive", s.iterations,
+                    s.interrupted ? " (interrupted)"
+                    : s.solved    ? ""
+                                  : " (not converged)",
+                    s.x[column], sign * cert, s.violation,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      o.log(line);
+    }
+    if (s.interrupted) {
+      best.interrupted = true;
+      if (best.x.size() == 0) best.x = s.x, best.violation = s.violation;
+      break;
+    }
     const double value = sign * s.x[column];
     const bool admissible = s.violation <= feasible;
     const bool best_admissible = best.x.size() > 0 && best.violation <= feasible;
@@ -461,6 +497,7 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
     best.solved = best.violation <= feasible && best_value - best.dual_bound <= meet;
     if (best.solved || m.per == 1) break;
   }
+  if (best.interrupted) best.solved = false;
   return best;
 #endif
 }
@@ -478,11 +515,13 @@ AdmissibleSolution AdmissibleForces::minimum_energy(const Eigen::VectorXd& wn,
   // The squared cone, then, if Ipopt failed or left the set, the hyperbolic one.
   AdmissibleSolution s = impl_->solve(o, false, false);
   s.attempts = 1;
-  if (impl_->per == 3 && !(s.solved && s.violation <= 1e-6)) {
+  if (s.interrupted) s.solved = false;
+  if (impl_->per == 3 && !s.interrupted && !(s.solved && s.violation <= 1e-6)) {
     AdmissibleSolution h = impl_->solve(o, true, true);
     h.iterations += s.iterations;
     h.attempts = 2;
-    if (h.solved && h.violation <= 1e-6) return h;
+    if (h.interrupted) h.solved = false;
+    if (h.interrupted || (h.solved && h.violation <= 1e-6)) return h;
   }
   return s;
 #endif

@@ -21,6 +21,7 @@
 // needs independent rows. The cone is mu^2 N - |T|^2 / N >= 0 with N >= 0 (concave, a
 // gradient at the apex; admissible_forces.cpp says why not the squared form).
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -36,6 +37,11 @@ namespace granpack {
 struct AdmissibleSolveOptions {
   double tolerance = 1e-8;   // Ipopt's tol (its scaled error measure). Range (0, 1e-2].
   int max_iterations = 500;  // per solve. Range [1, 1e5].
+  // Checked at every Ipopt iteration: true stops the solve (AdmissibleSolution::interrupted).
+  std::function<bool()> interrupted;
+  // extremum(): one line per attempt (the cone's form, iterations, value, certificate,
+  // violation, seconds); empty: none.
+  std::function<void(const std::string&)> log;
 };
 
 struct AdmissibleSolution {
@@ -43,9 +49,10 @@ struct AdmissibleSolution {
   // extremum(): x is admissible (violation <= 1e-7 <N>) and meets dual_bound to 1e-5 <N>.
   // minimum_energy(): Ipopt converged.
   bool solved = false;
-  double violation = 0.0;  // of x: equality rows, N >= 0, |T| <= mu N, in <N>
-  int iterations = 0;      // Ipopt's, over the attempts
-  int attempts = 0;        // Ipopt solves (the cone's forms tried in turn)
+  double violation = 0.0;    // of x: equality rows, N >= 0, |T| <= mu N, in <N>
+  int iterations = 0;        // Ipopt's, over the attempts
+  int attempts = 0;          // Ipopt solves (the cone's forms tried in turn)
+  bool interrupted = false;  // stopped by AdmissibleSolveOptions::interrupted
   // extremum(): a certified lower bound of the minimised objective sign x[column] (weak
   // duality from Ipopt's multipliers, admissible_forces.cpp), the best over the attempts:
   // valid whether or not Ipopt converged, within [0, 3 / w] of the trivial bound. NaN for

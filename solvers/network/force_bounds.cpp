@@ -1,6 +1,7 @@
 #include "network/force_bounds.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   AdmissibleSolveOptions so;
   so.tolerance = o.tolerance;
   so.max_iterations = o.max_iterations;
+  so.interrupted = o.interrupted;
+  so.log = o.log;
   for (int c : contacts) {
     ContactForceBound cb;
     cb.contact = c;
@@ -40,13 +43,29 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
     bool solved = true;
     for (double sign : {1.0, -1.0}) {
       const AdmissibleSolution s = set.extremum(column[c], sign, so);
+      if (s.interrupted) {
+        out.interrupted = true;
+        break;
+      }
       solved = solved && s.solved;
       (sign > 0 ? cb.lower : cb.upper) = s.x[column[c]] * out.mean_force;
       // The dual bound is of min sign N: a lower bound of min N, minus an upper one of max N.
       (sign > 0 ? cb.lower_certified : cb.upper_certified) = sign * s.dual_bound * out.mean_force;
     }
+    if (out.interrupted) break;  // this contact unfinished: not reported
     cb.solved = solved;
     out.bounds.push_back(cb);
+    if (o.log) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "force bounds: contact %d (%zu of %zu): N / <N> in [%.6f, %.6f], certified "
+                    "[%.6f, %.6f]%s, %.1f s so far",
+                    c, out.bounds.size(), contacts.size(), cb.lower / out.mean_force,
+                    cb.upper / out.mean_force, cb.lower_certified / out.mean_force,
+                    cb.upper_certified / out.mean_force, solved ? "" : " (not closed)",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      o.log(line);
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

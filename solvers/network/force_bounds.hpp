@@ -12,6 +12,8 @@
 // upper_certified] (`lower`, `upper`: the best admissible network Ipopt found, to 1e-7 <N>).
 // Until the two sides meet (to 1e-5 <N>) the cone's forms are tried in turn
 // (admissible_forces.cpp): on D n = 150, 47 of 48 bounds closed to 1e-6, the last to 2e-6.
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "analysis/backbone.hpp"
@@ -24,6 +26,12 @@ struct ForceBoundsOptions {
   BackboneOptions backbone;
   double tolerance = 1e-8;   // Ipopt's tol (its scaled error measure). Range (0, 1e-2].
   int max_iterations = 500;  // per solve. Range [1, 1e5].
+  // Checked at every Ipopt iteration: true stops the bounds where they are
+  // (ForceBounds::interrupted; the bounds finished before are kept).
+  std::function<bool()> interrupted;
+  // One line per contact bounded, and one per Ipopt attempt (admissible_forces.hpp);
+  // empty: none.
+  std::function<void(const std::string&)> log;
   void validate() const;
 };
 
@@ -42,6 +50,7 @@ struct ForceBounds {
   double mean_force = 0.0;  // <N> over the backbone contacts, N
   double pressure = 0.0;    // P imposed, Pa: (1/(3 Omega)) sum N |r| over the backbone
   double seconds = 0.0;
+  bool interrupted = false;  // stopped by ForceBoundsOptions::interrupted: fewer bounds
 };
 
 // Bounds of N for the given rows of `forces` (each must be a backbone contact). P is the

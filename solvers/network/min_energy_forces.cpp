@@ -64,8 +64,10 @@ MinEnergyForces min_energy_forces(const Packing& p, const ContactForces& f,
   AdmissibleSolveOptions so;
   so.tolerance = o.tolerance;
   so.max_iterations = o.max_iterations;
+  so.interrupted = o.interrupted;
   const AdmissibleSolution s = set.minimum_energy(wn, wt, so);
   out.solved = s.solved;
+  out.interrupted = s.interrupted;
   out.iterations = s.iterations;
   out.equality_residual = set.equality_residual(s.x);
   out.energy = energy(s.x);

@@ -27,6 +27,7 @@
 // Objective in units of <N>^{5/3} k_ref^{-2/3} (k_ref of the first backbone contact), forces
 // in <N>: weights (k_ref/k_c)^{2/3} on the normal terms and <N>^2 / (K_T,c W_unit) on the
 // tangential ones, all O(1) for equal spheres.
+#include <functional>
 #include <vector>
 
 #include "analysis/backbone.hpp"
@@ -41,6 +42,8 @@ struct MinEnergyForcesOptions {
   double tolerance = 1e-10;         // Ipopt's tol. Range (0, 1e-2].
   int max_iterations = 1000;        // Range [1, 1e5].
   double sliding_tolerance = 1e-6;  // |T| >= (1 - this) mu N counts as sliding. Range [0, 1).
+  // Checked at every Ipopt iteration: true stops the solve (MinEnergyForces::interrupted).
+  std::function<bool()> interrupted;
   void validate() const;
 };
 
@@ -61,6 +64,7 @@ struct MinEnergyForces {
   int actual_sliding = 0;                   // the state's contacts at the limit
   double equality_residual = 0.0;           // of the network, in <N> (and relative to P)
   bool solved = false;                      // Ipopt converged
+  bool interrupted = false;                 // stopped by the options' interrupted
   int iterations = 0;
   double seconds = 0.0;
 };

@@ -16,6 +16,7 @@
 #include "network/force_bounds.hpp"
 #include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
+#include "progress.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -27,7 +28,7 @@ struct AnalyzeArgs {
   bool json = false;
   bool rigidity = false;
   int force_bounds = 0;
-  bool min_energy = false;
+  bool min_energy = false, quiet = false, bounds_log = false;
   std::string min_energy_file;
   AnalysisOptions analysis;
   std::string pf_file, gr_file, zh_file, pushed_file;
@@ -70,6 +71,10 @@ Command add_analyze(CLI::App& app) {
   sub->add_option("--tol-energy", args->analysis.criteria.tol_energy, "eps_E of the test")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--json", args->json, "Print the result as JSON");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr (--force-bounds: one a contact)");
+  sub->add_flag("--bounds-log", args->bounds_log,
+                "--force-bounds: also a line on stderr per Ipopt attempt (the cone's form, "
+                "iterations, value, certificate, violation, seconds)");
   sub->add_flag("--rigidity", args->rigidity,
                 "Also the backbone's degree of force indeterminacy h and its mechanisms k, "
                 "from the rank of its equilibrium matrix (SuiteSparseQR; with friction, also "
@@ -185,6 +190,12 @@ Command add_analyze(CLI::App& app) {
       for (std::size_t q = 0; q < k; ++q) pick.push_back(rows[q * rows.size() / k]);
       ForceBoundsOptions o;
       o.backbone = args->analysis.backbone;
+      o.interrupted = interrupted;
+      const bool attempts = args->bounds_log;
+      if (!args->quiet || attempts)
+        o.log = [attempts](const std::string& line) {
+          if (attempts || line.rfind("force bounds:", 0) == 0) std::fprintf(stderr, "%s\n", line.c_str());
+        };
       fb = contact_force_bounds(p, forces, pick, o);
     }
     MinEnergyForces me;
@@ -192,7 +203,9 @@ Command add_analyze(CLI::App& app) {
     if (min_energy) {
       MinEnergyForcesOptions o;
       o.backbone = args->analysis.backbone;
-      me = min_energy_forces(p, forces, o);
+      o.interrupted = interrupted;
+      if (!interrupted()) me = min_energy_forces(p, forces, o);
+      else me.interrupted = true;
       if (!args->min_energy_file.empty()) {
         std::ofstream out = open_csv(args->min_energy_file);
         out << "contact,i,j,N,N_min_energy,T,T_min_energy\n";
@@ -241,7 +254,8 @@ Command add_analyze(CLI::App& app) {
                           {"N_max", b.upper}, {"N_min_certified", b.lower_certified},
                           {"N_max_certified", b.upper_certified}, {"solved", b.solved}});
         j["force_bounds"] = {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
-                             {"seconds", fb.seconds}, {"contacts", list}};
+                             {"seconds", fb.seconds}, {"interrupted", fb.interrupted},
+                             {"contacts", list}};
       }
       if (min_energy)
         j["min_energy"] = {{"energy", me.energy},
@@ -257,6 +271,7 @@ Command add_analyze(CLI::App& app) {
                            {"contacts", me.contact.size()},
                            {"equality_residual", me.equality_residual},
                            {"solved", me.solved},
+                           {"interrupted", me.interrupted},
                            {"iterations", me.iterations},
                            {"seconds", me.seconds}};
       std::cout << j.dump(2) << std::endl;
@@ -293,6 +308,8 @@ Command add_analyze(CLI::App& app) {
                       b.contact, forces.i[b.contact], forces.j[b.contact], b.actual / m,
                       b.lower / m, b.upper / m, b.lower_certified / m, b.upper_certified / m,
                       b.solved ? "" : "  (not closed: no admissible network reached the certified bound)");
+        if (fb.interrupted)
+          std::printf("  interrupted: %zu of %d contacts bounded\n", fb.bounds.size(), args->force_bounds);
       }
       if (min_energy)
         std::printf("minimum-energy forces (%zu contacts, %d iterations, %.1f s%s): W* = %.6g J "
@@ -304,6 +321,7 @@ Command add_analyze(CLI::App& app) {
                     me.max_abs_difference, me.mean_tangential_difference, me.sliding,
                     me.actual_sliding);
     }
+    if (fb.interrupted || me.interrupted || interrupted()) return kExitInterrupted;
     return kExitOk;
   };
 }
