@@ -25,6 +25,19 @@ Packing simple_cubic(int m, double friction) {
   return test::simple_cubic_lattice(m, kDiameter, 0.999 * kDiameter, friction);
 }
 
+// The D packing of tests/data (n = 150, 10 kPa) and its first k backbone contacts.
+Packing d_packing() {
+  return read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+}
+std::vector<int> first_backbone_contacts(const Packing& p, const ContactForces& f,
+                                         std::size_t k) {
+  const Backbone bb = find_backbone(p, f);
+  std::vector<int> some;
+  for (std::size_t c = 0; c < f.size() && some.size() < k; ++c)
+    if (bb.contact_active[c]) some.push_back(static_cast<int>(c));
+  return some;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -74,12 +87,9 @@ TEST_CASE("force bounds: the certificates hold when Ipopt is stopped early") {
 }
 
 TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
-  const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const Packing p = d_packing();
   const ContactForces f = compute_static_forces(p);
-  const Backbone bb = find_backbone(p, f);
-  std::vector<int> some;
-  for (std::size_t c = 0; c < f.size() && some.size() < 2; ++c)
-    if (bb.contact_active[c]) some.push_back(static_cast<int>(c));
+  const std::vector<int> some = first_backbone_contacts(p, f, 2);
   const ForceBounds b = contact_force_bounds(p, f, some);
   for (const ContactForceBound& c : b.bounds) {
     CAPTURE(c.contact);
@@ -138,12 +148,9 @@ TEST_CASE("force bounds: a D packing's own forces lie within their bounds") {
 }
 
 TEST_CASE("force bounds: an interrupt stops them where they are, the finished bounds kept") {
-  const Packing p = read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
+  const Packing p = d_packing();
   const ContactForces f = compute_static_forces(p);
-  const Backbone bb = find_backbone(p, f);
-  std::vector<int> some;
-  for (std::size_t c = 0; c < f.size() && some.size() < 3; ++c)
-    if (bb.contact_active[c]) some.push_back(static_cast<int>(c));
+  const std::vector<int> some = first_backbone_contacts(p, f, 3);
   // Stopped during the first solve: nothing bounded.
   int polls = 0;
   ForceBoundsOptions o;
