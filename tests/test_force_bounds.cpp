@@ -29,8 +29,7 @@ Packing simple_cubic(int m, double friction) {
 Packing d_packing() {
   return read_state(std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps");
 }
-std::vector<int> first_backbone_contacts(const Packing& p, const ContactForces& f,
-                                         std::size_t k) {
+std::vector<int> first_backbone_contacts(const Packing& p, const ContactForces& f, std::size_t k) {
   const Backbone bb = find_backbone(p, f);
   std::vector<int> some;
   for (std::size_t c = 0; c < f.size() && some.size() < k; ++c)
