@@ -11,7 +11,8 @@
 // Ipopt did, so the min lies in [lower_certified, lower] and the max in [upper,
 // upper_certified] (`lower`, `upper`: the best admissible network Ipopt found, to 1e-7 <N>).
 // Until the two sides meet (to 1e-5 <N>) the cone's forms are tried in turn
-// (admissible_forces.cpp): on D n = 150, 47 of 48 bounds closed to 1e-6, the last to 2e-6.
+// (admissible_forces.cpp): on D n = 150, 24 contacts, all 48 bounds close (2026-12-21); a
+// few contacts stay open (docs/analysis.md), reported as such.
 #include <functional>
 #include <string>
 #include <vector>
