@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <utility>
@@ -272,8 +274,17 @@ struct AdmissibleForces::Impl {
       app->Options()->SetIntegerValue("print_level", 0);
       app->Options()->SetStringValue("sb", "yes");
       app->Options()->SetStringValue("mu_strategy", "adaptive");
-      if (app->Initialize() != Ipopt::Solve_Succeeded)
-        throw InputError(who + ": Ipopt could not be initialised");
+      // Ipopt reads no options file (it would read ./ipopt.opt, so a stray file in the
+      // working directory would change the results) unless GRANPACK_IPOPT_OPTIONS names
+      // one, for experiments (docs/analysis.md); the options set per solve below win.
+      const char* file = std::getenv("GRANPACK_IPOPT_OPTIONS");
+      if (file != nullptr && *file != '\0' && !std::ifstream(file))
+        throw InputError(who + ": GRANPACK_IPOPT_OPTIONS names " + file + ", which cannot be read");
+      if (app->Initialize(std::string(file != nullptr ? file : "")) != Ipopt::Solve_Succeeded)
+        throw InputError(who + ": Ipopt could not be initialised" +
+                         (file != nullptr && *file != '\0'
+                              ? std::string(" (options file ") + file + ")"
+                              : std::string()));
     }
     app->Options()->SetNumericValue("tol", o.tolerance);
     app->Options()->SetIntegerValue("max_iter", o.max_iterations);
