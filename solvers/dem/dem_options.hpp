@@ -96,8 +96,8 @@ struct DemSummary {
   double wall_seconds = 0.0;
   // Least mean static stress (tr sigma / 3 of eq. 5 without the viscous forces: elastic
   // contact forces and the grains' kinetic term) over the run's checks, the start
-  // included, relative to the target P. A rigid network stays of order
-  // 1 (a sqrt(10) loading step starts at 0.32); far below (D unloading at I <= 1e-5: 1e-4)
+  // included, relative to the target P. A rigid network stays of order 1 (a sqrt(10)
+  // loading step starts at 0.32); far below (D unloading at I <= 1e-5 both ways: 1e-4)
   // the network lost its rigidity on the way and jammed again (docs/cycle.md, collapses).
   double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();
   EquilibriumReport residual;  // of the final state, from the solver's own total forces

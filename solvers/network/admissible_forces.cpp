@@ -300,8 +300,8 @@ struct AdmissibleForces::Impl {
     s.interrupted = st == Ipopt::User_Requested_Stop;
     s.x = nlp->x();
     s.iterations = nlp->iterations();
-    s.solved =
-        nlp->ok() && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+    s.solved = !s.interrupted && nlp->ok() &&
+               (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
     s.violation = violation(s.x);
     return s;
   }
@@ -491,9 +491,12 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       o.log(line);
     }
-    if (s.interrupted) {
+    if (s.interrupted) {  // best.solved stays false: the loop ends at the first closed bracket
       best.interrupted = true;
-      if (best.x.size() == 0) best.x = s.x, best.violation = s.violation;
+      if (best.x.size() == 0) {
+        best.x = s.x;
+        best.violation = s.violation;
+      }
       break;
     }
     const double value = sign * s.x[column];
@@ -508,7 +511,6 @@ AdmissibleSolution AdmissibleForces::extremum(int column, double sign,
     best.solved = best.violation <= feasible && best_value - best.dual_bound <= meet;
     if (best.solved || m.per == 1) break;
   }
-  if (best.interrupted) best.solved = false;
   return best;
 #endif
 }
@@ -526,12 +528,10 @@ AdmissibleSolution AdmissibleForces::minimum_energy(const Eigen::VectorXd& wn,
   // The squared cone, then, if Ipopt failed or left the set, the hyperbolic one.
   AdmissibleSolution s = impl_->solve(o, false, false);
   s.attempts = 1;
-  if (s.interrupted) s.solved = false;
   if (impl_->per == 3 && !s.interrupted && !(s.solved && s.violation <= 1e-6)) {
     AdmissibleSolution h = impl_->solve(o, true, true);
     h.iterations += s.iterations;
     h.attempts = 2;
-    if (h.interrupted) h.solved = false;
     if (h.interrupted || (h.solved && h.violation <= 1e-6)) return h;
   }
   return s;

@@ -39,9 +39,9 @@ std::string format_cycle_row(const CycleRow& row);
 
 // A level whose min_stress_ratio (the least mean static stress of its DEM stages over
 // P) falls below this collapsed: its network lost rigidity on the way and jammed again
-// (D, n = 1000, unloading at I <= 1e-5: 1e-4). A sqrt(10) loading step starts at 0.32 and
-// an unloading one overshoots P a little (0.93, tests/test_dem.cpp), so a rigid network
-// stays far above.
+// (D, n = 1000, unloading at I <= 1e-5 both ways: 1e-4). A sqrt(10) loading step starts
+// at 0.32 and an unloading one falls to 0.65-1.0 P (D n = 1000, I_down 1e-5), so a rigid
+// network stays far above.
 constexpr double kCollapseStressRatio = 1e-2;
 
 struct CycleRunOptions {

@@ -4,13 +4,7 @@
 # open) carries no stress until the grains jam again: min_stress_ratio 0, listed in
 # summary.json "collapses", said on stderr and in the last line; the levels after it (a
 # rigid network's sqrt(10) steps) are not. aggregate counts the collapsed samples.
-set -euo pipefail
-gp=$1
-here=$(cd "$(dirname "$0")" && pwd)
-in="$here/../data/D-n150-seed4-10kPa.gps"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/d150_fixture.bash" "$1"
 
 "$gp" relax "$in" -p 1e4 --dilate 0.005 --max-steps 0 -o "$tmp/open.gps" --quiet > /dev/null || [ $? -eq 3 ]
 mkdir -p "$tmp/ens"

@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # CLI: Ipopt reads no ./ipopt.opt (a stray options file must not change the force bounds)
 # unless GRANPACK_IPOPT_OPTIONS names one; a file it cannot read is an error that says so.
-set -euo pipefail
-gp=$1
-here=$(cd "$(dirname "$0")" && pwd)
-in="$here/../data/D-n150-seed4-10kPa.gps"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/d150_fixture.bash" "$1"
 cd "$tmp"
 printf "output_file ipopt.out\nfile_print_level 3\n" > ipopt.opt
 

@@ -2,13 +2,7 @@
 # CLI: relax --dilate opens every contact of a state (cell lengths and positions times
 # 1 + d: Phi / (1 + d)^3 exactly, z = 0) and the bounded contraction jams it again;
 # --checkpoint-seconds rewrites OUT during the DEM run, and relax OUT goes on from it.
-set -euo pipefail
-gp=$1
-here=$(cd "$(dirname "$0")" && pwd)
-in="$here/../data/D-n150-seed4-10kPa.gps"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/d150_fixture.bash" "$1"
 
 "$gp" analyze "$in" --json > "$tmp/in.json"
 # No step: the dilated state as written.
