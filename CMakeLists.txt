@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)  # spherical harmonics (analysis/bond_order)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # No contraction of a*b+c into fma: the error-free sums of lib/model/fine_position.hpp
@@ -26,7 +27,7 @@ add_compile_options(-ffp-contract=off)
 file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/*.cpp)
 add_library(granpack STATIC ${GRANPACK_LIB_SOURCES})
 target_include_directories(granpack PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(granpack PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(granpack PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::GSL)
 
 file(GLOB_RECURSE GRANPACK_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/solvers/*.cpp)
 add_library(granpack_solvers STATIC ${GRANPACK_SOLVER_SOURCES})

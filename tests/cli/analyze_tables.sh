@@ -95,4 +95,26 @@ for r in rows:
 diff = sum(abs(float(r["N_min_energy"]) - float(r["N"])) for r in rows) / len(rows) / mean
 assert abs(diff - m["mean_abs_difference"]) < 1e-6, (diff, m)
 PY
+# --bond-order-csv: a random packing (Q6 far below FCC's 0.5745, few crystal-like grains);
+# the per-grain table agrees with the summary.
+"$gp" analyze "$tmp/d.gps" --bond-order-csv "$tmp/bo.csv" --json > "$tmp/bo.json"
+"$gp" analyze "$tmp/d.gps" --bond-order | grep -q "^bond order (bonds < 1.3 a, .* Q6 = "
+python3 - "$tmp" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(f"{d}/bo.json"))
+b = j["bond_order"]
+assert b["r_cut"] == 1.3 and b["Q6"] < 0.1 and b["crystal_fraction"] < 0.05, b
+rows = list(csv.DictReader(open(f"{d}/bo.csv")))
+assert list(rows[0]) == ["grain", "q4", "q6", "neighbors", "connections", "crystal"], rows[0]
+assert len(rows) == j["n"]
+assert sum(int(r["neighbors"]) for r in rows) == 2 * b["bonds"], b
+assert sum(int(r["crystal"]) for r in rows) == b["crystal_like"], b
+q6 = [float(r["q6"]) for r in rows if int(r["neighbors"]) > 0]
+assert abs(sum(q6) / len(q6) - b["mean_q6"]) < 1e-6, b
+PY
+if out=$("$gp" analyze "$tmp/d.gps" --bond-order --bond-rcut 5 2>&1); then
+  echo "a cutoff beyond 3 a must be refused"; exit 1
+fi
+grep -q "^--bond-rcut: Value 5 not in range" <<< "$out" || { echo "the refusal must name the option: $out"; exit 1; }
 echo "analyze_tables: ok"

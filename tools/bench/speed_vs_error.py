@@ -22,7 +22,7 @@ import tempfile
 import time
 
 
-def run(granpack, state, pressure, solver, tol, mu, budget, extra):
+def run(granpack, state, pressure, solver, tol, mu, budget, dem_max_steps, extra):
     out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
     cmd = [granpack, "relax", state, "-p", str(pressure), "-o", out, "--json", "-q",
            "--solver", solver]
@@ -34,6 +34,8 @@ def run(granpack, state, pressure, solver, tol, mu, budget, extra):
         cmd += ["--newton-tol", str(tol), "--tol-force", str(max(tol, 1e-4))]
     if solver in ("fire", "lbfgs") and budget:
         cmd += ["--max-seconds", str(budget)]
+    if solver == "dem" and dem_max_steps:
+        cmd += ["--max-steps", str(dem_max_steps)]
     cmd += extra
     t0 = time.time()
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -81,6 +83,9 @@ def main():
     ap.add_argument("--tols", default="1e-2,1e-4,1e-6,1e-8,1e-10")
     ap.add_argument("--budget", type=float, default=600.0,
                     help="wall-time budget of fire/lbfgs runs, s")
+    ap.add_argument("--dem-max-steps", type=int, default=0,
+                    help="step budget of dem runs (0: relax's default); a run out of "
+                         "budget is plotted where it stopped")
     ap.add_argument("--from-csv", default=None,
                     help="only redraw the figure from an existing CSV of this script")
     a = ap.parse_args()
@@ -97,7 +102,7 @@ def main():
     for solver in a.solvers.split(","):
         tols = a.dem_tols if solver == "dem" else a.tols
         for tol in [float(t) for t in tols.split(",")]:
-            r = run(a.granpack, a.state, a.pressure, solver, tol, a.mu, a.budget, [])
+            r = run(a.granpack, a.state, a.pressure, solver, tol, a.mu, a.budget, a.dem_max_steps, [])
             r.update(ctx)
             r["case"] = a.label
             rows.append(r)

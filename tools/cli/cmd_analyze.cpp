@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "analysis/bond_order.hpp"
 #include "analysis/elastic_energy.hpp"
 #include "analysis/force_distribution.hpp"
 #include "analysis/gap_coordination.hpp"
@@ -28,15 +29,16 @@ struct AnalyzeArgs {
   bool json = false;
   bool rigidity = false;
   int force_bounds = 0;
-  bool min_energy = false, quiet = false, bounds_log = false;
+  bool min_energy = false, quiet = false, bounds_log = false, bond_order = false;
   std::string min_energy_file;
   AnalysisOptions analysis;
-  std::string pf_file, gr_file, zh_file, pushed_file;
+  std::string pf_file, gr_file, zh_file, pushed_file, bond_order_file;
   double phi0 = 0.0;
   ForceDistributionOptions pf;
   PairCorrelationOptions gr;
   GapCoordinationOptions zh;
   RattlerPushOptions push;
+  BondOrderOptions bonds;
 };
 
 // Opens `path` for writing; InputError naming the file on failure.
@@ -127,6 +129,25 @@ Command add_analyze(CLI::App& app) {
                   "direction (the z^II configuration) to this state file");
   sub->add_option("--push-seed", args->push.seed, "Seed of the random push directions")
       ->capture_default_str();
+  sub->add_flag("--bond-order", args->bond_order,
+                "Bond-orientational order (is the state partly crystallised?): global Q4, Q6 "
+                "over the bonds closer than --bond-rcut (FCC 0.191, 0.575; random ~0), mean "
+                "local q4, q6, and the fraction of crystal-like grains (ten Wolde-Frenkel: "
+                "at least --crystal-bonds bonds whose q6 neighbourhoods match, d6 > "
+                "--crystal-dot)");
+  sub->add_option("--bond-order-csv", args->bond_order_file,
+                  "Write the bond order per grain as CSV (grain,q4,q6,neighbors,connections,"
+                  "crystal); implies --bond-order");
+  sub->add_option("--bond-rcut", args->bonds.r_cut,
+                  "Bond cutoff of --bond-order, centre distance in a (1.3 keeps an FCC's second "
+                  "shell out down to 100 MPa)")
+      ->capture_default_str()->check(CLI::Range(1e-9, 3.0));
+  sub->add_option("--crystal-dot", args->bonds.dot_threshold,
+                  "Normalised q6 product above which a bond joins matching neighbourhoods")
+      ->capture_default_str()->check(CLI::Range(-0.999999, 0.999999));
+  sub->add_option("--crystal-bonds", args->bonds.min_connections,
+                  "Matching bonds that make a grain crystal-like")
+      ->capture_default_str()->check(CLI::Range(1, 100));
 
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -174,6 +195,19 @@ Command add_analyze(CLI::App& app) {
       }
     }
 
+    BondOrder bo;
+    const bool bond_order_wanted = args->bond_order || !args->bond_order_file.empty();
+    if (bond_order_wanted) {
+      bo = bond_order(p, args->bonds);
+      if (!args->bond_order_file.empty()) {
+        std::ofstream out = open_csv(args->bond_order_file);
+        out << "grain,q4,q6,neighbors,connections,crystal\n";
+        for (int i = 0; i < p.size(); ++i)
+          out << i << ',' << bo.q4[i] << ',' << bo.q6[i] << ',' << bo.neighbors[i] << ','
+              << bo.connections[i] << ',' << int(bo.crystal[i]) << '\n';
+        close_csv(out, args->bond_order_file);
+      }
+    }
     RigidityReport rig;
     if (args->rigidity) {
       RigidityOptions o;
@@ -231,6 +265,16 @@ Command add_analyze(CLI::App& app) {
         j["pushed_stable"] = pushed.n_stable;
         j["pushed_unsettled"] = pushed.n_unsettled;
       }
+      if (bond_order_wanted)
+        j["bond_order"] = {{"r_cut", bo.r_cut},
+                           {"bonds", bo.bonds},
+                           {"mean_neighbors", bo.mean_neighbors},
+                           {"Q4", bo.Q4},
+                           {"Q6", bo.Q6},
+                           {"mean_q4", bo.mean_q4},
+                           {"mean_q6", bo.mean_q6},
+                           {"crystal_like", bo.crystal_like},
+                           {"crystal_fraction", bo.crystal_fraction}};
       if (args->rigidity) {
         j["rigidity"] = {{"grains", rig.grains},
                          {"contacts", rig.contacts},
@@ -284,6 +328,12 @@ Command add_analyze(CLI::App& app) {
                     "rattler-rattler contacts: %d\n",
                     pushed.n_rattlers, pushed.n_stable, pushed.n_unsettled,
                     pushed.n_rattler_contacts);
+      if (bond_order_wanted)
+        std::printf("bond order (bonds < %.3g a, %.2f a grain): Q4 = %.4f, Q6 = %.4f (FCC 0.1909, "
+                    "0.5745; random ~0), mean q4 = %.4f, q6 = %.4f; crystal-like grains %d "
+                    "(%.2f %%)\n",
+                    bo.r_cut, bo.mean_neighbors, bo.Q4, bo.Q6, bo.mean_q4, bo.mean_q6,
+                    bo.crystal_like, 100.0 * bo.crystal_fraction);
       if (args->rigidity && rig.grains == 0) {
         std::printf("rigidity: no backbone (every grain is a rattler)\n");
       } else if (args->rigidity) {
