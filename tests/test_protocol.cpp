@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "analysis/bond_order.hpp"
 #include "analysis/state_report.hpp"
 #include "approx.hpp"
 #include "lattice.hpp"
@@ -147,6 +148,34 @@ TEST_CASE("protocol: a tap dilates homogeneously and agitates with zero momentum
   Packing q = test::fcc_lattice(3, 1e-3, 0.999e-3);
   dilate_and_agitate(q, 1e-3, agitation, P, 42);
   CHECK(q.velocity[7].x() == p.velocity[7].x() + 0.0);
+}
+
+TEST_CASE("protocol: a dense gas (Monte Carlo growth) has its solid fraction, no overlap, no crystal") {
+  for (double phi : {0.30, 0.45, 0.52}) {
+    GasOptions o;
+    o.n = 500;
+    o.solid_fraction = phi;
+    o.seed = 3;
+    const Packing g = make_granular_gas(o);
+    CHECK(g.solid_fraction() == rel(phi, 1e-12));
+    double closest = 1e9;  // min centre distance / (R_i + R_j), all pairs
+    for (int i = 0; i < g.size(); ++i)
+      for (int j = i + 1; j < g.size(); ++j)
+        closest = std::min(closest, g.cell.minimum_image(g.position[j] - g.position[i]).norm() /
+                                        (g.radius[i] + g.radius[j]));
+    CHECK(closest >= 1.0);
+    CHECK(closest < 1.2);  // packed, not spread on a lattice
+    for (int i = 0; i < g.size(); ++i) CHECK(g.velocity[i].norm() == 0.0);  // at rest
+    const BondOrder b = bond_order(g);
+    MESSAGE("gas at ", phi, ": Q6 ", b.Q6, ", crystal-like ", b.crystal_fraction, ", closest ", closest);
+    CHECK(b.Q6 < 0.06);
+    CHECK(b.crystal_fraction < 0.02);
+    const Packing again = make_granular_gas(o);  // the same seed, the same bits
+    CHECK(again.position[123] == g.position[123]);
+  }
+  GasOptions too_dense;
+  too_dense.solid_fraction = 0.56;
+  CHECK_THROWS_WITH_AS(make_granular_gas(too_dense), doctest::Contains("solid_fraction"), InputError);
 }
 
 TEST_CASE("protocol: options are validated") {

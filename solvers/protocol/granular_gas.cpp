@@ -1,18 +1,155 @@
 #include "protocol/granular_gas.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
-#include "contact/neighbor_list.hpp"
 #include "model/errors.hpp"
 
 namespace granpack {
+
+namespace {
+
+// Grains binned on a grid of cubes at least one largest diameter wide, for the overlap
+// tests of a cubic periodic cell of side L: a grain overlaps only grains in its own and
+// the 26 neighbouring bins (one bin, all grains, when the cell is under 3 diameters).
+class BinGrid {
+ public:
+  BinGrid(double L, double dmax) : L_(L), nb_(L / dmax >= 3.0 ? static_cast<int>(L / dmax) : 1) {
+    bins_.resize(static_cast<std::size_t>(nb_) * nb_ * nb_);
+  }
+  int bin_of(const Vec3& x) const {
+    auto b = [&](double c) {
+      const double f = c / L_ - std::floor(c / L_);  // fold into [0, 1)
+      return std::min(nb_ - 1, static_cast<int>(f * nb_));
+    };
+    return (b(x[0]) * nb_ + b(x[1])) * nb_ + b(x[2]);
+  }
+  void insert(int k, const Vec3& x) { bins_[bin_of(x)].push_back(k); }
+  void remove(int k, const Vec3& x) {
+    std::vector<int>& v = bins_[bin_of(x)];
+    v.erase(std::find(v.begin(), v.end(), k));
+  }
+  // Calls f(q) for every grain q binned within reach of x (q may be the grain at x).
+  template <class F>
+  void for_near(const Vec3& x, F&& f) const {
+    const int id = bin_of(x), bx = id / (nb_ * nb_), by = (id / nb_) % nb_, bz = id % nb_;
+    const int reach = nb_ >= 3 ? 1 : 0;
+    for (int dx = -reach; dx <= reach; ++dx)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dz = -reach; dz <= reach; ++dz) {
+          const int ox = (bx + dx + nb_) % nb_, oy = (by + dy + nb_) % nb_,
+                    oz = (bz + dz + nb_) % nb_;
+          for (int q : bins_[(static_cast<std::size_t>(ox) * nb_ + oy) * nb_ + oz]) f(q);
+        }
+  }
+
+ private:
+  double L_;
+  int nb_;
+  std::vector<std::vector<int>> bins_;
+};
+
+// min over the binned grains q != k of |x - x_q| / (R_k + R_q): the largest scale of the
+// radii at which grain k at x overlaps nothing (+inf when alone).
+double clearance(const Packing& p, const BinGrid& grid, int k, const Vec3& x) {
+  double c = 1.0 / 0.0;
+  grid.for_near(x, [&](int q) {
+    if (q == k) return;
+    const double d2 = p.cell.minimum_image(p.position[q] - x).squaredNorm();
+    const double rs = p.radius[k] + p.radius[q];
+    c = std::min(c, d2 / (rs * rs));
+  });
+  return std::sqrt(c);
+}
+
+// Does grain k at x, radii scaled by s, overlap a binned grain other than k?
+bool overlaps(const Packing& p, const BinGrid& grid, int k, const Vec3& x, double s) {
+  bool hit = false;
+  grid.for_near(x, [&](int q) {
+    if (hit || q == k) return;
+    const double rs = s * (p.radius[k] + p.radius[q]);
+    hit = p.cell.minimum_image(p.position[q] - x).squaredNorm() < rs * rs;
+  });
+  return hit;
+}
+
+// Random sequential addition at radii s R_k in the cell of p (positions written).
+void random_sequential_addition(Packing& p, BinGrid& grid, double s, std::mt19937_64& rng,
+                                double phi) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double L = p.cell.length[0];
+  const long max_tries = 1000L * p.size() + 100000L;
+  long tries = 0;
+  for (int k = 0; k < p.size(); ++k) {
+    for (;;) {
+      if (++tries > max_tries)
+        throw InputError("granular gas: could not place grain " + std::to_string(k) +
+                         " without overlap at solid fraction " + std::to_string(phi) +
+                         "; lower it");
+      const Vec3 x(uni(rng) * L, uni(rng) * L, uni(rng) * L);
+      if (overlaps(p, grid, k, x, s)) continue;
+      p.position[k] = x;
+      grid.insert(k, x);
+      break;
+    }
+  }
+}
+
+// Hard-sphere Monte Carlo with growing radii (a Lubachevsky-Stillinger compression by
+// Monte Carlo moves). The radii are s R_k; each round aims at s' = s (1 + g): a random
+// displacement of a grain is kept if it overlaps nothing at s and either clears every
+// neighbour at s' or increases the grain's clearance (so the moves spread the pairs closer
+// than s' apart); once every pair clears s', s = s' and g grows by 1.2 (it halves after
+// 20 sweeps without success). The step adapts to keep 30-50 % of the moves.
+void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& rng, double phi) {
+  std::uniform_real_distribution<double> uni(-0.5, 0.5);
+  const int n = p.size();
+  const double a = p.mean_diameter();
+  double step = 0.1 * a, growth = 1e-3;
+  int failed = 0;
+  constexpr long kMaxSweeps = 100000;
+  for (long sweep = 0; s < 1.0; ++sweep) {
+    if (sweep == kMaxSweeps)
+      throw InputError("granular gas: Monte Carlo growth stuck at solid fraction " +
+                       std::to_string(phi * s * s * s) + " after " + std::to_string(kMaxSweeps) +
+                       " sweeps (target " + std::to_string(phi) + "); lower --phi0");
+    const double target = std::min(1.0, s * (1.0 + growth));
+    long accepted = 0;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 x = p.cell.wrap(p.position[k] + step * Vec3(uni(rng), uni(rng), uni(rng)));
+      const double c_new = clearance(p, grid, k, x);
+      if (c_new < s) continue;
+      if (c_new < target && c_new <= clearance(p, grid, k, p.position[k])) continue;
+      grid.remove(k, p.position[k]);
+      p.position[k] = x;
+      grid.insert(k, x);
+      ++accepted;
+    }
+    const double rate = static_cast<double>(accepted) / n;
+    if (rate > 0.5) step = std::min(0.5 * a, 1.1 * step);
+    if (rate < 0.3) step *= 0.9;
+    double s_max = 1.0 / 0.0;  // every pair's clearance
+    for (int k = 0; k < n; ++k) s_max = std::min(s_max, clearance(p, grid, k, p.position[k]));
+    if (s_max >= target) {
+      s = target;
+      growth *= 1.2;
+      failed = 0;
+    } else if (++failed == 20) {
+      growth *= 0.5;
+      failed = 0;
+    }
+  }
+}
+
+}  // namespace
 
 void GasOptions::validate() const {
   require_range("n", n, 2.0, 1e9, true);
   require_range("diameter", diameter, 0.0, INFINITY, false);
   require_range("polydispersity", polydispersity, 0.0, 0.9, true);
-  require_range("solid_fraction", solid_fraction, 0.0, 0.38, false);
+  require_range("solid_fraction", solid_fraction, 0.0, kMaxGasSolidFraction * (1.0 + 1e-12), false);
   material.validate();
 }
 
@@ -33,40 +170,13 @@ Packing make_granular_gas(const GasOptions& o) {
   if (L <= 4.0 * 0.5 * o.diameter * (1.0 + o.polydispersity))
     throw InputError("n = " + std::to_string(o.n) +
                      " is too small for a periodic cell (need L > 2 diameters)");
-  // Grid of bins one largest diameter wide for the overlap test.
-  const double dmax = o.diameter * (1.0 + o.polydispersity);
-  const int nb = L / dmax >= 3.0 ? static_cast<int>(L / dmax) : 1;  // 27-bin stencil needs 3
-  std::vector<std::vector<int>> bins(static_cast<std::size_t>(nb) * nb * nb);
-  auto bin = [&](double x) { return std::min(nb - 1, static_cast<int>(x / L * nb)); };
-  const long max_tries = 1000L * o.n + 100000L;
-  long tries = 0;
-  for (int k = 0; k < o.n; ++k) {
-    for (;;) {
-      if (++tries > max_tries)
-        throw InputError("granular gas: could not place grain " + std::to_string(k) +
-                         " without overlap at solid fraction " +
-                         std::to_string(o.solid_fraction) + "; lower it");
-      const Vec3 x(uni(rng) * L, uni(rng) * L, uni(rng) * L);
-      const int bx = bin(x[0]), by = bin(x[1]), bz = bin(x[2]);
-      bool free = true;
-      const int reach = nb >= 3 ? 1 : 0;
-      for (int dx = -reach; dx <= reach && free; ++dx)
-        for (int dy = -reach; dy <= reach && free; ++dy)
-          for (int dz = -reach; dz <= reach && free; ++dz) {
-            const int ox = (bx + dx + nb) % nb, oy = (by + dy + nb) % nb, oz = (bz + dz + nb) % nb;
-            for (int q : bins[(static_cast<std::size_t>(ox) * nb + oy) * nb + oz]) {
-              const double rs = p.radius[k] + p.radius[q];
-              if (p.cell.minimum_image(p.position[q] - x).squaredNorm() < rs * rs) {
-                free = false;
-                break;
-              }
-            }
-          }
-      if (!free) continue;
-      p.position[k] = x;
-      bins[(static_cast<std::size_t>(bx) * nb + by) * nb + bz].push_back(k);
-      break;
-    }
+  BinGrid grid(L, o.diameter * (1.0 + o.polydispersity));
+  if (o.solid_fraction < kRsaSolidFraction) {
+    random_sequential_addition(p, grid, 1.0, rng, o.solid_fraction);
+  } else {  // RSA at kMonteCarloStart, then grown by Monte Carlo to the target
+    const double s0 = std::cbrt(kMonteCarloStart / o.solid_fraction);
+    random_sequential_addition(p, grid, s0, rng, kMonteCarloStart);
+    grow_by_monte_carlo(p, grid, s0, rng, o.solid_fraction);
   }
   return p;
 }

@@ -1,25 +1,33 @@
 #pragma once
-// Initial disordered states: a "granular gas" of non-overlapping grains placed by random
-// sequential addition in a cubic periodic cell. RSA jams near Phi = 0.38 in 3D, so the gas
-// starts at Phi = 0.35 by default; the compression (protocols A-D) takes it through
-// Phi = 0.45 and on to the jammed state.
+// Initial disordered states: a "granular gas" of non-overlapping grains at rest in a cubic
+// periodic cell. Below Phi = 0.38 they are placed by random sequential addition (RSA jams
+// near 0.38 in 3D; the default gas is at 0.35). A denser gas, up to 0.55, is placed by RSA
+// at 0.30 with radii scaled down, then grown to full size by hard-sphere Monte Carlo (random
+// moves that overlap nothing, radii inflated after each sweep): a dense random fluid, as an
+// assembling process would start from (the hard-sphere fluid freezes at 0.494, but the
+// growth is too fast for crystals to form; analyze --bond-order checks it).
 #include <cstdint>
 
 #include "model/packing.hpp"
 
 namespace granpack {
 
+constexpr double kRsaSolidFraction = 0.38;  // RSA below, Monte Carlo growth above
+constexpr double kMonteCarloStart = 0.30;   // RSA fraction the growth starts from
+constexpr double kMaxGasSolidFraction = 0.55;
+
 struct GasOptions {
   int n = 1000;
-  double diameter = 1e-3;            // m
-  double polydispersity = 0.0;       // radii uniform in R (1 +- this), 0: equal spheres
-  double solid_fraction = 0.35;      // must stay below the RSA limit (~0.38)
+  double diameter = 1e-3;        // m
+  double polydispersity = 0.0;   // radii uniform in R (1 +- this), 0: equal spheres
+  double solid_fraction = 0.35;  // (0, 0.55]; >= 0.38: RSA + Monte Carlo growth
   std::uint64_t seed = 1;
   Material material;
   void validate() const;
 };
 
-// Throws InputError if a grain cannot be placed (solid fraction too high).
+// Throws InputError if a grain cannot be placed (solid fraction too high) or the growth
+// stalls.
 Packing make_granular_gas(const GasOptions& options);
 
 }  // namespace granpack

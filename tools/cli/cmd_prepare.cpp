@@ -59,8 +59,10 @@ Command add_prepare(CLI::App& app) {
   sub->add_option("--pressure,-p", args->prep.pressure, "Final pressure P, Pa")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--phi0", args->prep.gas.solid_fraction,
-                  "Solid fraction of the initial gas (random sequential addition, < 0.38)")
-      ->capture_default_str()->check(CLI::Range(0.01, 0.379));
+                  "Solid fraction of the initial gas, at rest: random sequential addition "
+                  "below 0.38; from 0.38 to 0.55 RSA at 0.30 grown by hard-sphere Monte Carlo "
+                  "(a dense random fluid)")
+      ->capture_default_str()->check(CLI::Range(0.01, kMaxGasSolidFraction));
   sub->add_option("--gas-agitation", args->prep.gas_agitation,
                   "rms speed of the initial gas, in sqrt(a^3 P/m) (~ sqrt(P/rho)); 0: at rest")
       ->capture_default_str()->check(CLI::Range(0.0, 1e4));
