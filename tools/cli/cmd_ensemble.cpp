@@ -258,8 +258,10 @@ Command add_ensemble(CLI::App& app) {
                   "Preparation pressure = P0 of the cycle, Pa (paper: 1e4 for A and C, 1e3 "
                   "for B and D)")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--phi0", a.prep.gas.solid_fraction, "Solid fraction of the initial gas")
-      ->capture_default_str()->check(CLI::Range(0.01, 0.379));
+  sub->add_option("--phi0", a.prep.gas.solid_fraction,
+                  "Solid fraction of the initial gas (as prepare --phi0: RSA below 0.38, "
+                  "Monte Carlo growth up to 0.55)")
+      ->capture_default_str()->check(CLI::Range(0.01, kMaxGasSolidFraction));
   sub->add_option("--diameter", a.prep.gas.diameter, "Grain diameter a, m")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--mu-d", a.prep.gas.material.friction,
