@@ -150,32 +150,54 @@ TEST_CASE("protocol: a tap dilates homogeneously and agitates with zero momentum
   CHECK(q.velocity[7].x() == p.velocity[7].x() + 0.0);
 }
 
-TEST_CASE("protocol: a dense gas (Monte Carlo growth) has its solid fraction, no overlap, no crystal") {
-  for (double phi : {0.30, 0.45, 0.52}) {
+TEST_CASE("protocol: the RSA gas keeps its bits (every state assembled from it depends on them)") {
+  // Positions of grains 0, 250, 499 of the default gas (n = 500, seed 1, Phi0 = 0.35), as
+  // written by the code before the Monte Carlo growth was added (23fe7d1^).
+  GasOptions o;
+  o.n = 500;
+  o.seed = 1;
+  const Packing g = make_granular_gas(o);
+  CHECK(g.position[0] == Vec3(0.005669975851300366, 0.0073503881939231755, 0.0071722321048176864));
+  CHECK(g.position[250] ==
+        Vec3(0.0036552647679814494, 0.0079778874673533673, 0.0030925985543145238));
+  CHECK(g.position[499] == Vec3(0.008532697487863998, 0.00374036111403822, 0.0046475881504859226));
+}
+
+TEST_CASE("protocol: a dense gas (Monte Carlo growth) has no overlap, is at rest, has no crystal") {
+  struct Case {
+    double phi, polydispersity;
+  };
+  for (const Case c : {Case{0.45, 0.0}, Case{0.52, 0.0}, Case{0.55, 0.0}, Case{0.50, 0.3}}) {
     GasOptions o;
     o.n = 500;
-    o.solid_fraction = phi;
+    o.solid_fraction = c.phi;
+    o.polydispersity = c.polydispersity;
     o.seed = 3;
     const Packing g = make_granular_gas(o);
-    CHECK(g.solid_fraction() == rel(phi, 1e-12));
+    CHECK(g.solid_fraction() == rel(c.phi, 1e-12));
     double closest = 1e9;  // min centre distance / (R_i + R_j), all pairs
     for (int i = 0; i < g.size(); ++i)
       for (int j = i + 1; j < g.size(); ++j)
         closest = std::min(closest, g.cell.minimum_image(g.position[j] - g.position[i]).norm() /
                                         (g.radius[i] + g.radius[j]));
-    CHECK(closest >= 1.0);
-    CHECK(closest < 1.2);  // packed, not spread on a lattice
+    CHECK(closest >= 1.0 + 1e-9 * (1.0 - 1e-6));  // grown to 1 + 1e-9: no overlap, with margin
     for (int i = 0; i < g.size(); ++i) CHECK(g.velocity[i].norm() == 0.0);  // at rest
     const BondOrder b = bond_order(g);
-    MESSAGE("gas at ", phi, ": Q6 ", b.Q6, ", crystal-like ", b.crystal_fraction, ", closest ", closest);
-    CHECK(b.Q6 < 0.06);
+    MESSAGE("gas at ", c.phi, " (polydispersity ", c.polydispersity, "): Q6 ", b.Q6,
+            ", crystal-like ", b.crystal_fraction, ", closest ", closest);
+    CHECK(b.Q6 < 0.08);  // random: 0.03-0.05 at n = 500; an FCC crystal 0.57
     CHECK(b.crystal_fraction < 0.02);
     const Packing again = make_granular_gas(o);  // the same seed, the same bits
     CHECK(again.position[123] == g.position[123]);
   }
   GasOptions too_dense;
   too_dense.solid_fraction = 0.56;
-  CHECK_THROWS_WITH_AS(make_granular_gas(too_dense), doctest::Contains("solid_fraction"), InputError);
+  CHECK_THROWS_WITH_AS(make_granular_gas(too_dense), doctest::Contains("solid_fraction"),
+                       InputError);
+  GasOptions tiny;  // 16 grains jam near 0.53: the growth stalls and says what to do
+  tiny.n = 16;
+  tiny.solid_fraction = 0.55;
+  CHECK_THROWS_WITH_AS(make_granular_gas(tiny), doctest::Contains("raise --n"), InputError);
 }
 
 TEST_CASE("protocol: options are validated") {

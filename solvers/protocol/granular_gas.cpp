@@ -77,7 +77,7 @@ bool overlaps(const Packing& p, const BinGrid& grid, int k, const Vec3& x, doubl
 
 // Random sequential addition at radii s R_k in the cell of p (positions written).
 void random_sequential_addition(Packing& p, BinGrid& grid, double s, std::mt19937_64& rng,
-                                double phi) {
+                                double phi, double target_phi) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const double L = p.cell.length[0];
   const long max_tries = 1000L * p.size() + 100000L;
@@ -87,7 +87,9 @@ void random_sequential_addition(Packing& p, BinGrid& grid, double s, std::mt1993
       if (++tries > max_tries)
         throw InputError("granular gas: could not place grain " + std::to_string(k) +
                          " without overlap at solid fraction " + std::to_string(phi) +
-                         "; lower it");
+                         (phi == target_phi ? std::string("; lower --phi0")
+                                            : " (the start of the Monte Carlo growth to " +
+                                                  std::to_string(target_phi) + "); raise --n"));
       const Vec3 x(uni(rng) * L, uni(rng) * L, uni(rng) * L);
       if (overlaps(p, grid, k, x, s)) continue;
       p.position[k] = x;
@@ -102,7 +104,9 @@ void random_sequential_addition(Packing& p, BinGrid& grid, double s, std::mt1993
 // displacement of a grain is kept if it overlaps nothing at s and either clears every
 // neighbour at s' or increases the grain's clearance (so the moves spread the pairs closer
 // than s' apart); once every pair clears s', s = s' and g grows by 1.2 (it halves after
-// 20 sweeps without success). The step adapts to keep 30-50 % of the moves.
+// 20 sweeps without success). The step adapts to keep 30-50 % of the moves. The growth
+// ends at s = 1 + 1e-9, so that no pair overlaps at s = 1 whatever the round-off of the
+// overlap tests.
 void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& rng, double phi) {
   std::uniform_real_distribution<double> uni(-0.5, 0.5);
   const int n = p.size();
@@ -110,12 +114,14 @@ void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& r
   double step = 0.1 * a, growth = 1e-3;
   int failed = 0;
   constexpr long kMaxSweeps = 100000;
-  for (long sweep = 0; s < 1.0; ++sweep) {
+  constexpr double kFinal = 1.0 + 1e-9;
+  for (long sweep = 0; s < kFinal; ++sweep) {
     if (sweep == kMaxSweeps)
       throw InputError("granular gas: Monte Carlo growth stuck at solid fraction " +
                        std::to_string(phi * s * s * s) + " after " + std::to_string(kMaxSweeps) +
-                       " sweeps (target " + std::to_string(phi) + "); lower --phi0");
-    const double target = std::min(1.0, s * (1.0 + growth));
+                       " sweeps (target " + std::to_string(phi) +
+                       "); lower --phi0, or raise --n (a small cell jams sooner)");
+    const double target = std::min(kFinal, s * (1.0 + growth));
     long accepted = 0;
     for (int k = 0; k < n; ++k) {
       const Vec3 x = p.cell.wrap(p.position[k] + step * Vec3(uni(rng), uni(rng), uni(rng)));
@@ -172,10 +178,10 @@ Packing make_granular_gas(const GasOptions& o) {
                      " is too small for a periodic cell (need L > 2 diameters)");
   BinGrid grid(L, o.diameter * (1.0 + o.polydispersity));
   if (o.solid_fraction < kRsaSolidFraction) {
-    random_sequential_addition(p, grid, 1.0, rng, o.solid_fraction);
+    random_sequential_addition(p, grid, 1.0, rng, o.solid_fraction, o.solid_fraction);
   } else {  // RSA at kMonteCarloStart, then grown by Monte Carlo to the target
     const double s0 = std::cbrt(kMonteCarloStart / o.solid_fraction);
-    random_sequential_addition(p, grid, s0, rng, kMonteCarloStart);
+    random_sequential_addition(p, grid, s0, rng, kMonteCarloStart, o.solid_fraction);
     grow_by_monte_carlo(p, grid, s0, rng, o.solid_fraction);
   }
   return p;
