@@ -1,11 +1,11 @@
 #!/bin/bash
 # D's density against the density of the initial gas (docs/validation.md, "D from a dense
 # gas"): protocol D at 1 kPa, n = 1000, seeds 1-3, from gases at rest at Phi0 = 0.35 (RSA,
-# the default), 0.40, 0.45 and 0.50 (RSA + Monte Carlo growth). On core 1. Resumes: a finished
+# the default), 0.40, 0.425, 0.45, 0.475 and 0.50 (RSA + Monte Carlo growth). On core 1. Resumes: a finished
 # state is skipped.
 GP=${GP:-/work/main/runs/bin/gp_mc2}
 cd /work/main/runs/densegas
-for phi in 0.45 0.50 0.40 0.35; do
+for phi in 0.45 0.50 0.40 0.35 0.425 0.475; do
   for seed in 1 2 3; do
     f=D1k-phi$phi-s$seed
     [ -f $f.json ] && grep -q '"phi"' $f.json && continue
