@@ -37,7 +37,38 @@ Packing fcc_cluster(const Eigen::Matrix3d& R, double d) {
   return p;
 }
 
+// Hexagonal close packing: an orthorhombic cell of 4 grains (sides d, sqrt 3 d, sqrt(8/3) d),
+// repeated 3 x 2 x 2 times; every grain touches 12 neighbours at distance d.
+Packing hcp_lattice(double d) {
+  const Vec3 side(d, std::sqrt(3.0) * d, std::sqrt(8.0 / 3.0) * d);
+  const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 5.0 / 6.0, 0.5}, {0, 1.0 / 3.0, 0.5}};
+  const int m[3] = {3, 2, 2};
+  Packing p;
+  p.resize(4 * m[0] * m[1] * m[2]);
+  int k = 0;
+  for (int x = 0; x < m[0]; ++x)
+    for (int y = 0; y < m[1]; ++y)
+      for (int z = 0; z < m[2]; ++z)
+        for (const Vec3& b : basis) {
+          p.position[k] = (Vec3(x, y, z) + b + Vec3::Constant(0.1)).cwiseProduct(side);
+          p.radius[k++] = 0.5 * kA;
+        }
+  p.cell.length = Vec3(m[0] * side[0], m[1] * side[1], m[2] * side[2]);
+  return p;
+}
+
 }  // namespace
+
+TEST_CASE("bond order: hexagonal close packing gives its analytic Q4, Q6") {
+  const Packing p = hcp_lattice(0.999 * kA);
+  const BondOrder b = bond_order(p);
+  CHECK(b.mean_neighbors == rel(12.0, 1e-15));
+  CHECK(b.Q4 == rel(0.097222, 1e-4));
+  CHECK(b.Q6 == rel(0.484762, 1e-5));
+  for (int i = 0; i < p.size(); ++i) CHECK(b.q6[i] == rel(0.484762, 1e-5));
+  MESSAGE("HCP: crystal-like ", b.crystal_fraction, ", connections of grain 0: ", b.connections[0]);
+  CHECK(b.crystal_fraction == 1.0);  // the two sublattices' q6 match well enough (d6 > 0.7)
+}
 
 TEST_CASE("bond order: FCC and simple cubic lattices give their analytic Q4, Q6") {
   // Nearest-neighbour shell: FCC Q4 = 0.190941, Q6 =
