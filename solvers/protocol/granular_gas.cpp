@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -54,7 +55,7 @@ class BinGrid {
 // min over the binned grains q != k of |x - x_q| / (R_k + R_q): the largest scale of the
 // radii at which grain k at x overlaps nothing (+inf when alone).
 double clearance(const Packing& p, const BinGrid& grid, int k, const Vec3& x) {
-  double c = 1.0 / 0.0;
+  double c = std::numeric_limits<double>::infinity();
   grid.for_near(x, [&](int q) {
     if (q == k) return;
     const double d2 = p.cell.minimum_image(p.position[q] - x).squaredNorm();
@@ -136,7 +137,7 @@ void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& r
     const double rate = static_cast<double>(accepted) / n;
     if (rate > 0.5) step = std::min(0.5 * a, 1.1 * step);
     if (rate < 0.3) step *= 0.9;
-    double s_max = 1.0 / 0.0;  // every pair's clearance
+    double s_max = std::numeric_limits<double>::infinity();  // every pair's clearance
     for (int k = 0; k < n; ++k) s_max = std::min(s_max, clearance(p, grid, k, p.position[k]));
     if (s_max >= target) {
       s = target;
