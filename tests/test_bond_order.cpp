@@ -149,7 +149,10 @@ TEST_CASE("bond order: invalid options and too small a cell are refused") {
   const Packing p = test::fcc_lattice(2, kA, kA);  // cell 2.83 a: half of it 1.41 a
   BondOrderOptions o;
   o.r_cut = 1.5;
-  CHECK_THROWS_AS(bond_order(p, o), InputError);
+  CHECK_THROWS_WITH_AS(bond_order(p, o),
+                       doctest::Contains("--bond-rcut) 1.5 a must be < half the shortest cell "
+                                         "length, 1.414 a: use a smaller cutoff"),
+                       InputError);
   o.r_cut = 0.0;
   CHECK_THROWS_AS(bond_order(p, o), InputError);
   o = {};

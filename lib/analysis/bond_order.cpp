@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -59,12 +58,6 @@ double sum_m(const std::array<std::complex<double>, K>& a,
   return s;
 }
 
-std::string format_number(double x) {  // %.4g, for messages
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
 // q_l from sum_m |q_lm|^2: sqrt(4 pi / (2l + 1) S).
 double order_parameter(int l, double sum_squares) {
   return std::sqrt(4.0 * M_PI / (2.0 * l + 1.0) * std::max(0.0, sum_squares));
@@ -86,8 +79,9 @@ BondOrder bond_order(const Packing& p, const BondOrderOptions& options) {
   const double r_cut = options.r_cut * a;  // m
   const double half_box = 0.5 * p.cell.length.minCoeff();
   if (!(r_cut < half_box))
-    throw InputError("bond order: the cutoff (--bond-rcut) " + format_number(options.r_cut) +
-                     " a must be < half the shortest cell length, " + format_number(half_box / a) +
+    throw InputError("bond order: the cutoff (--bond-rcut) " + format_number(options.r_cut, 4) +
+                     " a must be < half the shortest cell length, " +
+                     format_number(half_box / a, 4) +
                      " a: use a smaller cutoff or a larger packing");
 
   BondOrder out;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <charconv>
+#include <cstdio>
 #include <sstream>
 
 namespace granpack {
@@ -21,6 +22,13 @@ void require_range(const std::string& name, double value, double lo, double hi,
   msg << name << " = " << std::string(shortest, end) << ": must be in " << (lo_inclusive ? "[" : "(") << lo
       << ", " << hi << ")";
   throw InputError(msg.str());
+}
+
+std::string format_number(double value, int significant) {
+  if (std::isnan(value)) return "nan";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, value);
+  return buf;
 }
 
 }  // namespace granpack

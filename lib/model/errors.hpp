@@ -22,4 +22,7 @@ class FileError : public InputError {
 void require_range(const std::string& name, double value, double lo, double hi,
                    bool lo_inclusive);
 
+// A number for a message: printf's %.<significant>g, NaN as "nan" (never "-nan").
+std::string format_number(double value, int significant = 6);
+
 }  // namespace granpack

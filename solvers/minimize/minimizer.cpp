@@ -142,11 +142,7 @@ class Enthalpy {
   long evaluations_ = 0;
 };
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string fmt(double v) { return format_number(v, 3); }
 
 #ifdef GRANPACK_HAVE_NLOPT
 struct LbfgsContext {

@@ -56,11 +56,7 @@ bool converged(const EquilibriumReport& r, double tol, bool frictional) {
          (!frictional || r.max_moment_residual < tol);
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string fmt(double v) { return format_number(v, 3); }
 
 }  // namespace
 

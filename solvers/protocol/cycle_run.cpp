@@ -57,11 +57,7 @@ const std::vector<std::size_t>& table_widths() {
   return widths;
 }
 
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_number(v, 12); }
 
 // The header of the first `width` columns (all by default).
 std::string header_line(std::size_t width = cycle_columns().size()) {

@@ -50,12 +50,7 @@ Stat mean_sd(const std::vector<double>& v) {
   return s;
 }
 
-std::string fmt(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_number(v, 12); }
 
 }  // namespace
 
