@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "newton/huge_page_allocator.hpp"
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/huge_page_allocator.hpp"
+#include "quasistatic/sparse_solver.hpp"
 
 #include <malloc.h>
 

@@ -8,11 +8,11 @@
 #include <random>
 #include <stdexcept>
 
-#include "newton/bordered_solver.hpp"
+#include "quasistatic/bordered_solver.hpp"
 #include "approx.hpp"
 #include "lattice.hpp"
-#include "newton/gmres.hpp"
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/gmres.hpp"
+#include "quasistatic/sparse_solver.hpp"
 
 using namespace granpack;
 

@@ -7,7 +7,7 @@
 
 #include "approx.hpp"
 #include "lattice.hpp"
-#include "newton/network_model.hpp"
+#include "quasistatic/network_model.hpp"
 
 using namespace granpack;
 

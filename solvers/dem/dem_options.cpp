@@ -22,14 +22,4 @@ void DemOptions::validate() const {
   require_range("checkpoint_seconds", checkpoint_seconds, 0.0, INFINITY, false);
 }
 
-std::string to_string(Termination t) {
-  switch (t) {
-    case Termination::Converged: return "converged";
-    case Termination::NoConvergence: return "no_convergence";
-    case Termination::Interrupted: return "interrupted";
-    case Termination::NumericalFailure: return "numerical_failure";
-  }
-  return "unknown";
-}
-
 }  // namespace granpack

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "analysis/equilibrium.hpp"
+#include "common/termination.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -82,9 +83,6 @@ struct DemOptions {
 
   void validate() const;  // throws InputError
 };
-
-enum class Termination { Converged, NoConvergence, Interrupted, NumericalFailure };
-std::string to_string(Termination t);
 
 struct DemSummary {
   Termination termination = Termination::NoConvergence;

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "model/errors.hpp"
-#include "newton/network_model.hpp"
+#include "quasistatic/network_model.hpp"
 
 #ifdef GRANPACK_HAVE_NLOPT
 #include <nlopt.h>

@@ -7,9 +7,9 @@
 
 #include "analysis/backbone.hpp"
 #include "model/errors.hpp"
-#include "newton/bordered_solver.hpp"
+#include "quasistatic/bordered_solver.hpp"
 #include "newton/forcing_term.hpp"
-#include "newton/network_model.hpp"
+#include "quasistatic/network_model.hpp"
 
 namespace granpack {
 

@@ -28,8 +28,8 @@
 
 #include "dem/dem_options.hpp"
 #include "model/packing.hpp"
-#include "newton/preconditioner_matrix.hpp"
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/preconditioner_matrix.hpp"
+#include "quasistatic/sparse_solver.hpp"
 
 namespace granpack {
 

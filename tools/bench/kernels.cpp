@@ -13,8 +13,8 @@
 #include "contact/neighbor_list.hpp"
 #include "dem/dem_solver.hpp"
 #include "io/state_io.hpp"
-#include "newton/network_model.hpp"
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/network_model.hpp"
+#include "quasistatic/sparse_solver.hpp"
 #include "protocol/granular_gas.hpp"
 
 using namespace granpack;

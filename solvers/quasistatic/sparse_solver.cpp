@@ -1,4 +1,4 @@
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/sparse_solver.hpp"
 
 #include <algorithm>
 #include <new>
@@ -9,9 +9,9 @@
 #include <cmath>
 
 #include "model/errors.hpp"
-#include "newton/huge_page_allocator.hpp"
-#include "newton/preconditioner_matrix.hpp"
-#include "newton/single_precision_factor.hpp"
+#include "quasistatic/huge_page_allocator.hpp"
+#include "quasistatic/preconditioner_matrix.hpp"
+#include "quasistatic/single_precision_factor.hpp"
 
 #ifdef GRANPACK_HAVE_SUITESPARSE
 #include <Eigen/CholmodSupport>

@@ -1,4 +1,4 @@
-#include "newton/stiffness_pattern.hpp"
+#include "quasistatic/stiffness_pattern.hpp"
 
 #include <algorithm>
 

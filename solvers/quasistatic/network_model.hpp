@@ -34,9 +34,9 @@
 #include "contact/neighbor_list.hpp"
 #include "contact/static_forces.hpp"
 #include "model/packing.hpp"
-#include "newton/contact_linearization.hpp"
-#include "newton/preconditioner_matrix.hpp"
-#include "newton/stiffness_pattern.hpp"
+#include "contact/contact_linearization.hpp"
+#include "quasistatic/preconditioner_matrix.hpp"
+#include "quasistatic/stiffness_pattern.hpp"
 
 namespace granpack {
 

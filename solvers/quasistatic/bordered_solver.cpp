@@ -1,9 +1,9 @@
-#include "newton/bordered_solver.hpp"
+#include "quasistatic/bordered_solver.hpp"
 
 #include <chrono>
 
 #include "model/errors.hpp"
-#include "newton/gmres.hpp"
+#include "quasistatic/gmres.hpp"
 
 namespace granpack {
 

@@ -1,4 +1,4 @@
-#include "newton/huge_page_allocator.hpp"
+#include "quasistatic/huge_page_allocator.hpp"
 
 #include <cstdlib>
 #include <cstring>

@@ -1,10 +1,10 @@
-#include "newton/single_precision_factor.hpp"
+#include "quasistatic/single_precision_factor.hpp"
 
 #include <algorithm>
 #include <new>
 #include <stdexcept>
 
-#include "newton/huge_page_allocator.hpp"
+#include "quasistatic/huge_page_allocator.hpp"
 
 // The kernels below are compiled twice, for x86-64-v3 (AVX2, FMA) and for the baseline
 // ISA, and the loader picks one by the CPU's features (GCC's target_clones): OpenBLAS,

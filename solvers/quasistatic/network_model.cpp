@@ -1,4 +1,4 @@
-#include "newton/network_model.hpp"
+#include "quasistatic/network_model.hpp"
 
 #include <algorithm>
 #include <cfloat>

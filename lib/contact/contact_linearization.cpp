@@ -1,4 +1,4 @@
-#include "newton/contact_linearization.hpp"
+#include "contact/contact_linearization.hpp"
 
 #include <cmath>
 

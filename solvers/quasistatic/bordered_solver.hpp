@@ -19,10 +19,10 @@
 #include <memory>
 #include <string>
 
-#include "newton/gmres.hpp"
+#include "quasistatic/gmres.hpp"
 
-#include "newton/network_model.hpp"
-#include "newton/sparse_solver.hpp"
+#include "quasistatic/network_model.hpp"
+#include "quasistatic/sparse_solver.hpp"
 
 namespace granpack {
 
