@@ -151,11 +151,13 @@ TEST_CASE("protocol: a tap dilates homogeneously and agitates with zero momentum
 }
 
 TEST_CASE("protocol: the RSA gas keeps its bits (every state assembled from it depends on them)") {
-  // Positions of grains 0, 250, 499 of the default gas (n = 500, seed 1, Phi0 = 0.35), as
-  // written by the code before the Monte Carlo growth was added (23fe7d1^).
+  // Positions of grains 0, 250, 499 of the RSA gas n = 500, seed 1, Phi0 = 0.35 (the default
+  // until the gas at 0.45), as written by the code before the Monte Carlo growth was added
+  // (23fe7d1^).
   GasOptions o;
   o.n = 500;
   o.seed = 1;
+  o.solid_fraction = 0.35;
   const Packing g = make_granular_gas(o);
   CHECK(g.position[0] == Vec3(0.005669975851300366, 0.0073503881939231755, 0.0071722321048176864));
   CHECK(g.position[250] ==

@@ -1,7 +1,7 @@
 #pragma once
 // Initial disordered states: a "granular gas" of non-overlapping grains at rest in a cubic
 // periodic cell. Below Phi = 0.38 they are placed by random sequential addition (RSA jams
-// near 0.38 in 3D; the default gas is at 0.35). A denser gas, up to 0.55, is placed by RSA
+// near 0.38 in 3D). A denser gas, up to 0.55, is placed by RSA
 // at 0.30 with radii scaled down, then grown to full size by hard-sphere Monte Carlo (random
 // moves that overlap nothing, radii inflated after each sweep): a dense random fluid, as an
 // assembling process would start from (the hard-sphere fluid freezes at 0.494, but the
@@ -20,7 +20,12 @@ struct GasOptions {
   int n = 1000;
   double diameter = 1e-3;        // m
   double polydispersity = 0.0;   // radii uniform in R (1 +- this), 0: equal spheres
-  double solid_fraction = 0.35;  // (0, 0.55]; >= 0.38: RSA + Monte Carlo growth
+  // (0, 0.55]; >= 0.38: RSA + Monte Carlo growth. 0.45 for every protocol: from it D is
+  // the paper's D (Table I: Phi 0.5924 +- 0.0009 against 0.5923 +- 0.0006, n = 4000, five
+  // samples), and A and B are where a gas at 0.35 puts them (docs/validation.md). Before
+  // 0.45 the default was 0.35; a preparation or ensemble record made with another value
+  // keeps it on resume when --phi0 is not given (tools/cli/preparation_record.hpp).
+  double solid_fraction = 0.45;
   std::uint64_t seed = 1;
   Material material;
   void validate() const;

@@ -5,7 +5,9 @@ set -euo pipefail
 gp=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$gp" prepare --protocol D --n 250 --seed 5 --pressure 1e4 -o "$tmp/d.gps" --quiet > /dev/null
+# A D state at 10 kPa from the looser gas (Phi0 = 0.35): the force bounds below cost
+# 20 s on it, a minute on the state of the default gas with the same seed.
+"$gp" prepare --protocol D --n 250 --seed 5 --pressure 1e4 --phi0 0.35 -o "$tmp/d.gps" --quiet > /dev/null
 "$gp" analyze "$tmp/d.gps" --pf "$tmp/pf.csv" --gr "$tmp/gr.csv" --zh "$tmp/zh.csv" \
   --push-rattlers "$tmp/pushed.gps" --json > "$tmp/a.json"
 python3 - "$tmp" <<'PY'

@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$GP" prepare --protocol D --n 150 --seed 3 --pressure 1e4 -o "$T/init.gps" -q > /dev/null
 "$GP" cycle "$T/init.gps" --pmax 1e5 -q --out "$T/cyc" > /dev/null
 
-"$GP" predict "$T/cyc/states/level-000.gps" --phi 0.59,0.6 --pressure 1e5,1e6 --push \
+"$GP" predict "$T/cyc/states/level-000.gps" --phi 0.602,0.604 --pressure 1e5,1e6 --push \
   -o "$T/targets.csv" 2> "$T/targets.err"
 grep -q "reference .*level-000.gps: Phi = " "$T/targets.err" || fail "no summary: $(cat "$T/targets.err")"
 "$GP" predict --cycle "$T/cyc" --push -q -o "$T/cycle.csv"
@@ -22,7 +22,7 @@ python3 - "$T/targets.csv" "$T/cycle.csv" <<'PY'
 import csv, sys
 t = list(csv.DictReader(open(sys.argv[1])))
 assert [r["target"] for r in t] == ["phi", "phi", "pressure", "pressure"], t
-assert abs(float(t[0]["phi"]) - 0.59) < 1e-12 and abs(float(t[3]["pressure"]) / 1e6 - 1) < 1e-9, t
+assert abs(float(t[0]["phi"]) - 0.602) < 1e-12 and abs(float(t[3]["pressure"]) / 1e6 - 1) < 1e-9, t
 # shrinking: P and z grow with Phi, contacts only close
 assert float(t[0]["pressure"]) < float(t[1]["pressure"]) and float(t[0]["z"]) <= float(t[1]["z"]), t
 assert all(int(r["opened"]) == 0 for r in t), t

@@ -52,8 +52,11 @@ assert 0 < t["newton_factorizations"] <= t["newton_linear_solves"] <= t["newton"
 assert 0 < t["newton_assembly"] <= t["newton"], t
 PY
 
-# The same step with CHOLMOD's double-precision preconditioner solves: the same state to
-# the tolerance (the single-precision factor changes GMRES's iterates, not the equilibrium).
+# The same step with CHOLMOD's double-precision preconditioner solves: an equilibrium at
+# 1e-10 too. The single-precision factor changes GMRES's iterates, and with friction the
+# path through the stick/slip statuses picks the equilibrium: the two agree to the
+# physics, not to the bits (seed 3 from the 0.45 gas: Phi 2.8e-8 apart, 617 and 613
+# contacts, z* 4.657 and 4.644).
 "$gp" relax "$tmp/d.gps" --pressure 31623 --solver auto --double-precision-preconditioner \
   -o "$tmp/d4.gps" --json --quiet > "$tmp/auto_double.json"
 python3 - "$tmp/auto.json" "$tmp/auto_double.json" <<'PY'
@@ -61,8 +64,9 @@ import json, sys
 s, d = (json.load(open(f)) for f in sys.argv[1:3])
 assert d["equilibrium"] is True and d["max_force_residual"] < 1e-10, d["message"]
 assert s["krylov_iterations"] > 0 and d["krylov_iterations"] > 0, (s, d)  # GMRES ran (mu > 0)
-assert d["contacts"] == s["contacts"], (d["contacts"], s["contacts"])
-assert abs(d["phi"] / s["phi"] - 1) < 1e-9, (d["phi"], s["phi"])
+assert abs(d["contacts"] - s["contacts"]) <= 0.02 * s["contacts"], (d["contacts"], s["contacts"])
+assert abs(d["phi"] / s["phi"] - 1) < 1e-6, (d["phi"], s["phi"])
+assert abs(d["z_star"] - s["z_star"]) < 0.05, (d["z_star"], s["z_star"])
 PY
 
 # The extended XYZ copy analyses to the same Phi (no history: tangential forces lost).

@@ -81,4 +81,24 @@ grep -q "1 samples\{0,1\} with a cycle table (1 complete), 1 prepared;" "$T/agg.
 "$GP" "${ENS1[@]}" > /dev/null 2> "$T/e3.err" || fail "old record: $(cat "$T/e3.err")"
 grep -q "resuming the preparation recorded in .*(tap 0, recompression, 4000 DEM steps done)" "$T/e3.err" \
   || fail "old record not resumed: $(cat "$T/e3.err")"
+
+# 6. The default gas is 0.45; a record made at another phi0 (here the former default 0.35)
+#    is resumed with its own phi0 when --phi0 is not given, and says so in one line; with
+#    --phi0 given it is not (other parameters).
+OLD=(prepare --protocol D --n 80 --seed 4 --pressure 1e4 -o "$T/g.gps")
+"$GP" "${OLD[@]}" --phi0 0.35 --max-steps 2000 > /dev/null 2>&1 || true
+grep -q '"phi0": 0.35' "$T/g.gps.resume.json" || fail "no phi0 0.35 record: $(cat "$T/g.gps.resume.json")"
+"$GP" "${OLD[@]}" --max-steps 2001 > /dev/null 2> "$T/g.err" || true
+grep -q "records a gas at phi0 = 0.35; resuming with it (--phi0 0.45 starts over)" "$T/g.err" \
+  || fail "no phi0 line: $(cat "$T/g.err")"
+grep -q "resuming the preparation recorded in" "$T/g.err" || fail "not resumed: $(cat "$T/g.err")"
+grep -q '"phi0": 0.35' "$T/g.gps.resume.json" || fail "record lost its phi0"
+"$GP" "${OLD[@]}" --phi0 0.45 --max-steps 10 > /dev/null 2> "$T/h.err" || true
+grep -q "starting over: .*(other parameters)" "$T/h.err" || fail "--phi0 0.45 resumed: $(cat "$T/h.err")"
+ENSG=(ensemble --protocol D --n 80 --seed 4 --pressure 1e4 --pmax 1e4 --sample 0 --out "$T/ensg")
+"$GP" "${ENSG[@]}" --phi0 0.35 --max-steps 2000 > /dev/null 2>&1 || true
+"$GP" "${ENSG[@]}" --max-steps 2001 > /dev/null 2> "$T/i.err" || true
+grep -q "ensemble: .*sample-0/prepare.json records a gas at phi0 = 0.35; resuming with it" "$T/i.err" \
+  || fail "ensemble: no phi0 line: $(cat "$T/i.err")"
+if grep -q "other parameters" "$T/i.err"; then fail "ensemble refused its own phi0: $(cat "$T/i.err")"; fi
 echo "prepare_resume: ok"

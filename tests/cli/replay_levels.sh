@@ -34,10 +34,10 @@ for r in replay:
 PY
 grep -q "same: steps" "$T/replay.log" || fail "no totals line: $(cat "$T/replay.log")"
 
-# The options given with --extra replace the cycle's: a rotation bound of 100 instead of
-# 10 is passed once (relax refuses an option given twice) and changes the work somewhere.
+# The options given with --extra replace the cycle's: a switch tolerance of 1e-3 instead of
+# the default 1e-2 is passed once (relax refuses an option given twice) and changes the DEM work.
 python3 "$REPLAY" --cycle "$T/cyc" --bin same="$GP" --bin other="$GP" \
-  --extra "other=--newton-rotation-bound 100" --levels 1-4 --out "$T/other.csv" > "$T/other.log" \
+  --extra "other=--switch-tol 1e-3" --levels 1-4 --out "$T/other.csv" > "$T/other.log" \
   || fail "replay with --extra: $(tail -3 "$T/other.log")"
 python3 - "$T/other.csv" <<'PY'
 import csv, sys

@@ -115,6 +115,17 @@ int run_sample(const EnsembleArgs& a, int k) {
   return kExitNotConverged;
 }
 
+// Without --phi0, the gas fraction the directory's first prepared sample recorded (the
+// default changed from 0.35 to 0.45; every sample of a directory shares one gas).
+void adopt_sample_phi0(EnsembleArgs& a) {
+  for (int k = 0; k < a.samples || k <= a.sample; ++k) {
+    const fs::path record = fs::path(a.out) / sample_dir_name(k) / "prepare.json";
+    if (!fs::exists(record)) continue;
+    adopt_recorded_phi0(record, a.prep, "ensemble", a.quiet);
+    return;
+  }
+}
+
 int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 // Worker processes at a time, and the DEM threads of each (--threads 0: the cores shared
@@ -304,8 +315,10 @@ Command add_ensemble(CLI::App& app) {
   add_checkpoint_option(sub, c.dem);
   sub->remove_option(sub->get_option("--imax"));
 
-  return [args]() {
-    const EnsembleArgs& a = *args;
+  const CLI::Option* phi0 = sub->get_option("--phi0");
+  return [args, phi0]() {
+    EnsembleArgs& a = *args;
+    if (phi0->count() == 0) adopt_sample_phi0(a);
     if (a.aggregate_only) {
       print_aggregate(a.out);
       return kExitOk;

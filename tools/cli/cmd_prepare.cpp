@@ -114,14 +114,16 @@ Command add_prepare(CLI::App& app) {
       "OUT.resume.json, written at the end and every --checkpoint-seconds: the same command "
       "run again resumes it from there. With other parameters it starts over.");
 
-  return [args]() {
+  const CLI::Option* phi0 = sub->get_option("--phi0");
+  return [args, phi0]() {
     const auto t0 = std::chrono::steady_clock::now();
     PreparationOptions prep = args->prep;
     prep.protocol = protocol_from_string(args->protocol);
     prep.inertia_max = prep.dem.inertia_max;
     const PreparationFiles files{args->output, args->output, args->output + ".resume.json"};
-    const nlohmann::json params = parameters(*args, prep);
     const std::string label = "prepare " + args->protocol;
+    if (phi0->count() == 0) adopt_recorded_phi0(files.record, prep, label, args->quiet);
+    const nlohmann::json params = parameters(*args, prep);
     const RecordCheck rc = check_record(files, params, prep, false, label, args->quiet);
     const PreparationResult r = run_recorded_preparation(
         prep, params, files, rc.resume ? &*rc.resume : nullptr, false, label, args->quiet);

@@ -114,6 +114,21 @@ RecordCheck check_record(const PreparationFiles& files, const nlohmann::json& pa
   return c;
 }
 
+bool adopt_recorded_phi0(const fs::path& record, PreparationOptions& options,
+                         const std::string& label, bool quiet) {
+  if (!fs::exists(record)) return false;
+  const nlohmann::json old = read_json_file(record.string());
+  if (!old.is_object() || !old.contains("parameters")) return false;
+  const nlohmann::json& recorded = old.at("parameters").value("phi0", nlohmann::json());
+  if (!recorded.is_number() || recorded.get<double>() == options.gas.solid_fraction) return false;
+  if (!quiet)
+    std::fprintf(stderr, "%s: %s records a gas at phi0 = %g; resuming with it (--phi0 %g "
+                 "starts over)\n", label.c_str(), record.c_str(), recorded.get<double>(),
+                 options.gas.solid_fraction);
+  options.gas.solid_fraction = recorded.get<double>();
+  return true;
+}
+
 PreparationResult run_recorded_preparation(const PreparationOptions& options,
                                            const nlohmann::json& params,
                                            const PreparationFiles& files,

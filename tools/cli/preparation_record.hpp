@@ -44,6 +44,13 @@ RecordCheck check_record(const PreparationFiles& files, const nlohmann::json& pa
                          const PreparationOptions& options, bool refuse_other_parameters,
                          const std::string& label, bool quiet);
 
+// The gas's solid fraction recorded in `record` (a preparation record), when it differs
+// from options.gas.solid_fraction: a run whose --phi0 was not given resumes a directory
+// with the fraction it was made with (the default changed from 0.35 to 0.45), and says so
+// in one line on stderr unless quiet. Returns whether it adopted one.
+bool adopt_recorded_phi0(const std::filesystem::path& record, PreparationOptions& options,
+                         const std::string& label, bool quiet);
+
 // Runs the preparation (resumed from `from` when given) with progress lines labelled
 // `label`, writing a checkpoint (state slot + record) every prep.dem.checkpoint_seconds
 // and at every tap of C, and at the end the state (converged: files.state; else
