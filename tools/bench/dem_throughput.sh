@@ -6,10 +6,13 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state=$1
 steps=${2:-20000}
-/usr/bin/time -f "%U %S" -o /tmp/granpack-throughput.time \
-  build/granpack relax "$state" --pressure 1e4 --tol-force 1e-30 --tol-energy 1e-30 \
-  --max-steps "$steps" -o /tmp/granpack-throughput.gps --json --quiet > /tmp/granpack-throughput.json || true
-python3 - /tmp/granpack-throughput.json /tmp/granpack-throughput.time <<'PY'
+GRANPACK=${GRANPACK:-build/granpack}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+/usr/bin/time -f "%U %S" -o "$T/run.time" \
+  "$GRANPACK" relax "$state" --pressure 1e4 --tol-force 1e-30 --tol-energy 1e-30 \
+  --max-steps "$steps" -o "$T/out.gps" --json --quiet > "$T/run.json" || true
+python3 - "$T/run.json" "$T/run.time" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 cpu = sum(float(x) for x in open(sys.argv[2]).read().splitlines()[-1].split())

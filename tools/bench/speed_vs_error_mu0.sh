@@ -6,12 +6,13 @@
 # equilibrium is a large rearrangement, the hard case. Start states: runs/bench
 # (tools/bench/prepare_timing.sh), runs/sve14/D4000_10MPa.gps (speed_vs_error_n4000.sh),
 # and the A0 cycle's 10 MPa level, made here. Pinned to core 0 (core 1 of this VM is ~28 %
-# slower). Usage: docs/bench/sve_mu0/run.sh [OUTDIR]
+# slower). docs/performance.md cites its CSVs as docs/bench/speed_vs_error_*_mu0.csv.
+# Usage: [GRANPACK=build/granpack] tools/bench/speed_vs_error_mu0.sh [OUTDIR]
 set -euo pipefail
-cd "$(dirname "$0")/../../.."
+cd "$(dirname "$0")/../.."
 R=${1:-runs/sve0}
 mkdir -p "$R"
-[ -x "$R/gp" ] || cp build/granpack "$R/gp"
+[ -x "$R/gp" ] || cp "${GRANPACK:-build/granpack}" "$R/gp"   # a copy: a rebuild does not disturb the run
 T="taskset -c 0"
 if [ ! -f "$R/A0-10M/states/level-006.gps" ]; then
   # the A0 cycle up to 10 MPa; only its level 6 (10 MPa, loading) is used
