@@ -15,7 +15,7 @@ trap 'rm -f "$corpus"' EXIT
 {
   find docs -name '*.md' -type f
   [ -f README.md ] && echo README.md
-  find tools examples -type f \( -name '*.sh' -o -name '*.py' -o -name '*.cpp' -o -name '*.md' -o -name '*.txt' \) 2>/dev/null
+  find tools examples -type f \( -name '*.sh' -o -name '*.py' -o -name '*.cpp' -o -name '*.md' -o -name '*.txt' \) 2>/dev/null || true
 } | sort -u > "$corpus"
 
 uncited=()
