@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "model/tiling.hpp"
 
 namespace granpack::cli {
 
@@ -15,6 +16,7 @@ struct ConvertArgs {
   // < 0: keep the input's value.
   double young = -1.0, poisson = -1.0, mu = -1.0, density = -1.0, damping = -1.0;
   double pressure = -1.0;
+  int tile = 1;
   bool quiet = false;
 };
 
@@ -49,9 +51,14 @@ Command add_convert(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--pressure,-p", args->pressure, "Target pressure P recorded with the state, Pa")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--tile", args->tile,
+                  "Repeat the periodic cell K x K x K times (K^3 n grains, the contact "
+                  "history carried to every copy; model/tiling.hpp)")
+      ->capture_default_str()->check(CLI::Range(1, 64));
   sub->add_flag("-q,--quiet", args->quiet, "No summary line on stderr");
   return [args] {
     Packing p = read_state(args->input);
+    if (args->tile > 1) p = tile_packing(p, args->tile);
     if (args->young >= 0.0) p.material.young = args->young;
     if (args->poisson >= 0.0) p.material.poisson = args->poisson;
     if (args->mu >= 0.0) p.material.friction = args->mu;
