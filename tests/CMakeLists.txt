@@ -16,5 +16,5 @@ file(GLOB GRANPACK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 foreach(script ${GRANPACK_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:granpack_cli>)
-  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
