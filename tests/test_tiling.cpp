@@ -5,10 +5,10 @@
 #include <string>
 
 #include "analysis/state_report.hpp"
+#include "approx.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "model/tiling.hpp"
-#include "approx.hpp"
 
 using namespace granpack;
 using granpack::test::rel;

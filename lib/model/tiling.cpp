@@ -17,8 +17,8 @@ int copy_index(int grain, int n, int k, const int c[3]) {
 void image_shift(const Packing& p, int i, int j, int s[3]) {
   const Vec3 r = p.cell.minimum_image(p.position[j] - p.position[i]);
   for (int a = 0; a < 3; ++a)
-    s[a] = static_cast<int>(std::lround((p.position[i][a] + r[a] - p.position[j][a]) /
-                                        p.cell.length[a]));
+    s[a] = static_cast<int>(
+        std::lround((p.position[i][a] + r[a] - p.position[j][a]) / p.cell.length[a]));
 }
 
 void tile_contacts(const Packing& p, int k, Packing* out) {

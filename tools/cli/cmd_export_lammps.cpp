@@ -77,8 +77,8 @@ struct RelaxSetup {
 double cell_period(const Packing& p, double k_normal) {
   const double z = std::max(4.0, 2.0 * p.contacts.size() / p.size());
   const double length = std::cbrt(p.cell.volume());
-  const double omega = std::sqrt(z / 18.0) * (p.mean_diameter() / length) *
-                       std::sqrt(k_normal / p.mean_mass());
+  const double omega =
+      std::sqrt(z / 18.0) * (p.mean_diameter() / length) * std::sqrt(k_normal / p.mean_mass());
   return 2.0 * M_PI / omega;
 }
 
@@ -110,8 +110,8 @@ RelaxSetup relax_setup(const Packing& p, const ExportArgs& a, double pressure) {
   // nearly 0 in a packing at rest, would give W ~ 0 and an unstable barostat.
   const double boltzmann = 1.380649e-23;  // J/K, LAMMPS units si
   const double length = std::cbrt(p.cell.volume());
-  s.ptemp = s.mass * p.size() * length * length /
-            ((p.size() + 1.0) * boltzmann * s.pdamp * s.pdamp);
+  s.ptemp =
+      s.mass * p.size() * length * length / ((p.size() + 1.0) * boltzmann * s.pdamp * s.pdamp);
   // fix viscous: F = -gamma v on every grain, gamma = c sqrt(m K_N(a/kappa)): c of the
   // critical damping of one grain on one contact at the typical deflection of pressure P.
   s.gamma = a.viscous * std::sqrt(s.mass * k_floor);
@@ -129,8 +129,9 @@ void write_law(std::ostream& o, const Material& m, const RelaxSetup& s) {
        "# K_T(new)/K_T(old) when the contact unloads; no tangential viscosity (0.0).\n"
        "# damping tsuji: alpha sqrt(m* (2/3) K_N) hdot = zeta sqrt(2 m K_N) hdot (eqs. 3-4)\n"
        "# with alpha = zeta sqrt(6); restitution "
-    << num(s.restitution) << " gives zeta = " << num(s.lammps_zeta) << " (granpack's: "
-    << num(m.damping) << (s.lammps_zeta < m.damping - 1e-9 ? ", above Tsuji's range" : "")
+    << num(s.restitution) << " gives zeta = " << num(s.lammps_zeta)
+    << " (granpack's: " << num(m.damping)
+    << (s.lammps_zeta < m.damping - 1e-9 ? ", above Tsuji's range" : "")
     << ").\n"
        "# At mu = 0 no tangential force and no history: linear_nohistory with zero stiffness.\n"
        "pair_style granular\n"
@@ -156,7 +157,8 @@ void write_criteria(std::ostream& o, const ExportArgs& a) {
        "variable P equal ${pressure}\n"
        "variable a equal ${diameter}\n"
        "variable eps_F equal "
-    << num(a.tol_force) << "\nvariable eps_E equal " << num(a.tol_energy) << "\n"
+    << num(a.tol_force) << "\nvariable eps_E equal " << num(a.tol_energy)
+    << "\n"
        "variable afx atom abs(fx)\nvariable afy atom abs(fy)\nvariable afz atom abs(fz)\n"
        "compute torque all property/atom tqx tqy tqz\n"
        "variable atx atom abs(c_torque[1])\nvariable aty atom abs(c_torque[2])\n"
@@ -186,7 +188,8 @@ std::string relax_input(const Packing& p, const ExportArgs& a, const RelaxSetup&
        "#   granpack convert final.dump relaxed.gps --young "
     << num(p.material.young) << " --poisson " << num(p.material.poisson) << " --mu "
     << num(p.material.friction) << " --damping " << num(p.material.damping) << " --pressure "
-    << num(s.pressure) << "\n"
+    << num(s.pressure)
+    << "\n"
        "# The data file holds no tangential history: every contact starts at T = 0.\n"
        "variable pressure equal "
     << num(s.pressure) << "\nvariable diameter equal " << num(s.diameter)
@@ -195,13 +198,15 @@ std::string relax_input(const Packing& p, const ExportArgs& a, const RelaxSetup&
        "read_data data\n";
   write_law(o, p.material, s);
   o << "# granpack DEM's time step and skin (dt = " << num(a.dt_fraction)
-    << " sqrt(m_min/K_N,max), skin " << num(a.skin) << " a)\n"
+    << " sqrt(m_min/K_N,max), skin " << num(a.skin)
+    << " a)\n"
        "timestep "
     << num(s.time_step) << "\nneighbor " << num(s.skin)
     << " bin\nneigh_modify delay 0 every 1 check yes\n"
        "# Stress control: each L_alpha driven by sigma_aa - P (Nose-Hoover, no chain), with\n"
        "# granpack's cell mass (ptemp), Pdamp = "
-    << num(a.pdamp) << " of the cell's period, the barostat's drag; a viscous\n"
+    << num(a.pdamp)
+    << " of the cell's period, the barostat's drag; a viscous\n"
        "# force -gamma v on the grains.\n"
        "fix move all nph/sphere aniso ${pressure} ${pressure} "
     << num(s.pdamp) << " ptemp " << num(s.ptemp) << " pchain 0 drag " << num(a.drag)
@@ -213,10 +218,12 @@ std::string relax_input(const Packing& p, const ExportArgs& a, const RelaxSetup&
     << a.check_every << "\nfix stop all halt " << a.check_every
     << " v_equilibrium == 1 error continue\n"
        "run "
-    << a.max_steps << "\n"
+    << a.max_steps
+    << "\n"
        "if \"${equilibrium} == 1\" then \"print 'granpack: equilibrium reached at step "
        "$(step)'\" else \"print 'granpack: equilibrium NOT reached in "
-    << a.max_steps << " steps'\"\n"
+    << a.max_steps
+    << " steps'\"\n"
        "print \"granpack: force ${force} moment ${moment} stress ${stress} energy ${energy}\"\n"
        "write_dump all custom final.dump id type radius mass x y z vx vy vz omegax omegay "
        "omegaz modify format float %.17g\n";
@@ -240,28 +247,38 @@ Command add_export_lammps(CLI::App& app) {
   sub->add_option("--pressure,-p", a.pressure, "Target pressure P, Pa (default: the state's)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--out,-o", a.out, "Directory DIR to write")->required();
-  sub->add_option("--tol-force", a.tol_force, "eps_F: forces < eps_F P a^2, moments < eps_F P a^3, |sigma_aa - P| < eps_F P")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--tol-force", a.tol_force,
+                  "eps_F: forces < eps_F P a^2, moments < eps_F P a^3, |sigma_aa - P| < eps_F P")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--tol-energy", a.tol_energy, "eps_E: kinetic energy per grain < eps_E P a^3")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--max-steps", a.max_steps, "Steps at most")
-      ->capture_default_str()->check(CLI::Range(1L, 2000000000L));
+      ->capture_default_str()
+      ->check(CLI::Range(1L, 2000000000L));
   sub->add_option("--check-every", a.check_every, "Steps between two tests of the criteria")
-      ->capture_default_str()->check(CLI::Range(1, 1000000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--dt-fraction", a.dt_fraction, "dt = fraction sqrt(m_min/K_N,max)")
-      ->capture_default_str()->check(CLI::Range(1e-6, 0.5));
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 0.5));
   sub->add_option("--skin", a.skin, "Neighbour skin, in mean diameters")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--pdamp", a.pdamp,
                   "Barostat period (fix nph/sphere Pdamp), in the cell's estimated period "
                   "2 pi / omega, omega = sqrt(z/18) (a/L) sqrt(K_N(a/kappa)/m)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--drag", a.drag, "fix nph/sphere drag factor (0: none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--viscous", a.viscous,
                   "fix viscous gamma, in sqrt(m K_N(a/kappa)) (critical damping of one grain "
                   "on one contact at the typical deflection of P)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   return [args] {
     const ExportArgs& a = *args;
     const Packing p = read_state(a.state);
@@ -277,10 +294,11 @@ Command add_export_lammps(CLI::App& app) {
     write_lammps_data(p, data);
     write_text_atomic((fs::path(a.out) / "data").string(), data.str());
     write_text_atomic((fs::path(a.out) / "in.relax").string(), relax_input(p, a, s));
-    std::printf("export-lammps: %d grains -> %s/data, %s/in.relax (P %s Pa, dt %s s, %zu "
-                "contacts' tangential history not exported)\n",
-                p.size(), a.out.c_str(), a.out.c_str(), num(pressure).c_str(),
-                num(s.time_step).c_str(), p.contacts.size());
+    std::printf(
+        "export-lammps: %d grains -> %s/data, %s/in.relax (P %s Pa, dt %s s, %zu "
+        "contacts' tangential history not exported)\n",
+        p.size(), a.out.c_str(), a.out.c_str(), num(pressure).c_str(), num(s.time_step).c_str(),
+        p.contacts.size());
     return kExitOk;
   };
 }
