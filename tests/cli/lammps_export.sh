@@ -25,9 +25,9 @@ skip() { echo "SKIP: lammps_export: $*" >&2; exit 77; }
 if ! command -v lmp > /dev/null || ! command -v mpirun > /dev/null; then
   [ "$(id -u)" -eq 0 ] || skip "lmp or mpirun missing and not root: cannot apt-get install lammps openmpi-bin"
   command -v apt-get > /dev/null || skip "lmp or mpirun missing and no apt-get to install lammps openmpi-bin"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q lammps openmpi-bin > /dev/null 2>&1 ||
-    { apt-get update -q > /dev/null 2>&1 &&
-      DEBIAN_FRONTEND=noninteractive apt-get install -y -q lammps openmpi-bin > /dev/null 2>&1; } ||
+  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q lammps openmpi-bin > /dev/null 2>&1 ||
+    { apt-get -o DPkg::Lock::Timeout=300 update -q > /dev/null 2>&1 &&
+      DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q lammps openmpi-bin > /dev/null 2>&1; } ||
     skip "apt-get install lammps openmpi-bin failed (no network or no such package)"
 fi
 mpi=(mpirun -np 2)

@@ -6,7 +6,8 @@
 # the same numbers as the same ensemble run with --jobs: every sample is the same
 # computation (same binary, options and seed, one DEM thread) in another process, so every
 # column agrees to the last digit written except wall_seconds (a time, not a result).
-# Installs Debian's slurm-wlm and munge when missing (root and apt-get needed); skips, with
+# Installs Debian's slurm-wlm and munge when missing (root and apt-get needed; the dpkg lock
+# is waited for up to 5 min, as another test may be installing); skips, with
 # the reason, when they cannot be installed (ctest: exit 77 = skipped).
 # Usage: slurm_ensemble.sh PATH/TO/granpack
 set -euo pipefail
@@ -23,9 +24,9 @@ done
 if [ ${#need[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || skip "${need[*]} missing and not root: cannot apt-get install slurm-wlm munge"
   command -v apt-get > /dev/null || skip "${need[*]} missing and no apt-get to install slurm-wlm munge"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurm-wlm munge > /dev/null 2>&1 ||
-    { apt-get update -q > /dev/null 2>&1 &&
-      DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurm-wlm munge > /dev/null 2>&1; } ||
+  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q slurm-wlm munge > /dev/null 2>&1 ||
+    { apt-get -o DPkg::Lock::Timeout=300 update -q > /dev/null 2>&1 &&
+      DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q slurm-wlm munge > /dev/null 2>&1; } ||
     skip "apt-get install slurm-wlm munge failed (no network or no such package)"
 fi
 # slurmd must start jobs as their user (root here, as in CI); another user's slurmd could not.
