@@ -1,4 +1,4 @@
-// The Newton stiffness K~ = -df~/dq~ (solvers/newton/network_model.hpp) against central
+// The Newton stiffness K~ = -df~/dq~ (solvers/quasistatic/network_model.hpp) against central
 // finite differences of the generalised forces, block by block (STYLE.md 9).
 #include <doctest/doctest.h>
 
@@ -7,7 +7,9 @@
 
 #include "approx.hpp"
 #include "lattice.hpp"
+#include "quasistatic/backbone_stiffness.hpp"
 #include "quasistatic/network_model.hpp"
+#include "quasistatic/stiffness_checker.hpp"
 
 using namespace granpack;
 
@@ -34,30 +36,10 @@ Eigen::VectorXd random_step(int n, double size, unsigned seed) {
   return v;
 }
 
-// Generalised forces f~(q) at q = t e_col from the current reference (network_model.hpp):
-// f~_y = (1 + e) o F, f~_theta = M / a, f~_e = Omega (sigma - P) / L_new.
-Eigen::VectorXd forces_at(NetworkModel& m, Packing& p, int col, double t) {
-  NetworkModel::Snapshot snap;
-  m.save(p, snap);
-  Eigen::VectorXd dq = Eigen::VectorXd::Zero(m.dofs());
-  dq[col] = 1.0;
-  Vec3 e = Vec3::Zero();
-  if (col >= m.cell_dof()) e[col - m.cell_dof()] = t / p.cell.length[col - m.cell_dof()];
-  m.apply_step(p, dq, t);
-  m.evaluate(p, false);
-  Eigen::VectorXd f = m.residual();
-  for (int k = 0; k < p.size(); ++k)
-    if (m.translation_dof(k) >= 0)
-      for (int q = 0; q < 3; ++q) f[m.translation_dof(k) + q] *= 1.0 + e[q];
-  m.restore(p, snap);
-  return f;
-}
-
+// Every column of -df~/dq~ by central differences with the step `step` (m), then the
+// stiffness at the reference (StiffnessChecker, solvers/quasistatic/stiffness_checker.hpp).
 Eigen::MatrixXd fd_stiffness(NetworkModel& m, Packing& p, double step) {
-  const int nd = m.dofs();
-  Eigen::MatrixXd K(nd, nd);
-  for (int c = 0; c < nd; ++c)
-    K.col(c) = -(forces_at(m, p, c, step) - forces_at(m, p, c, -step)) / (2.0 * step);
+  const Eigen::MatrixXd K = StiffnessChecker(step / m.mean_overlap()).finite_difference_matrix(m, p);
   m.evaluate(p, true);
   return K;
 }
@@ -517,4 +499,68 @@ TEST_CASE("stiffness: one contact's local Jacobian (stick and slip) matches fini
         CHECK((A - B).cwiseAbs().maxCoeff() < 1e-6 * ref);
       }
   }
+}
+
+TEST_CASE("stiffness checker: passes the assembled K~ along random directions, names a wrong block") {
+  // mu = 0.3 (translations, rotations and the cell): the assembled stiffness agrees with
+  // the differences to ~1e-8 along every direction; a copy with the cell rows 2 % too
+  // stiff fails, on the cell block only.
+  Packing p = jittered_lattice(0.3, 5);
+  NetworkModel m(p, kPressure, 0.1);
+  m.begin_increment(p);
+  m.evaluate(p, true);
+  const StiffnessChecker checker;
+  const StiffnessCheckReport good = checker.check(m, p, m.stiffness(), 3);
+  REQUIRE(good.probes.size() == 6);  // 3 random directions and the 3 cell columns
+  CHECK(good.dofs == m.dofs());
+  CHECK(good.max_relative_error < 1e-5);
+  SparseMatrix wrong = m.stiffness();
+  for (int k = 0; k < wrong.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(wrong, k); it; ++it)
+      if (it.row() >= m.cell_dof()) it.valueRef() *= 1.02;
+  const StiffnessCheckReport bad = checker.check(m, p, wrong, 3);
+  CHECK(bad.max_relative_error > 1e-3);
+  for (const StiffnessProbe& q : bad.probes) {
+    CHECK(q.cell_error == doctest::Approx(0.02 / 1.02).epsilon(1e-3));
+    CHECK(q.translation_error < 1e-5);
+    CHECK(q.rotation_error < 1e-5);
+    CHECK(q.worst_dof >= m.cell_dof());
+  }
+  // The checker leaves the configuration as it found it.
+  const Eigen::VectorXd f0 = m.residual();
+  m.evaluate(p, false);
+  CHECK((m.residual() - f0).norm() == 0.0);
+}
+
+TEST_CASE("backbone stiffness: rattlers are no unknowns, one grain is pinned, a lattice has no strain coupling") {
+  // A Bravais lattice deforms affinely: a homogeneous strain leaves every grain balanced,
+  // so the strain columns Xi (grain rows of the cell columns) vanish, and the grains'
+  // block of a compressed FCC lattice (mu = 0) is symmetric positive definite.
+  Packing lattice = test::fcc_lattice(2, kDiameter, 0.998 * kDiameter);
+  lattice.material.friction = 0.0;
+  const double P = stress_tensor(lattice, compute_static_forces(lattice)).trace() / 3.0;
+  const BackboneStiffness s = assemble_backbone_stiffness(lattice, P);
+  CHECK(s.rattlers == 0);
+  CHECK(s.symmetric);
+  CHECK(s.dofs() == 3 * (lattice.size() - 1) + 3);  // one grain pinned
+  REQUIRE(s.pinned >= 0);
+  CHECK(s.translation_dof[s.pinned] == -1);
+  const double scale = Eigen::MatrixXd(s.stiffness).cwiseAbs().maxCoeff();
+  CHECK(s.strain_columns().cwiseAbs().maxCoeff() < 1e-9 * scale);
+  CHECK(s.cell_block().diagonal().minCoeff() > 0.0);
+  const Eigen::MatrixXd Kgg = Eigen::MatrixXd(s.grain_block());
+  CHECK((Kgg - Kgg.transpose()).cwiseAbs().maxCoeff() < 1e-12 * scale);
+  CHECK(Eigen::LLT<Eigen::MatrixXd>(Kgg).info() == Eigen::Success);
+
+  // A jittered lattice (mu = 0.3) with one grain moved out of contact: that grain is a
+  // rattler and has no unknowns, the others have six.
+  Packing p = jittered_lattice(0.3, 7);
+  p.radius[3] *= 0.9;  // too small to touch its neighbours
+  const BackboneStiffness f = assemble_backbone_stiffness(p, P);
+  CHECK(f.rattlers == 1);
+  CHECK_FALSE(f.active[3]);
+  CHECK(f.translation_dof[3] == -1);
+  CHECK(f.rotation_dof[3] == -1);
+  CHECK(f.dofs() == 6 * (p.size() - 1) - 3 + 3);
+  CHECK(f.rotation_dof[f.pinned] >= 0);  // the pinned grain keeps its rotations
 }
