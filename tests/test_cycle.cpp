@@ -470,7 +470,7 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   CycleOptions c = ro.cycle;
   c.automatic.switch_tol_force = 3e-3;
   int traced = 0;
-  c.newton.log = [&traced](const std::string&) { ++traced; };
+  c.on_iteration = [&traced](const IterationSummary& it) { traced += it.source == IterationSource::Newton; };
   Packing p = read_state((dir / "init.gps").string());
   const LevelOutcome level0 = run_level(p, cycle_levels(1e4, 1e5, c.factor)[0], c);
   CHECK(level0.summary.equilibrium());

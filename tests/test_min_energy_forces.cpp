@@ -83,9 +83,8 @@ TEST_CASE(
   for (int k = 0; k < p.size(); ++k) p.radius[k] *= 1.0 + 3e-4 * std::sin(7.0 * k + 1.0);
   {
     const double P = stress_tensor(p, compute_static_forces(p)).trace() / 3.0;
-    NewtonOptions no;
-    no.pressure = P;
-    REQUIRE(NewtonSolver(no).run(p).residual.max_force_residual < 1e-10);
+    REQUIRE(NewtonSolver(NewtonOptions{}).run(p, target_pressure(P)).residual.max_force_residual <
+            1e-10);
   }
   const ContactForces f = compute_static_forces(p);
   double lo = 1e300, hi = 0.0;

@@ -30,9 +30,7 @@ TEST_CASE("minimize: FIRE and L-BFGS reach the Newton equilibrium of a frictionl
   Packing start = jittered(3);
   const double P = 1.5 * mean_stress(start);
   Packing pn = start;
-  NewtonOptions no;
-  no.pressure = P;
-  const NewtonSummary ns = NewtonSolver(no).run(pn);
+  const NewtonSummary ns = NewtonSolver(NewtonOptions{}).run(pn, target_pressure(P));
   REQUIRE(ns.residual.max_force_residual < 1e-10);
   std::vector<MinimizerKind> kinds = {MinimizerKind::Fire};
   if (have_nlopt()) kinds.push_back(MinimizerKind::Lbfgs);
@@ -40,11 +38,10 @@ TEST_CASE("minimize: FIRE and L-BFGS reach the Newton equilibrium of a frictionl
     CAPTURE(static_cast<int>(kind));
     Packing p = start;
     MinimizeOptions o;
-    o.pressure = P;
     const double tol = 1e-7;
     o.tol_force = tol;
     o.max_iterations = 200000;
-    const MinimizeSummary s = minimize_enthalpy(p, o, kind);
+    const MinimizeSummary s = minimize_enthalpy(p, o, kind, target_pressure(P));
     INFO(s.message);
     CHECK(s.equilibrium());
     CHECK(s.residual.max_force_residual < tol);
@@ -58,11 +55,10 @@ TEST_CASE("minimize: friction is refused (no enthalpy to minimise)") {
   Packing p = jittered(2);
   p.material.friction = 0.3;
   MinimizeOptions o;
-  o.pressure = 1e6;
-  CHECK_THROWS_AS(minimize_enthalpy(p, o, MinimizerKind::Fire), InputError);
-  o.pressure = -1.0;
+  CHECK_THROWS_AS(minimize_enthalpy(p, o, MinimizerKind::Fire, target_pressure(1e6)), InputError);
   p.material.friction = 0.0;
-  CHECK_THROWS_AS(minimize_enthalpy(p, o, MinimizerKind::Fire), InputError);
+  CHECK_THROWS_WITH_AS(minimize_enthalpy(p, o, MinimizerKind::Fire, target_pressure(-1.0)),
+                       doctest::Contains("pressure"), InputError);
 }
 
 TEST_CASE("minimize: L-BFGS takes a random packing through a sqrt(10) pressure step") {
@@ -78,11 +74,11 @@ TEST_CASE("minimize: L-BFGS takes a random packing through a sqrt(10) pressure s
   po.pressure = 1e4;
   Packing p = prepare(po).packing;
   MinimizeOptions o;
-  o.pressure = 1e4 * std::sqrt(10.0);
+  const double P = 1e4 * std::sqrt(10.0);
   o.tol_force = 1e-4;
-  const MinimizeSummary s = minimize_enthalpy(p, o, MinimizerKind::Lbfgs);
+  const MinimizeSummary s = minimize_enthalpy(p, o, MinimizerKind::Lbfgs, target_pressure(P));
   INFO(s.message);
   CHECK(s.residual.stress_error < 1e-4);
   CHECK(s.residual.max_force_residual < 1e-3);
-  CHECK(mean_stress(p) == test::rel(o.pressure, 1e-3));
+  CHECK(mean_stress(p) == test::rel(P, 1e-3));
 }

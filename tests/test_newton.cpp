@@ -57,10 +57,9 @@ const Packing& fixture(const std::string& name) {
 
 NewtonSummary newton(Packing& p, double pressure, double tol = 1e-10) {
   NewtonOptions o;
-  o.pressure = pressure;
   o.tol_force = tol;
   NewtonSolver s(o);
-  return s.run(p);
+  return s.run(p, target_pressure(pressure));
 }
 
 bool tight(const NewtonSummary& s, double tol = 1e-10) {
@@ -97,7 +96,7 @@ EquilibriumReport static_residual(const Packing& p, double pressure) {
 RelaxSummary relax_auto(Packing& p, double pressure) {
   RelaxOptions o;
   o.solver = SolverKind::Auto;
-  o.dem.pressure = pressure;
+  o.target.pressure = pressure;
   return relax(p, o);
 }
 
@@ -196,13 +195,13 @@ TEST_CASE("newton: inexact linear solves (forcing terms, reused factors) give th
   Packing exact = fixture("D-n200-seed9-10kPa.gps");
   Packing inexact = exact;
   NewtonOptions o;
-  o.pressure = 1.2e4;
+  const SolveTarget at = target_pressure(1.2e4);
   o.inexact = false;
   o.reuse_factors = false;
-  const NewtonSummary se = NewtonSolver(o).run(exact);
+  const NewtonSummary se = NewtonSolver(o).run(exact, at);
   o.inexact = true;
   o.reuse_factors = true;
-  const NewtonSummary si = NewtonSolver(o).run(inexact);
+  const NewtonSummary si = NewtonSolver(o).run(inexact, at);
   INFO(se.message);
   INFO(si.message);
   CHECK(tight(se));
@@ -246,15 +245,15 @@ TEST_CASE("newton: the slip-free and completed preconditioners give the state of
   // a preconditioner that is merely poor costs iterations here, not the state.
   Packing sym = fixture("D-n200-seed9-10kPa.gps");
   NewtonOptions o;
-  o.pressure = 1.2e4;
+  const SolveTarget at = target_pressure(1.2e4);
   o.preconditioner = PreconditionerMatrix::Stiffness;
-  const NewtonSummary ss = NewtonSolver(o).run(sym);
+  const NewtonSummary ss = NewtonSolver(o).run(sym, at);
   INFO(ss.message);
   CHECK(tight(ss));
   for (PreconditionerMatrix kind : {PreconditionerMatrix::SlipFree, PreconditionerMatrix::Completed}) {
     Packing other = fixture("D-n200-seed9-10kPa.gps");
     o.preconditioner = kind;
-    const NewtonSummary so = NewtonSolver(o).run(other);
+    const NewtonSummary so = NewtonSolver(o).run(other, at);
     INFO(so.message);
     CHECK(tight(so));
     CHECK(so.sliding > 0);
@@ -271,11 +270,11 @@ TEST_CASE("newton: the step bound on rotations changes the path, not the equilib
   Packing tight_bound = fixture("D-n200-seed9-10kPa.gps");
   Packing loose_bound = tight_bound;
   NewtonOptions o;
-  o.pressure = 1.2e4;
+  const SolveTarget at = target_pressure(1.2e4);
   o.rotation_step_bound = 1.0;
-  const NewtonSummary st = NewtonSolver(o).run(tight_bound);
+  const NewtonSummary st = NewtonSolver(o).run(tight_bound, at);
   o.rotation_step_bound = 100.0;
-  const NewtonSummary sl = NewtonSolver(o).run(loose_bound);
+  const NewtonSummary sl = NewtonSolver(o).run(loose_bound, at);
   INFO(st.message);
   INFO(sl.message);
   CHECK(tight(st));
@@ -298,20 +297,26 @@ TEST_CASE("newton: counting contacts above backbone_threshold <N> frees no grain
   Packing all = fixture("D-n200-seed9-10kPa.gps");
   Packing counted = all;
   NewtonOptions o;
-  o.pressure = 1.2e4;
-  std::vector<std::string> log;
-  o.log = [&](const std::string& line) { log.push_back(line); };
-  const NewtonSummary s0 = NewtonSolver(o).run(all);
+  SolveTarget at = target_pressure(1.2e4);
+  std::vector<IterationSummary> trace;
+  at.on_iteration = [&](const IterationSummary& it) { trace.push_back(it); };
+  const NewtonSummary s0 = NewtonSolver(o).run(all, at);
+  at.on_iteration = nullptr;
   o.backbone_threshold = 1e-4;
-  const NewtonSummary s1 = NewtonSolver(o).run(counted);
+  const NewtonSummary s1 = NewtonSolver(o).run(counted, at);
   INFO(s0.message);
   CHECK(tight(s0));
   CHECK(s1.iterations == s0.iterations);
   CHECK(s1.rattlers == s0.rattlers);
   CHECK(counted.solid_fraction() == all.solid_fraction());
-  CHECK(std::any_of(log.begin(), log.end(), [](const std::string& l) {
-    return l.find("largest: |F| on grain") != std::string::npos && l.find("contacts") != std::string::npos;
+  // One summary per iterate (each iteration's and the converged one), naming the grain
+  // with the largest force residual and its contacts.
+  CHECK(static_cast<long>(trace.size()) >= s0.iterations + 1);
+  CHECK(std::all_of(trace.begin(), trace.end(), [](const IterationSummary& it) {
+    return it.source == IterationSource::Newton && it.worst_force.grain >= 0 &&
+           it.worst_force.contacts > 0 && it.worst_moment.grain >= 0;
   }));
+  CHECK(std::any_of(trace.begin(), trace.end(), [](const IterationSummary& it) { return it.step_taken; }));
   o.backbone_threshold = 1.0;  // every contact below the mean would be "weak"
   CHECK_THROWS_WITH_AS(NewtonSolver{o}, doctest::Contains("backbone_threshold"), InputError);
   o.backbone_threshold = -1e-4;
@@ -341,9 +346,9 @@ TEST_CASE("newton: a weak grain that cannot be moved out of contact stays where 
   REQUIRE(touching() == 6);
   const Vec3 start = p.position[g];
   NewtonOptions o;
-  o.pressure = mean_stress(p);
+  const SolveTarget at = target_pressure(mean_stress(p));
   o.backbone_threshold = 1e-4;
-  const NewtonSummary s = NewtonSolver(o).run(p);
+  const NewtonSummary s = NewtonSolver(o).run(p, at);
   INFO(s.message);
   CHECK(tight(s));
   CHECK(s.rattlers == 0);
@@ -371,16 +376,15 @@ TEST_CASE("newton: a loaded grain on too few contacts is kept, not freed (no jum
   auto first_residual = [&](double rattler_load) {
     Packing p = start;
     NewtonOptions o;
-    o.pressure = d.pressure;
+    SolveTarget at = target_pressure(d.pressure);
     o.max_iterations = 1;
     o.allow_unsettled_start = true;
     o.rattler_load = rattler_load;
     double first = -1.0;
-    o.log = [&](const std::string& line) {
-      const auto at = line.find("it 0: |F| ");
-      if (at != std::string::npos && first < 0.0) first = std::stod(line.substr(at + 10));
+    at.on_iteration = [&](const IterationSummary& it) {
+      if (it.iteration == 0 && first < 0.0) first = it.residual.max_force_residual;
     };
-    NewtonSolver(o).run(p);
+    NewtonSolver(o).run(p, at);
     REQUIRE(first >= 0.0);  // the first iterate was logged
     return first;
   };
@@ -471,7 +475,7 @@ TEST_CASE("newton: auto for mu = 0 takes a sqrt(10) step by L-BFGS, FIRE and New
   // differ in detail).
   RelaxOptions o;
   o.solver = SolverKind::Auto;
-  o.dem.pressure = 1e4 * std::sqrt(10.0);
+  o.target.pressure = 1e4 * std::sqrt(10.0);
   o.automatic.minimizer_first = false;
   const RelaxSummary d = relax(q, o);
   INFO(d.message);
@@ -497,7 +501,7 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   Packing p = prepared(Protocol::D, 150, 1e4);
   RelaxOptions o;
   o.solver = SolverKind::Auto;
-  o.dem.pressure = 1e5;
+  o.target.pressure = 1e5;
   o.automatic.attempt_iterations = 1;
   int attempts = 0;
   bool converges = true;  // by Newton
@@ -507,25 +511,25 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
     attempts = o.automatic.max_attempts;
   }
   SUBCASE("from DEM at 1e-2, 1e-3, then the user's 2e-4") {
-    o.dem.criteria.tol_force = 2e-4;  // the third attempt's 1e-4 is clamped to it
+    o.target.criteria.tol_force = 2e-4;  // the third attempt's 1e-4 is clamped to it
     attempts = o.automatic.max_attempts;
   }
   SUBCASE("from a DEM state at the user's criteria") {
     // DEM cannot go further before a second attempt, which would start from the same
     // state: the first is the last, keeps max_iterations, and no other is made.
-    o.automatic.switch_tol_force = o.dem.criteria.tol_force;
-    o.automatic.switch_tol_energy = o.dem.criteria.tol_energy;
+    o.automatic.switch_tol_force = o.target.criteria.tol_force;
+    o.automatic.switch_tol_energy = o.target.criteria.tol_energy;
     attempts = 1;
   }
   SUBCASE("from a DEM state a rounding error above the user's criteria") {
     // As a cycle's carried tolerance can be (10 x 3e-5 / 10 = 3.0000000000000004e-5).
-    o.automatic.switch_tol_force = std::nextafter(o.dem.criteria.tol_force, 1.0);
-    o.automatic.switch_tol_energy = std::nextafter(o.dem.criteria.tol_energy, 1.0);
+    o.automatic.switch_tol_force = std::nextafter(o.target.criteria.tol_force, 1.0);
+    o.automatic.switch_tol_energy = std::nextafter(o.target.criteria.tol_energy, 1.0);
     attempts = 1;
   }
   SUBCASE("a last attempt that fails is not repeated") {
-    o.automatic.switch_tol_force = o.dem.criteria.tol_force;
-    o.automatic.switch_tol_energy = o.dem.criteria.tol_energy;
+    o.automatic.switch_tol_force = o.target.criteria.tol_force;
+    o.automatic.switch_tol_energy = o.target.criteria.tol_energy;
     o.newton.max_iterations = 1;  // the last attempt's budget too
     attempts = 1;
     converges = false;
@@ -538,7 +542,7 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   if (converges) {
     CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's: the last attempt converged
     // The DEM tolerance that attempt started from (clamped to the user's criteria).
-    CHECK(s.newton_switch_tol == doctest::Approx(o.dem.criteria.tol_force).epsilon(1e-12));
+    CHECK(s.newton_switch_tol == doctest::Approx(o.target.criteria.tol_force).epsilon(1e-12));
   } else {
     CHECK(s.newton_switch_tol == 0.0);  // DEM finished
     CHECK(s.message.find("to the final criteria") != std::string::npos);
@@ -582,13 +586,13 @@ TEST_CASE("newton: a residual that grows past divergence_ratio times its start e
   // is pushed back to 20 iterations so that only the growth rule can end it early.
   Packing p = fixture("D-n150-seed4-10kPa.gps");
   NewtonOptions o;
-  o.pressure = 1e4 / std::sqrt(10.0);
+  const SolveTarget at = target_pressure(1e4 / std::sqrt(10.0));
   o.settle_iterations = 20;
   Packing q = p;
-  const NewtonSummary loose = NewtonSolver(o).run(q);
+  const NewtonSummary loose = NewtonSolver(o).run(q, at);
   q = p;
   o.divergence_ratio = 1.3;
-  const NewtonSummary strict = NewtonSolver(o).run(q);
+  const NewtonSummary strict = NewtonSolver(o).run(q, at);
   INFO(loose.message);
   INFO(strict.message);
   CHECK_FALSE(strict.equilibrium());

@@ -12,11 +12,24 @@
 // contact/hertz_mindlin.hpp. The run ends when the paper's four criteria hold.
 #include <vector>
 
+#include "common/solve_target.hpp"
 #include "contact/pair_list.hpp"
 #include "dem/dem_options.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
+
+// DEM's progress report as the shared per-iteration summary (source dem).
+IterationSummary iteration_summary(const DemProgress& progress);
+
+// `options` with the target's pressure, criteria and interrupt hook (when set), and its
+// on_iteration receiving every DemOptions::progress report (as well as
+// DemOptions::progress, when that is set).
+DemOptions towards(const DemOptions& options, const SolveTarget& target);
+// DEM towards `target` (dem_target.cpp): DemSolver(towards(options, target)).run(packing).
+// A free function because DemSolver's constructor validates its options, pressure
+// included.
+DemSummary run_dem(Packing& packing, const DemOptions& options, const SolveTarget& target);
 
 class DemSolver {
  public:

@@ -3,17 +3,16 @@
 // For mu = 0 the equilibrium at pressure P minimises H = W_el + P Omega (Hertz:
 // W_el = sum_c (2/5) N_c h_c); the unknowns are the grain positions and the three cell
 // lengths (enthalpy.hpp).
-#include <functional>
 #include <string>
 
 #include "analysis/equilibrium.hpp"
-#include "dem/dem_options.hpp"
+#include "common/termination.hpp"
 
 namespace granpack {
 
+// How the minimisers get there; the target pressure, interrupt hook and progress callback
+// are the SolveTarget given to minimize_enthalpy().
 struct MinimizeOptions {
-  // Target pressure P, Pa. Required (> 0) when a minimiser is run directly.
-  double pressure = 0.0;
   // Stops when every force component < tol_force P a^2 and |sigma_aa - P|/P < tol_force.
   // Range (0, 1).
   double tol_force = 1e-10;
@@ -36,10 +35,8 @@ struct MinimizeOptions {
   long fire_max_uphill = 2000;  // N_P<0 max, range [1, 1e12]
   // Neighbour-search skin, in mean diameters. Range (0, 1].
   double skin = 0.1;
-  // Called every progress_seconds with (iterations, force residual in P a^2).
-  std::function<void(long, double)> progress;
+  // Wall time between progress reports (SolveTarget::on_iteration) and interrupt checks, s.
   double progress_seconds = 2.0;
-  std::function<bool()> interrupted;
 
   void validate() const;  // throws InputError
 };

@@ -24,7 +24,6 @@ bool have_nlopt() {
 }
 
 void MinimizeOptions::validate() const {
-  require_range("pressure", pressure, 0.0, INFINITY, false);
   require_range("tol_force", tol_force, 0.0, 1.0, false);
   require_range("max_iterations", static_cast<double>(max_iterations), 1.0, 1e12 + 1, true);
   require_range("max_seconds", max_seconds, 0.0, INFINITY, true);
@@ -144,10 +143,22 @@ class Enthalpy {
 
 std::string fmt(double v) { return format_number(v, 3); }
 
+// The progress report of a minimiser: its iterations so far and the residuals.
+void report_progress(const SolveTarget& target, IterationSource source, long iterations,
+                     const Enthalpy& h) {
+  if (!target.on_iteration) return;
+  IterationSummary s;
+  s.source = source;
+  s.iteration = iterations;
+  s.residual = h.report();
+  target.report(s);
+}
+
 #ifdef GRANPACK_HAVE_NLOPT
 struct LbfgsContext {
   Enthalpy* h;
   const MinimizeOptions* o;
+  const SolveTarget* target;
   nlopt_opt opt;
   std::chrono::steady_clock::time_point t0, last_progress;
   bool converged = false, interrupted = false, timed_out = false;
@@ -166,8 +177,8 @@ double lbfgs_objective(unsigned, const double* u, double* grad, void* data) {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - c->last_progress).count() >= c->o->progress_seconds) {
     c->last_progress = now;
-    if (c->o->progress) c->o->progress(c->h->evaluations(), c->h->report().max_force_residual);
-    if (c->o->interrupted && c->o->interrupted()) {
+    report_progress(*c->target, IterationSource::Lbfgs, c->h->evaluations(), *c->h);
+    if (c->target->interrupt_requested()) {
       c->interrupted = true;
       nlopt_force_stop(c->opt);
     }
@@ -181,7 +192,8 @@ double lbfgs_objective(unsigned, const double* u, double* grad, void* data) {
 }
 #endif
 
-void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
+void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, const SolveTarget& target,
+               MinimizeSummary& s) {
 #ifdef GRANPACK_HAVE_NLOPT
   const int dim = h.size();
   std::vector<double> u(dim);
@@ -194,6 +206,7 @@ void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
   LbfgsContext c;
   c.h = &h;
   c.o = &o;
+  c.target = &target;
   c.opt = nlopt_create(NLOPT_LD_LBFGS, dim);
   c.t0 = c.last_progress = std::chrono::steady_clock::now();
   nlopt_set_min_objective(c.opt, lbfgs_objective, &c);
@@ -227,7 +240,8 @@ void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
 #endif
 }
 
-void run_fire(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
+void run_fire(Enthalpy& h, const MinimizeOptions& o, const SolveTarget& target,
+              MinimizeSummary& s) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last_progress = t0;
@@ -264,8 +278,8 @@ void run_fire(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_seconds) {
       last_progress = now;
-      if (o.progress) o.progress(it, h.report().max_force_residual);
-      if (o.interrupted && o.interrupted()) {
+      report_progress(target, IterationSource::Fire, it, h);
+      if (target.interrupt_requested()) {
         s.termination = Termination::Interrupted;
         s.message = "interrupted";
         break;
@@ -316,9 +330,11 @@ void run_fire(Enthalpy& h, const MinimizeOptions& o, MinimizeSummary& s) {
 
 }  // namespace
 
-MinimizeSummary minimize_enthalpy(Packing& p, const MinimizeOptions& o, MinimizerKind kind) {
+MinimizeSummary minimize_enthalpy(Packing& p, const MinimizeOptions& o, MinimizerKind kind,
+                                  const SolveTarget& target) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
+  target.validate();
   p.validate();
   if (p.material.friction > 0.0)
     throw InputError("solver = '" + std::string(kind == MinimizerKind::Lbfgs ? "lbfgs" : "fire") +
@@ -332,11 +348,11 @@ MinimizeSummary minimize_enthalpy(Packing& p, const MinimizeOptions& o, Minimize
   }
   p.cell.strain_rate.setZero();
   MinimizeSummary s;
-  Enthalpy h(p, o.pressure, o.skin);
+  Enthalpy h(p, target.pressure, o.skin);
   if (kind == MinimizerKind::Lbfgs)
-    run_lbfgs(h, o, s);
+    run_lbfgs(h, o, target, s);
   else
-    run_fire(h, o, s);
+    run_fire(h, o, target, s);
   h.model().commit(p);
   s.iterations = h.evaluations();
   s.residual = h.report();

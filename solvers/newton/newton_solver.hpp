@@ -23,19 +23,19 @@
 //     Levenberg-Marquardt shift; when no shift gives a descent step the network has lost
 //     rigidity: Termination::NumericalFailure with `lost_rigidity` set, and the caller
 //     (relax, --solver auto) hands back to DEM.
-#include <functional>
 #include <string>
 
-#include "dem/dem_options.hpp"
+#include "common/solve_target.hpp"
+#include "common/termination.hpp"
 #include "model/packing.hpp"
 #include "quasistatic/preconditioner_matrix.hpp"
 #include "quasistatic/sparse_solver.hpp"
 
 namespace granpack {
 
+// How Newton gets there; where to (pressure, criteria, interrupt, the per-iteration
+// callback) is the SolveTarget given to run().
 struct NewtonOptions {
-  // Target pressure P, Pa. Required (> 0).
-  double pressure = 0.0;
   // Convergence: every force component < tol_force P a^2, every moment component
   // < tol_force P a^3, |sigma_aa - P|/P < tol_force. Range (0, 1).
   double tol_force = 1e-10;
@@ -138,11 +138,6 @@ struct NewtonOptions {
   // A at 1000 and 4000) 1e-4 was no better than 0 once free_grain put back the grains it
   // cannot free (docs/performance.md, "Soft modes of the frictional Newton"). Range [0, 1).
   double backbone_threshold = 0.0;
-  // Per-iteration trace (residuals, step length, contacts, statuses); empty: none.
-  std::function<void(const std::string&)> log;
-  // Stops when this returns true (checked once per iteration).
-  std::function<bool()> interrupted;
-
   void validate() const;  // throws InputError naming the field, its value and the range
 };
 
@@ -187,9 +182,11 @@ class NewtonSolver {
  public:
   explicit NewtonSolver(NewtonOptions options);  // validates
 
-  // Moves `packing` to equilibrium at options.pressure. Leaves the packing in its last
-  // state, history written (velocities zero), whatever the termination.
-  NewtonSummary run(Packing& packing);
+  // Moves `packing` to equilibrium at target.pressure. Leaves the packing in its last
+  // state, history written (velocities zero), whatever the termination. The interrupt hook
+  // is checked once per iteration; on_iteration receives every iterate (newton_run.hpp).
+  // Throws InputError when the target is invalid.
+  NewtonSummary run(Packing& packing, const SolveTarget& target);
 
  private:
   NewtonOptions opt_;

@@ -56,8 +56,11 @@ void CycleOptions::validate() const {
 RelaxOptions level_relax_options(const CycleOptions& o, const CycleLevel& level) {
   RelaxOptions ro;
   ro.solver = o.solver;
+  ro.target.pressure = level.pressure;
+  ro.target.criteria = o.dem.criteria;
+  ro.target.interrupted = o.dem.interrupted;
+  ro.target.on_iteration = o.on_iteration;
   ro.dem = o.dem;
-  ro.dem.pressure = level.pressure;
   ro.dem.inertia_max = level.branch == Branch::Up ? o.inertia_up : o.inertia_down;
   ro.dem.inertia_max_contraction = level.branch == Branch::Up ? 0.0 : o.inertia_down_contraction;
   ro.dem.cell_control = CellControl::Stress;

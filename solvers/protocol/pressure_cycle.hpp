@@ -69,13 +69,16 @@ struct CycleOptions {
   // pressure, inertia_max and cell_control are set per level.
   DemOptions dem;
   // The quasistatic back-ends of every level, as for `relax` (relax/relaxer.hpp): Newton's
-  // target and tuning (its `log` traces every iteration of every level), auto's switch
-  // tolerance and attempts, the minimisers (mu = 0). Their pressure and interrupt hook
-  // come from `dem` per level; with carry_switch_tolerance the first level of a branch
-  // starts at automatic.switch_tol_force and the later ones carry theirs.
+  // target and tuning, auto's switch tolerance and attempts, the minimisers (mu = 0).
+  // Each level's SolveTarget takes the level's pressure and dem's criteria and interrupt
+  // hook; with carry_switch_tolerance the first level of a branch starts at
+  // automatic.switch_tol_force and the later ones carry theirs.
   NewtonOptions newton;
   AutoOptions automatic;
   MinimizeOptions minimize;
+  // Every level's per-iteration callback (SolveTarget::on_iteration: Newton's iterates,
+  // the DEM's and minimisers' progress reports); empty: none.
+  std::function<void(const IterationSummary&)> on_iteration;
   void validate() const;  // throws InputError
 };
 

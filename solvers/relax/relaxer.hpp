@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "common/solve_target.hpp"
 #include "dem/dem_options.hpp"
 #include "minimize/minimize_options.hpp"
 #include "model/packing.hpp"
@@ -62,15 +63,17 @@ struct AutoOptions {
 
 struct RelaxOptions {
   SolverKind solver = SolverKind::Dem;
-  // pressure, criteria, inertia bound, step budget, progress and interrupt hooks; the
-  // quasistatic back-ends read pressure, criteria and interrupted from here.
+  // Where every back-end goes: pressure, the user's criteria, the interrupt hook and the
+  // per-iteration callback (solvers/common/solve_target.hpp).
+  SolveTarget target;
+  // DEM back-end: inertia bound, step budget, DemProgress and checkpoint hooks (its own
+  // pressure, criteria and interrupted are replaced by the target's).
   DemOptions dem;
-  // Newton back-end (pressure and interrupted are taken from `dem`). Its tol_force
-  // (default 1e-10) is how far Newton goes; the result is Converged when the user's
-  // criteria (dem.criteria) hold too.
+  // Newton back-end. Its tol_force (default 1e-10) is how far Newton goes; the result is
+  // Converged when the user's criteria (target.criteria) hold too.
   NewtonOptions newton;
   AutoOptions automatic;
-  // Minimisers, mu = 0 only (pressure and interrupted taken from `dem`).
+  // Minimisers, mu = 0 only.
   MinimizeOptions minimize;
   void validate() const;
 };
@@ -106,7 +109,7 @@ struct RelaxSummary {
   bool equilibrium() const { return termination == Termination::Converged; }
 };
 
-// Moves `packing` to equilibrium at options.dem.pressure with the chosen back-end. The
+// Moves `packing` to equilibrium at options.target.pressure with the chosen back-end. The
 // packing is left in its last state whatever the outcome.
 RelaxSummary relax(Packing& packing, const RelaxOptions& options);
 

@@ -83,8 +83,7 @@ Command add_cycle(CLI::App& app) {
     CycleRunOptions run = args->run;
     run.cycle.solver = solver_kind_from_string(args->solver);
     apply_quasistatic_args(args->quasistatic, run.cycle.newton, run.cycle.minimize);
-    if (args->newton_log)
-      run.cycle.newton.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    if (args->newton_log) run.cycle.on_iteration = trace_newton;
     auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
     const bool quiet = args->quiet;
     run.on_level_start = [printer, quiet](const CycleLevel& l, int n) {

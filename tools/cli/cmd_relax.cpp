@@ -11,6 +11,8 @@
 #include "model/errors.hpp"
 #include "progress.hpp"
 #include "protocol/preparation.hpp"
+#include "quasistatic/backbone_stiffness.hpp"
+#include "quasistatic/stiffness_checker.hpp"
 #include "relax/relaxer.hpp"
 #include "shared_options.hpp"
 
@@ -23,11 +25,44 @@ struct RelaxArgs {
   double mu = -1.0;  // < 0: keep the state's
   double dilate = 0.0, agitate = 0.0;  // applied to the input first (0: not)
   std::uint64_t seed = 1;
-  bool json = false, quiet = false, newton_log = false;
+  bool json = false, quiet = false, newton_log = false, check_stiffness = false;
   std::string solver = "dem";
   QuasistaticArgs quasistatic;
   RelaxOptions relax;
 };
+
+// Directions of --check-stiffness besides the three cell columns.
+constexpr int kCheckDirections = 4;
+
+// --check-stiffness: the assembled stiffness of the final state's backbone against
+// central finite differences of its generalised forces (stiffness_checker.hpp).
+StiffnessCheckReport check_stiffness(const Packing& state, double pressure) {
+  Packing p = state;
+  NetworkModel model(p, pressure, NewtonOptions{}.skin);
+  prepare_backbone(model, p, 0.0);
+  return StiffnessChecker().check(model, p, model.stiffness(), kCheckDirections);
+}
+
+nlohmann::json to_json(const StiffnessCheckReport& c) {
+  nlohmann::json probes = nlohmann::json::array();
+  for (const StiffnessProbe& q : c.probes)
+    probes.push_back({{"relative_error", q.relative_error},
+                      {"translations", q.translation_error},
+                      {"rotations", q.rotation_error},
+                      {"cell", q.cell_error}});
+  return {{"dofs", c.dofs}, {"max_relative_error", c.max_relative_error}, {"probes", probes}};
+}
+
+void print_stiffness_check(const StiffnessCheckReport& c) {
+  std::printf("stiffness check: %d unknowns, %zu directions (%d random, 3 cell columns): "
+              "max |K~ d - fd| / |K~ d| = %.2e\n",
+              c.dofs, c.probes.size(), kCheckDirections, c.max_relative_error);
+  for (std::size_t k = 0; k < c.probes.size(); ++k)
+    std::printf("  direction %zu: %.2e (translations %.2e, rotations %.2e, cell %.2e)\n", k,
+                c.probes[k].relative_error, c.probes[k].translation_error,
+                c.probes[k].rotation_error, c.probes[k].cell_error);
+}
+
 }  // namespace
 
 Command add_relax(CLI::App& app) {
@@ -79,6 +114,12 @@ Command add_relax(CLI::App& app) {
                   "a D state unloaded at --imax 1e-5 collapses, with --imax-contraction 1e-4 "
                   "it does not (docs/validation.md)")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_flag("--check-stiffness", args->check_stiffness,
+                "After relaxing, check the assembled stiffness of the final state's backbone "
+                "against central finite differences of its forces, along 4 random directions "
+                "and the 3 cell strains (relative errors of ~1e-7 and below are the "
+                "differences' own truncation and round-off)")
+      ->group("Diagnostics");
 
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -90,23 +131,24 @@ Command add_relax(CLI::App& app) {
     RelaxOptions o = args->relax;
     o.solver = solver_kind_from_string(args->solver);
     apply_quasistatic_args(args->quasistatic, o.newton, o.minimize);
-    o.dem.pressure = args->pressure;
+    o.target.pressure = args->pressure;
+    o.target.criteria = o.dem.criteria;  // --tol-force, --tol-energy (add_dem_options)
+    o.target.interrupted = interrupted;
     ProgressPrinter printer(args->quiet, "relax");
-    o.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
+    const bool newton_log = args->newton_log;
+    o.target.on_iteration = [&printer, newton_log](const IterationSummary& it) {
+      if (it.source != IterationSource::Newton) printer(it);
+      else if (newton_log) trace_newton(it);
+    };
     o.dem.progress_seconds = printer.interval_seconds();
-    o.dem.interrupted = interrupted;
+    o.minimize.progress_seconds = printer.interval_seconds();
     const std::string out = args->output;
     o.dem.checkpoint = [out](const Packing& state, long) { write_state(state, out); };
-    const bool quiet = args->quiet;
-    o.minimize.progress = [quiet](long it, double res) {
-      if (!quiet) std::fprintf(stderr, "relax: %ld evaluations, force residual %.3g P a^2\n", it, res);
-    };
-    o.minimize.progress_seconds = printer.interval_seconds();
-    if (args->newton_log)
-      o.newton.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const RelaxSummary s = relax(p, o);
     write_state(p, args->output);
-    const StateReport r = analyze_state(p, o.dem.pressure, {}, &s.residual);
+    const StateReport r = analyze_state(p, o.target.pressure, {}, &s.residual);
+    StiffnessCheckReport stiffness;
+    if (args->check_stiffness) stiffness = check_stiffness(p, o.target.pressure);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
       nlohmann::json j = to_json(r);
@@ -131,6 +173,7 @@ Command add_relax(CLI::App& app) {
       j["wall_seconds"] = wall;
       j["termination"] = to_string(s.termination);
       j["message"] = s.message;
+      if (args->check_stiffness) j["stiffness_check"] = to_json(stiffness);
       std::cout << j.dump(2) << std::endl;
     } else {
       std::cout << format_report(r);
@@ -147,6 +190,7 @@ Command add_relax(CLI::App& app) {
         std::printf("least mean static stress on the way: %.3g P%s\n", s.min_stress_ratio,
                     s.min_stress_ratio < 1e-2 ? " (the network collapsed and jammed again)" : "");
       std::printf("wall time: %.3f s\n", wall);
+      if (args->check_stiffness) print_stiffness_check(stiffness);
     }
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
     return s.equilibrium() ? kExitOk : kExitNotConverged;
