@@ -240,40 +240,108 @@ void run_lbfgs(Enthalpy& h, const MinimizeOptions& o, const SolveTarget& target,
 #endif
 }
 
+// FIRE 2.0 (Guenole et al. 2020, algorithm 2: semi-implicit Euler, initial delay) on the
+// reduced coordinates u of Enthalpy, with masses 1 for the grains and the cell's from its
+// stiffness.
+class Fire {
+ public:
+  Fire(Enthalpy& h, const MinimizeOptions& o) : h_(h), o_(o) {
+    const int dim = h.size();
+    const int n = (dim - 3) / 3;
+    u_.resize(dim);
+    g_.resize(dim);
+    v_ = Eigen::VectorXd::Zero(dim);
+    inv_mass_ = Eigen::VectorXd::Ones(dim);
+    h.start_point(u_.data());
+    h(u_.data(), g_.data());
+    // Time unit: sqrt(m / k) with k the typical contact stiffness (grain mass 1 in reduced
+    // units); the cell coordinates get the mass that gives them the same frequency.
+    double k_contact = 0.0;
+    Vec3 k_cell;
+    h.stiffness_scales(k_contact, k_cell);
+    if (!(k_contact > 0.0)) k_contact = 1.0;
+    const double k_grain = k_contact * 4.0;  // ~ z/3 contacts per direction, z ~ 6 (RCP) to 12
+    for (int q = 0; q < 3; ++q) inv_mass_[3 * n + q] = k_cell[q] > 0.0 ? k_grain / k_cell[q] : 1.0;
+    const double tau = 1.0 / std::sqrt(k_grain);
+    dt_ = o.fire_dt_start * tau;
+    dt_max_ = o.fire_dt_max * tau;
+    dt_min_ = o.fire_dt_min * tau;
+    alpha_ = o.fire_alpha;
+    F_ = -g_;
+  }
+
+  // One step `it`; false (with the summary's termination and message) after too many
+  // uphill steps in a row or at non-finite forces.
+  bool step(long it, MinimizeSummary& s) {
+    if (!adapt(it, s)) return false;
+    v_ += dt_ * F_.cwiseProduct(inv_mass_);
+    const double fn = F_.norm(), vn = v_.norm();
+    if (fn > 0.0) v_ = (1.0 - alpha_) * v_ + (alpha_ * vn / fn) * F_;
+    u_ += dt_ * v_;
+    h_(u_.data(), g_.data());
+    F_ = -g_;
+    if (!std::isfinite(h_.report().max_force_residual)) {
+      s.termination = Termination::NumericalFailure;
+      s.message = "non-finite forces";
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  // The power P = F.v: downhill (P > 0) after the delay, longer steps and less mixing;
+  // uphill, shorter steps, the mixing reset, half a step back and the velocities zeroed
+  // (the correction of FIRE 2.0).
+  bool adapt(long it, MinimizeSummary& s) {
+    const double power = F_.dot(v_);
+    if (power > 0.0) {
+      ++n_pos_;
+      n_neg_ = 0;
+      if (n_pos_ > o_.fire_delay) {
+        dt_ = std::min(dt_ * o_.fire_inc, dt_max_);
+        alpha_ *= o_.fire_alpha_dec;
+      }
+      return true;
+    }
+    n_pos_ = 0;
+    ++n_neg_;
+    if (n_neg_ > o_.fire_max_uphill) {
+      s.termination = Termination::NoConvergence;
+      s.message = "FIRE: too many uphill steps in a row";
+      return false;
+    }
+    if (it >= o_.fire_delay) {
+      dt_ = std::max(dt_ * o_.fire_dec, dt_min_);
+      alpha_ = o_.fire_alpha;
+    }
+    u_ -= 0.5 * dt_ * v_;
+    v_.setZero();
+    return true;
+  }
+
+  Enthalpy& h_;
+  const MinimizeOptions& o_;
+  Eigen::VectorXd u_, v_, g_, inv_mass_, F_;
+  double dt_ = 0.0, dt_max_ = 0.0, dt_min_ = 0.0, alpha_ = 0.0;
+  long n_pos_ = 0, n_neg_ = 0;
+};
+
 void run_fire(Enthalpy& h, const MinimizeOptions& o, const SolveTarget& target,
               MinimizeSummary& s) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last_progress = t0;
-  const int dim = h.size();
-  const int n = (dim - 3) / 3;
-  Eigen::VectorXd u(dim), v = Eigen::VectorXd::Zero(dim), g(dim), inv_mass = Eigen::VectorXd::Ones(dim);
-  h.start_point(u.data());
-  h(u.data(), g.data());
-  // Time unit: sqrt(m / k) with k the typical contact stiffness (grain mass 1 in reduced
-  // units); the cell coordinates get the mass that gives them the same frequency.
-  double k_contact = 0.0;
-  Vec3 k_cell;
-  h.stiffness_scales(k_contact, k_cell);
-  if (!(k_contact > 0.0)) k_contact = 1.0;
-  const double k_grain = k_contact * 4.0;  // ~ z/3 contacts per direction, z ~ 6 (RCP) to 12
-  for (int q = 0; q < 3; ++q) inv_mass[3 * n + q] = k_cell[q] > 0.0 ? k_grain / k_cell[q] : 1.0;
-  const double tau = 1.0 / std::sqrt(k_grain);
-  double dt = o.fire_dt_start * tau;
-  const double dt_max = o.fire_dt_max * tau, dt_min = o.fire_dt_min * tau;
-  double alpha = o.fire_alpha;
-  long n_pos = 0, n_neg = 0;
-  Eigen::VectorXd F = -g;
+  Fire fire(h, o);
   for (long it = 0;; ++it) {
     if (h.converged(o.tol_force)) {
       s.termination = Termination::Converged;
       s.message = "converged";
-      break;
+      return;
     }
     if (it >= o.max_iterations) {
       s.termination = Termination::NoConvergence;
       s.message = "step budget used up";
-      break;
+      return;
     }
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_seconds) {
@@ -282,49 +350,15 @@ void run_fire(Enthalpy& h, const MinimizeOptions& o, const SolveTarget& target,
       if (target.interrupt_requested()) {
         s.termination = Termination::Interrupted;
         s.message = "interrupted";
-        break;
+        return;
       }
       if (o.max_seconds > 0.0 && std::chrono::duration<double>(now - t0).count() > o.max_seconds) {
         s.termination = Termination::NoConvergence;
         s.message = "time budget used up";
-        break;
+        return;
       }
     }
-    // FIRE 2.0, Guenole et al. 2020, algorithm 2 (semi-implicit Euler, initial delay).
-    const double power = F.dot(v);
-    if (power > 0.0) {
-      ++n_pos;
-      n_neg = 0;
-      if (n_pos > o.fire_delay) {
-        dt = std::min(dt * o.fire_inc, dt_max);
-        alpha *= o.fire_alpha_dec;
-      }
-    } else {
-      n_pos = 0;
-      ++n_neg;
-      if (n_neg > o.fire_max_uphill) {
-        s.termination = Termination::NoConvergence;
-        s.message = "FIRE: too many uphill steps in a row";
-        break;
-      }
-      if (it >= o.fire_delay) {
-        dt = std::max(dt * o.fire_dec, dt_min);
-        alpha = o.fire_alpha;
-      }
-      u -= 0.5 * dt * v;  // step back half way: the correction of FIRE 2.0
-      v.setZero();
-    }
-    v += dt * F.cwiseProduct(inv_mass);
-    const double fn = F.norm(), vn = v.norm();
-    if (fn > 0.0) v = (1.0 - alpha) * v + (alpha * vn / fn) * F;
-    u += dt * v;
-    h(u.data(), g.data());
-    F = -g;
-    if (!std::isfinite(h.report().max_force_residual)) {
-      s.termination = Termination::NumericalFailure;
-      s.message = "non-finite forces";
-      break;
-    }
+    if (!fire.step(it, s)) return;
   }
 }
 
