@@ -98,8 +98,8 @@ class NewtonRun {
 
   const NewtonOptions& opt_;
   const SolveTarget& target_;
-  Packing& p_;
   const Clock::time_point t0_;
+  Packing& p_;
   NewtonSummary sum_;
   NetworkModel model_;
   BorderedSolver solver_;

@@ -58,16 +58,6 @@ Packing& at_rest(Packing& p) {
   return p;
 }
 
-WorstGrain worst_of(const NetworkModel::WorstGrain& w) {
-  WorstGrain g;
-  g.grain = w.grain;
-  g.residual = w.residual;
-  g.contacts = w.contacts;
-  g.sliding = w.sliding;
-  g.unknown = w.unknown;
-  return g;
-}
-
 }  // namespace
 
 NewtonRun::NewtonRun(const NewtonOptions& options, const SolveTarget& target, Packing& packing)
@@ -222,8 +212,8 @@ void NewtonRun::report_iteration() const {
   s.rattlers = sum_.rattlers;
   s.dofs = model_.dofs();
   if (frictional_) model_.status_margins(s.slip_margin_min, s.stick_margin_max);
-  s.worst_force = worst_of(model_.worst_grain(false));
-  if (frictional_) s.worst_moment = worst_of(model_.worst_grain(true));
+  s.worst_force = model_.worst_grain(false);
+  if (frictional_) s.worst_moment = model_.worst_grain(true);
   s.step_taken = last_step_.accepted;
   s.step_length = last_step_.length;
   s.step_cap = last_step_.cap;

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "analysis/equilibrium.hpp"
+#include "common/iteration_summary.hpp"
 #include "contact/neighbor_list.hpp"
 #include "contact/static_forces.hpp"
 #include "model/packing.hpp"
@@ -138,12 +139,7 @@ class NetworkModel {
   // The grain with the largest force (or, `moment`, moment) residual component in the last
   // evaluate(), for the trace: where a stalled run is stuck. Contacts: touching ones;
   // sliding: of them, on the slip branch; -1 grain when there is none.
-  struct WorstGrain {
-    int grain = -1;
-    double residual = 0.0;  // largest component, N (force) or N m (moment)
-    int contacts = 0, sliding = 0;
-    bool unknown = false;   // an active grain (false: a rattler, or pinned out)
-  };
+  using WorstGrain = granpack::WorstGrain;  // common/iteration_summary.hpp
   WorstGrain worst_grain(bool moment) const;
 
   // Writes the history of the current state into packing.contacts (rows sorted by
