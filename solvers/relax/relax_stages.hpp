@@ -6,6 +6,7 @@
 
 #include "dem/dem_options.hpp"
 #include "minimize/minimizer.hpp"
+#include "model/errors.hpp"
 #include "relax/relaxer.hpp"
 
 namespace granpack {
@@ -22,8 +23,8 @@ void add(RelaxSummary& r, const NewtonSummary& s);
 // Converged termination that misses them becomes NoConvergence.
 void judge(RelaxSummary& r, const EquilibriumCriteria& c);
 
-// "%.2g" of v, for the auto strategy's account of its stages.
-std::string sci(double v);
+// v to 2 significant digits, for the auto strategy's account of its stages.
+inline std::string sci(double v) { return format_number(v, 2); }
 
 // max(force residual, stress error) of a result.
 inline double worst_residual(const EquilibriumReport& r) {

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "dem/dem_solver.hpp"
 #include "minimize/minimizer.hpp"
@@ -75,12 +74,6 @@ void add(RelaxSummary& r, const NewtonSummary& s) {
   r.residual = s.residual;
   // Stalled at round-off: as good as this state can be represented; judge() decides.
   r.termination = s.round_off_limited ? Termination::Converged : s.termination;
-}
-
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2g", v);
-  return b;
 }
 
 void RelaxOptions::validate() const {
