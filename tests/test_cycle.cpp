@@ -350,10 +350,12 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   }
   std::ofstream(full / "cycle.csv") << full_text;  // back to the new table for what follows
 
-  // A directory from before carry_switch_tol was a parameter: resumed with its default.
+  // A directory from before carry_switch_tol was a parameter (schema 1, no number):
+  // resumed with its default.
   {
     nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
-    old["parameters"].erase("carry_switch_tol");
+    old.erase("schema");
+    old["parameters"].erase("fixed_switch_tol");
     std::ofstream(full / "summary.json") << old.dump(2);
   }
   CHECK(run_cycle(ro).levels_resumed == 5);
@@ -362,6 +364,7 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   CHECK(run_cycle(fixed).levels_resumed == 5);
   {  // nor does the rotation bound, whenever the directory was started
     nlohmann::json old = nlohmann::json::parse(slurp(full / "summary.json"));
+    old.erase("schema");
     old["parameters"].erase("newton_rotation_bound");
     std::ofstream(full / "summary.json") << old.dump(2);
   }
@@ -370,6 +373,7 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
      // ways: refused with today's default, the message naming it; resumed with 0
     const std::string kept = slurp(full / "summary.json");
     nlohmann::json old = nlohmann::json::parse(kept);
+    old.erase("schema");
     old["parameters"].erase("imax_down_contraction");
     std::ofstream(full / "summary.json") << old.dump(2);
     CHECK_THROWS_WITH_AS(run_cycle(ro), doctest::Contains("imax_down_contraction"), InputError);
@@ -434,7 +438,7 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   // An auto cycle resumed without carrying is another run: refused.
   CycleRunOptions fixed = ro;
   fixed.cycle.carry_switch_tolerance = false;
-  CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("carry_switch_tol"), InputError);
+  CHECK_THROWS_WITH_AS(run_cycle(fixed), doctest::Contains("fixed_switch_tol"), InputError);
   // The quasistatic options are parameters of an auto cycle: another Newton target is
   // another run, refused; a directory from before they were recorded resumes with their
   // defaults.
@@ -443,7 +447,8 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   CHECK_THROWS_WITH_AS(run_cycle(tighter), doctest::Contains("newton_tol"), InputError);
   {
     nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
-    for (const char* key : {"newton_tol", "switch_tol_force", "preconditioner", "increments_per_decade"}) {
+    s.erase("schema");  // as a directory of schema 1 would
+    for (const char* key : {"newton_tol", "switch_tol", "preconditioner", "increments_per_decade"}) {
       CHECK_MESSAGE(s["parameters"].contains(key), key);
       s["parameters"].erase(key);
     }
@@ -456,11 +461,12 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   {
     nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
     REQUIRE(s["parameters"].contains("newton_rotation_bound"));
+    s.erase("schema");
     s["parameters"].erase("newton_rotation_bound");
     std::ofstream(run / "summary.json") << s.dump(2);
   }
   CHECK_THROWS_WITH_AS(run_cycle(ro),
-                       doctest::Contains("newton_rotation_bound = not recorded (1.0 then)"),
+                       doctest::Contains("newton_rotation_bound = 1.0 in "),
                        InputError);
   CycleRunOptions as_then = ro;
   as_then.cycle.newton.rotation_step_bound = 1.0;

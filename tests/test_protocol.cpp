@@ -192,7 +192,7 @@ TEST_CASE("protocol: a dense gas (Monte Carlo growth) has no overlap, is at rest
   }
   GasOptions too_dense;
   too_dense.solid_fraction = 0.56;
-  CHECK_THROWS_WITH_AS(make_granular_gas(too_dense), doctest::Contains("solid_fraction"),
+  CHECK_THROWS_WITH_AS(make_granular_gas(too_dense), doctest::Contains("GasOptions::phi0 = 0.56"),
                        InputError);
   GasOptions tiny;  // 16 grains jam near 0.53: the growth stalls and says what to do
   tiny.n = 16;

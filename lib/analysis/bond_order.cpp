@@ -66,9 +66,7 @@ double order_parameter(int l, double sum_squares) {
 }  // namespace
 
 void BondOrderOptions::validate() const {
-  require_range("bond_order.r_cut", r_cut, 0.0, 3.0 * (1.0 + 1e-12), false);
-  require_range("bond_order.dot_threshold", dot_threshold, -1.0, 1.0, false);
-  require_range("bond_order.min_connections", min_connections, 1.0, 100.0 * (1.0 + 1e-12), true);
+  check_fields(*this, "BondOrderOptions");
 }
 
 BondOrder bond_order(const Packing& p, const BondOrderOptions& options) {

@@ -21,6 +21,7 @@
 // Frenkel: 0.7 and 7 of ~12 neighbours).
 #include <vector>
 
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -32,6 +33,21 @@ struct BondOrderOptions {
   double r_cut = 1.3;
   double dot_threshold = 0.7;  // d6 above which a bond is connected. Range (-1, 1).
   int min_connections = 7;     // connected bonds of a crystal-like grain. Range [1, 100].
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("bond_rcut", "Bond cutoff of --bond-order, centre distance in a (1.3 keeps an "
+                                 "FCC's second shell out down to 100 MPa)")
+              .in(open_closed_range(0.0, 3.0)).grouped(kBondOrder),
+          o.r_cut);
+    visit(FieldInfo("crystal_dot", "Normalised q6 product above which a bond joins matching "
+                                   "neighbourhoods")
+              .in(open_range(-1.0, 1.0)).grouped(kBondOrder),
+          o.dot_threshold);
+    visit(FieldInfo("crystal_bonds", "Matching bonds that make a grain crystal-like")
+              .in(closed_range(1.0, 100.0)).grouped(kBondOrder),
+          o.min_connections);
+  }
   void validate() const;
 };
 

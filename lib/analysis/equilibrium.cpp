@@ -8,8 +8,7 @@
 namespace granpack {
 
 void EquilibriumCriteria::validate() const {
-  require_range("tol_force", tol_force, 0.0, INFINITY, false);
-  require_range("tol_energy", tol_energy, 0.0, INFINITY, false);
+  check_fields(*this, "EquilibriumCriteria");
 }
 
 double kinetic_energy(const Packing& p) {

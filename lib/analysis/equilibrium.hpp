@@ -7,6 +7,7 @@
 // a is the mean diameter. Residuals are reported in these reduced units.
 #include <vector>
 
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 #include "model/vec.hpp"
 
@@ -15,7 +16,18 @@ namespace granpack {
 struct EquilibriumCriteria {
   double tol_force = 1e-4;   // eps_F (paper default)
   double tol_energy = 1e-7;  // eps_E (paper default)
-  void validate() const;
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("tol_force", "eps_F: equilibrium when every force component < eps_F P a^2, "
+                                 "every moment component < eps_F P a^3 and |sigma_aa - P|/P < eps_F")
+              .in(above(0.0)),
+          o.tol_force);
+    visit(FieldInfo("tol_energy", "eps_E: equilibrium needs a kinetic energy per grain < eps_E P a^3")
+              .in(above(0.0)),
+          o.tol_energy);
+  }
+  void validate() const;  // throws InputError
 };
 
 struct EquilibriumReport {

@@ -8,8 +8,8 @@
 namespace granpack {
 
 void ForceDistributionOptions::validate() const {
-  require_range("force_distribution.f_max", f_max, 0.0, 1e4, false);
-  require_range("force_distribution.bin_width", bin_width, 0.0, f_max * (1.0 + 1e-12), false);
+  check_fields(*this, "ForceDistributionOptions");
+  require_range("ForceDistributionOptions::pf_bin", bin_width, 0.0, f_max * (1.0 + 1e-12), false);
   if (f_max / bin_width > 1e6)
     throw InputError("force_distribution: f_max / bin_width = " + std::to_string(f_max / bin_width) +
                      ": must be <= 1e6 bins");

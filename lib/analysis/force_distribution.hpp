@@ -11,6 +11,7 @@
 
 #include "analysis/backbone.hpp"
 #include "contact/static_forces.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -19,6 +20,16 @@ struct ForceDistributionOptions {
   double bin_width = 0.1;  // w, in units of <N>. Range (0, f_max].
   double f_max = 6.0;      // centre of the last bin, in units of <N>. Range (0, 1e4).
   // Throws InputError naming the field, its value and the allowed range.
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("pf_bin", "Bin width of P(f), in <N> (at most --pf-max)")
+              .in(above(0.0)).grouped(kDistributions),
+          o.bin_width);
+    visit(FieldInfo("pf_max", "Centre of the last P(f) bin, in <N>")
+              .in(open_range(0.0, 1e4)).grouped(kDistributions),
+          o.f_max);
+  }
   void validate() const;
 };
 

@@ -14,22 +14,15 @@
 namespace granpack {
 
 void GapCoordinationOptions::validate() const {
-  require_range("gap_coordination.h_max", h_max, 0.0, 10.0 * (1.0 + 1e-12), false);
-  require_range("gap_coordination.h_step", h_step, 0.0, h_max * (1.0 + 1e-12), false);
-  require_range("gap_coordination.contact_tolerance", contact_tolerance, 0.0, 1e-3, true);
-  require_range("gap_coordination.phi0", phi0, 0.0, 1.0, true);
+  check_fields(*this, "GapCoordinationOptions");
+  require_range("GapCoordinationOptions::zh_step", h_step, 0.0, h_max * (1.0 + 1e-12), false);
   if (h_max / h_step > 1e7)
     throw InputError("gap_coordination: h_max / h_step = " + std::to_string(h_max / h_step) +
                      ": must be <= 1e7 grid points");
 }
 
 void RattlerPushOptions::validate() const {
-  if (max_moves < 1 || max_moves > 1000000)
-    throw InputError("rattler_push.max_moves = " + std::to_string(max_moves) +
-                     ": must be in [1, 1000000]");
-  require_range("rattler_push.max_travel", max_travel, 0.0, 1e3 * (1.0 + 1e-12), false);
-  if (sweeps < 1 || sweeps > 100)
-    throw InputError("rattler_push.sweeps = " + std::to_string(sweeps) + ": must be in [1, 100]");
+  check_fields(*this, "RattlerPushOptions");
 }
 
 GapCoordination gap_coordination(const Packing& p, const GapCoordinationOptions& options) {

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "analysis/backbone.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -44,6 +45,21 @@ struct GapCoordinationOptions {
   double h_step = 0.001;             // a. Range (0, h_max].
   double contact_tolerance = 1e-9;   // a. Range [0, 1e-3).
   double phi0 = 0.0;                 // Phi0 of h*; 0: h* = h. Range [0, 1).
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("zh_max", "Largest gap h of z(h), in a")
+              .in(open_closed_range(0.0, 10.0)).grouped(kDistributions),
+          o.h_max);
+    visit(FieldInfo("zh_step", "Grid step of z(h), in a (at most --zh-max)")
+              .in(above(0.0)).grouped(kDistributions),
+          o.h_step);
+    visit(FieldInfo("zh_contact_tolerance", "Gaps below this count as contacts, in a")
+              .in(closed_open_range(0.0, 1e-3)).programmatic(),
+          o.contact_tolerance);
+    visit(FieldInfo("zh_phi0", "Phi0 of h* (0: h* = h)").in(closed_open_range(0.0, 1.0)).programmatic(),
+          o.phi0);
+  }
   void validate() const;
 };
 
@@ -64,6 +80,20 @@ struct RattlerPushOptions {
   // Sweeps over the rattlers: after the first, those left with < 3 contacts (their
   // support was a rattler pushed later) fall again in a new direction. Range [1, 100].
   int sweeps = 3;
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("push_seed", "Seed of the random push directions of the rattlers")
+              .grouped(kDistributions),
+          o.seed);
+    visit(FieldInfo("push_max_moves", "Moves per rattler").in(closed_range(1.0, 1e6)).programmatic(),
+          o.max_moves);
+    visit(FieldInfo("push_max_travel", "Free-flight length per rattler, in a")
+              .in(open_closed_range(0.0, 1e3)).programmatic(),
+          o.max_travel);
+    visit(FieldInfo("push_sweeps", "Sweeps over the rattlers").in(closed_range(1.0, 100.0)).programmatic(),
+          o.sweeps);
+  }
   void validate() const;
 };
 

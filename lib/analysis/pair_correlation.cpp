@@ -10,9 +10,8 @@
 namespace granpack {
 
 void PairCorrelationOptions::validate() const {
-  require_range("pair_correlation.r_max", r_max, 0.0, 1e3, false);
-  require_range("pair_correlation.bin_width", bin_width, 0.0, r_max * (1.0 + 1e-12), false);
-  require_range("pair_correlation.phi0", phi0, 0.0, 1.0, true);
+  check_fields(*this, "PairCorrelationOptions");
+  require_range("PairCorrelationOptions::gr_dr", bin_width, 0.0, r_max * (1.0 + 1e-12), false);
   if (r_max / bin_width > 1e7)
     throw InputError("pair_correlation: r_max / bin_width = " + std::to_string(r_max / bin_width) +
                      ": must be <= 1e7 bins");

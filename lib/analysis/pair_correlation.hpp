@@ -13,6 +13,7 @@
 // a centre (12 just past the first shell of an FCC crystal).
 #include <vector>
 
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -21,6 +22,18 @@ struct PairCorrelationOptions {
   double r_max = 3.0;       // in units of a; must be < half the shortest cell length
   double bin_width = 0.01;  // dr, in units of a. Range (0, r_max].
   double phi0 = 0.0;        // Phi0 of the rescaling; 0: r* = r. Range [0, 1).
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("gr_rmax", "Largest r of g(r), in a (must be < half the shortest cell length)")
+              .in(open_range(0.0, 1e3)).grouped(kDistributions),
+          o.r_max);
+    visit(FieldInfo("gr_dr", "Bin width of g(r), in a (at most --gr-rmax)")
+              .in(above(0.0)).grouped(kDistributions),
+          o.bin_width);
+    visit(FieldInfo("gr_phi0", "Phi0 of r* (0: r* = r)").in(closed_open_range(0.0, 1.0)).programmatic(),
+          o.phi0);
+  }
   void validate() const;
 };
 

@@ -81,6 +81,46 @@ struct DemOptions {
   std::function<void(const Packing&, long step)> checkpoint;
   double checkpoint_seconds = 300.0;
 
+  // The tuning fields (model/option_fields.hpp); pressure, criteria and the hooks are the
+  // commands' own options.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("imax", "Bound on the inertia number I = eps_dot sqrt(m/(aP)) of the cell "
+                            "motion (paper: 1e-3 up, 1e-4 down)")
+              .in(open_range(0.0, 1.0)),
+          o.inertia_max);
+    visit(FieldInfo("imax_contraction", "Bound on I while the cell contracts, if > 0 (0: --imax "
+                                        "both ways); a failing unloaded network needs it "
+                                        "(docs/validation.md)")
+              .in(closed_open_range(0.0, 1.0)).grouped(kDemTuning),
+          o.inertia_max_contraction);
+    visit(FieldInfo("max_steps", "DEM step budget; past it the run stops, writes its state and "
+                                 "exits 3")
+              .in(at_least(0.0)).grouped(kDemTuning).not_recorded(),
+          o.max_steps);
+    visit(FieldInfo("dt_fraction", "Time step as a fraction of sqrt(m / K_N,max)")
+              .in(open_range(0.0, 0.5)).grouped(kDemTuning),
+          o.time_step_fraction);
+    visit(FieldInfo("skin", "Verlet skin, in mean diameters").in(open_range(0.0, 1.0)).grouped(kDemTuning),
+          o.skin);
+    visit(FieldInfo("cell_mass", "Cell mass M in units of the total grain mass")
+              .in(above(0.0)).grouped(kDemTuning),
+          o.cell_mass_factor);
+    visit(FieldInfo("cell_damping", "Cell damping, fraction of critical for the affine stiffness")
+              .in(at_least(0.0)).grouped(kDemTuning),
+          o.cell_damping);
+    visit(FieldInfo("threads", "Threads of the DEM force loop (0: one per core); the same count "
+                               "gives the same bits, another count another round-off")
+              .in(closed_range(0.0, 1024.0)).grouped(kDemTuning).not_recorded(),
+          o.threads);
+    visit(FieldInfo("check_interval", "DEM steps between equilibrium checks")
+              .in(closed_range(1.0, 1e6)).programmatic(),
+          o.check_interval);
+    visit(FieldInfo("quench_free_grains", "Stop grains that touch nothing once the force, moment "
+                                          "and stress criteria hold")
+              .programmatic(),
+          o.quench_free_grains);
+  }
   void validate() const;  // throws InputError
 };
 

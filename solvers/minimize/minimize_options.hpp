@@ -41,6 +41,40 @@ struct MinimizeOptions {
   double progress_seconds = 2.0;
   std::function<bool()> interrupted;
 
+  // The fields (model/option_fields.hpp); pressure and the hooks come from the caller.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("minimizer_tol", "Force and stress target of the minimisers (relax and cycle "
+                                     "set it to --newton-tol)")
+              .in(open_range(0.0, 1.0)).programmatic(),
+          o.tol_force);
+    visit(FieldInfo("max_seconds", "lbfgs/fire: wall-time budget, s (0: none)")
+              .in(at_least(0.0)).grouped(kMinimizerTuning).not_recorded(),
+          o.max_seconds);
+    visit(FieldInfo("minimizer_max_iterations", "Iteration budget (L-BFGS evaluations, FIRE steps)")
+              .in(closed_range(1.0, 1e12)).programmatic(), o.max_iterations);
+    visit(FieldInfo("lbfgs_memory", "L-BFGS: stored correction pairs")
+              .in(closed_range(1.0, 1000.0)).programmatic(), o.lbfgs_memory);
+    visit(FieldInfo("fire_dt_start", "FIRE: initial time step, in sqrt(m / K_N)")
+              .in(open_closed_range(0.0, 10.0)).programmatic(), o.fire_dt_start);
+    visit(FieldInfo("fire_dt_max", "FIRE: largest time step (>= fire_dt_start)")
+              .in(open_closed_range(0.0, 100.0)).programmatic(), o.fire_dt_max);
+    visit(FieldInfo("fire_dt_min", "FIRE: smallest time step (<= fire_dt_start)")
+              .in(open_closed_range(0.0, 10.0)).programmatic(), o.fire_dt_min);
+    visit(FieldInfo("fire_delay", "FIRE: N_delay").in(closed_range(0.0, 1e6)).programmatic(),
+          o.fire_delay);
+    visit(FieldInfo("fire_inc", "FIRE: f_inc").in(open_closed_range(1.0, 2.0)).programmatic(),
+          o.fire_inc);
+    visit(FieldInfo("fire_dec", "FIRE: f_dec").in(open_range(0.0, 1.0)).programmatic(), o.fire_dec);
+    visit(FieldInfo("fire_alpha", "FIRE: alpha_start").in(open_range(0.0, 1.0)).programmatic(),
+          o.fire_alpha);
+    visit(FieldInfo("fire_alpha_dec", "FIRE: f_alpha").in(open_range(0.0, 1.0)).programmatic(),
+          o.fire_alpha_dec);
+    visit(FieldInfo("fire_max_uphill", "FIRE: N_P<0 max").in(closed_range(1.0, 1e12)).programmatic(),
+          o.fire_max_uphill);
+    visit(FieldInfo("minimizer_skin", "Neighbour-search skin, in mean diameters")
+              .in(open_closed_range(0.0, 1.0)).programmatic(), o.skin);
+  }
   void validate() const;  // throws InputError
 };
 

@@ -25,20 +25,12 @@ bool have_nlopt() {
 
 void MinimizeOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
-  require_range("tol_force", tol_force, 0.0, 1.0, false);
-  require_range("max_iterations", static_cast<double>(max_iterations), 1.0, 1e12 + 1, true);
-  require_range("max_seconds", max_seconds, 0.0, INFINITY, true);
-  require_range("lbfgs_memory", lbfgs_memory, 1.0, 1000.0 + 1e-9, true);
-  require_range("fire_dt_start", fire_dt_start, 0.0, 10.0 + 1e-12, false);
-  require_range("fire_dt_max", fire_dt_max, fire_dt_start, 100.0 + 1e-12, true);
-  require_range("fire_dt_min", fire_dt_min, 0.0, fire_dt_start + 1e-300, false);
-  require_range("fire_delay", fire_delay, 0.0, 1e6 + 1, true);
-  require_range("fire_inc", fire_inc, 1.0, 2.0 + 1e-12, false);
-  require_range("fire_dec", fire_dec, 0.0, 1.0, false);
-  require_range("fire_alpha", fire_alpha, 0.0, 1.0, false);
-  require_range("fire_alpha_dec", fire_alpha_dec, 0.0, 1.0, false);
-  require_range("fire_max_uphill", static_cast<double>(fire_max_uphill), 1.0, 1e12 + 1, true);
-  require_range("skin", skin, 0.0, 1.0 + 1e-12, false);
+  check_fields(*this, "MinimizeOptions");
+  if (!(fire_dt_max >= fire_dt_start && fire_dt_min <= fire_dt_start))
+    throw InputError("MinimizeOptions::fire_dt_max = " + shortest_number(fire_dt_max) +
+                     ", fire_dt_min = " + shortest_number(fire_dt_min) +
+                     ". Violated constraint: fire_dt_min <= fire_dt_start (" +
+                     shortest_number(fire_dt_start) + ") <= fire_dt_max.");
 }
 
 namespace {

@@ -15,22 +15,7 @@ namespace granpack {
 
 void NewtonOptions::validate() const {
   require_range("pressure", pressure, 0.0, INFINITY, false);
-  require_range("tol_force", tol_force, 0.0, 1.0, false);
-  require_range("max_iterations", max_iterations, 1.0, 1e6 + 1, true);
-  require_range("refresh_krylov_iterations", refresh_krylov_iterations, 0.0, 1e6 + 1e-9, true);
-  require_range("settle_iterations", settle_iterations, 1.0, 1e6 + 1, true);
-  require_range("stall_iterations", stall_iterations, 1.0, 1e6 + 1, true);
-  require_range("settle_ratio", settle_ratio, 0.0, 1.0 + 1e-12, false);
-  if (divergence_ratio != 0.0) require_range("divergence_ratio", divergence_ratio, 1.0, INFINITY, false);
-  require_range("rotation_step_bound", rotation_step_bound, 1.0, 1e300, true);
-  require_range("max_status_passes", max_status_passes, 1.0, 1e6 + 1, true);
-  require_range("increments_per_decade", increments_per_decade, 0.0, 1000.0 + 1e-12, false);
-  require_range("max_backtracks", max_backtracks, 0.0, 61.0, true);
-  require_range("armijo", armijo, 0.0, 0.5, false);
-  require_range("skin", skin, 0.0, 1.0 + 1e-12, false);
-  require_range("rattler_margin", rattler_margin, 0.0, 1.0 + 1e-12, false);
-  require_range("rattler_load", rattler_load, 0.0, 1e300, true);
-  require_range("backbone_threshold", backbone_threshold, 0.0, 1.0, true);
+  check_fields(*this, "NewtonOptions");
 }
 
 NewtonSolver::NewtonSolver(NewtonOptions options) : opt_(std::move(options)) {

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "dem/dem_options.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 #include "quasistatic/preconditioner_matrix.hpp"
 #include "quasistatic/sparse_solver.hpp"
@@ -66,7 +67,7 @@ struct NewtonOptions {
   // bounded like a translation, it cut the whole step to 0.023 on A at 10 -> 31.6 MPa
   // (n = 4000; 7 iterations instead of 5). 100, replayed level by level on nine A and D
   // cycles: 4-27 % fewer Newton iterations on eight, as many levels at 1e-10 in all
-  // (docs/performance.md, 2026-12-20, third session). Range [1, 1e300).
+  // (docs/performance.md, 2026-12-20, third session). Range [1, inf).
   double rotation_step_bound = 100.0;
   // mu = 0: iterate with shifted (modified-Newton) steps even when the stiffness at the
   // start has negative curvature, instead of declining at once (not_settled).
@@ -125,7 +126,7 @@ struct NewtonOptions {
   // can bear a full load, and freeing it threw ~5 P a^2 onto its neighbours (A0,
   // n = 4000). Such a grain stays an unknown. (That load came from the grains free_grain
   // could not move out of contact and left pushed into others; it now puts them back,
-  // as unknowns: tests/test_newton.cpp.) Range [0, 1e300) (large: free them all).
+  // as unknowns: tests/test_newton.cpp.) Range [0, inf) (large: free them all).
   double rattler_load = 1e-2;
   // The backbone (hence the unknowns) counts a contact when its normal force exceeds this
   // fraction of the mean <N> (BackboneOptions::relative_threshold); grains below it on
@@ -143,6 +144,95 @@ struct NewtonOptions {
   // Stops when this returns true (checked once per iteration).
   std::function<bool()> interrupted;
 
+  // The fields (model/option_fields.hpp); pressure and the hooks come from the caller.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    const char* g = kNewtonTuning;
+    visit(FieldInfo("newton_tol", "Newton/minimiser target: force < tol P a^2, moment < tol P a^3, "
+                                  "|sigma_aa - P|/P < tol")
+              .in(open_range(0.0, 1.0)).grouped(g),
+          o.tol_force);
+    visit(FieldInfo("linear_solver", "Sparse solver: auto (mu = 0: CHOLMOD; mu > 0: GMRES "
+                                     "preconditioned by a CHOLMOD factor, UMFPACK if GMRES fails), "
+                                     "cholmod, umfpack, eigen-ldlt, eigen-lu")
+              .grouped(g),
+          choice(o.linear_solver, {"auto", "cholmod", "umfpack", "eigen-ldlt", "eigen-lu"},
+                 to_string, linear_solver_from_string));
+    visit(FieldInfo("preconditioner", "mu > 0, --linear-solver auto: the matrix whose symmetric "
+                                      "part CHOLMOD factorises for GMRES: slip-free (without the "
+                                      "sliding contacts' mu K_N t n^T), sym (the stiffness) or "
+                                      "completed (plus (mu/2)^2 K_N t t^T per sliding contact)")
+              .grouped(g),
+          choice(o.preconditioner, {"slip-free", "sym", "completed"}, to_string,
+                 preconditioner_from_string));
+    visit(FieldInfo("preconditioner_refresh", "mu > 0: a GMRES solve with the reused factor that "
+                                              "needs more iterations makes the next one "
+                                              "factorise afresh (0: never)")
+              .in(closed_range(0.0, 1e6)).grouped(g),
+          o.refresh_krylov_iterations);
+    visit(FieldInfo("newton_divergence", "An attempt whose force residual exceeds this times its "
+                                         "start value, from the 2nd iteration, is not settled "
+                                         "(auto hands back to DEM); 0: never")
+              .in(zero_or(above(1.0))).grouped(g),
+          o.divergence_ratio);
+    visit(FieldInfo("newton_backbone_threshold", "A contact counts for the backbone (the unknown "
+                                                 "grains) when N exceeds this fraction of <N>; 0: "
+                                                 "every touching contact")
+              .in(closed_open_range(0.0, 1.0)).grouped(g),
+          o.backbone_threshold);
+    visit(FieldInfo("newton_rotation_bound", "mu > 0: step bound on rotations, |a theta| <= this "
+                                             "x the mean overlap (translations: 1 x)")
+              .in(at_least(1.0)).grouped(g),
+          o.rotation_step_bound);
+    visit(FieldInfo("increments_per_decade", "Pressure increments per decade of P change "
+                                             "(friction is incremental)")
+              .in(open_closed_range(0.0, 1000.0)).grouped(g),
+          o.increments_per_decade);
+    visit(FieldInfo("newton_unsettled", "mu = 0: iterate with shifted steps even when the start "
+                                        "has negative curvature, instead of declining at once")
+              .grouped(g),
+          o.allow_unsettled_start);
+    visit(FieldInfo("exact_linear_solves", "mu > 0: every GMRES system to 1e-10 instead of the "
+                                           "inexact-Newton forcing terms (for comparison)")
+              .grouped(g).flag_sets_false(),
+          o.inexact);
+    visit(FieldInfo("fresh_factors", "mu > 0: a fresh preconditioner factor for every GMRES "
+                                     "solve instead of reusing the last one (for comparison)")
+              .grouped(g).flag_sets_false(),
+          o.reuse_factors);
+    visit(FieldInfo("double_precision_preconditioner", "mu > 0: factorise and apply the "
+                                                       "preconditioner in double precision "
+                                                       "(CHOLMOD) instead of single (for comparison)")
+              .grouped(g).flag_sets_false(),
+          o.single_precision_preconditioner);
+    visit(FieldInfo("newton_max_iterations", "Newton iterations per increment")
+              .in(closed_range(1.0, 1e6)).programmatic(), o.max_iterations);
+    visit(FieldInfo("newton_settle_iterations", "Not settled after this many iterations unless "
+                                                "the residual fell below settle_ratio x its start")
+              .in(closed_range(1.0, 1e6)).programmatic(), o.settle_iterations);
+    visit(FieldInfo("newton_stall_iterations", "Gives up when the residual was not halved in this "
+                                               "many iterations")
+              .in(closed_range(1.0, 1e6)).programmatic(), o.stall_iterations);
+    visit(FieldInfo("newton_settle_ratio", "See newton_settle_iterations")
+              .in(open_closed_range(0.0, 1.0)).programmatic(), o.settle_ratio);
+    visit(FieldInfo("newton_fixed_statuses", "mu > 0: stick/slip statuses fixed during a pass "
+                                             "instead of return mapping at every evaluation")
+              .programmatic(), o.fixed_statuses);
+    visit(FieldInfo("newton_max_status_passes", "Return-mapping passes per increment")
+              .in(closed_range(1.0, 1e6)).programmatic(), o.max_status_passes);
+    visit(FieldInfo("newton_max_backtracks", "Backtracking halvings per line search")
+              .in(closed_range(0.0, 60.0)).programmatic(), o.max_backtracks);
+    visit(FieldInfo("newton_armijo", "Armijo constant of the line search")
+              .in(open_range(0.0, 0.5)).programmatic(), o.armijo);
+    visit(FieldInfo("newton_skin", "Neighbour-search skin, in mean diameters")
+              .in(open_closed_range(0.0, 1.0)).programmatic(), o.skin);
+    visit(FieldInfo("newton_rattler_margin", "Rattlers are moved this fraction of the mean "
+                                             "overlap beyond contact")
+              .in(open_closed_range(0.0, 1.0)).programmatic(), o.rattler_margin);
+    visit(FieldInfo("newton_rattler_load", "A rattler is freed only if no contact carries more "
+                                           "than this fraction of <N>")
+              .in(at_least(0.0)).programmatic(), o.rattler_load);
+  }
   void validate() const;  // throws InputError naming the field, its value and the range
 };
 

@@ -13,6 +13,7 @@
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "model/option_fields.hpp"
 
 namespace granpack {
 
@@ -142,58 +143,83 @@ std::string file_digest(const std::string& path) {
 
 namespace {
 
-// The quasistatic back-ends' options that the command line sets (docs/cli.md) and that
-// change the result, as the cycle's parameters record them (budgets such as
-// MinimizeOptions::max_seconds may change on a resume, as the step budget may).
-nlohmann::json quasistatic_parameters(const NewtonOptions& n, const AutoOptions& a,
-                                      const MinimizeOptions& m) {
-  return {{"newton_tol", n.tol_force},
-          {"linear_solver", to_string(n.linear_solver)},
-          {"preconditioner", to_string(n.preconditioner)},
-          {"preconditioner_refresh", n.refresh_krylov_iterations},
-          {"single_precision_preconditioner", n.single_precision_preconditioner},
-          {"inexact", n.inexact},
-          {"reuse_factors", n.reuse_factors},
-          {"newton_unsettled", n.allow_unsettled_start},
-          {"newton_divergence", n.divergence_ratio},
-          {"newton_backbone_threshold", n.backbone_threshold},
-          {"newton_rotation_bound", n.rotation_step_bound},
-          {"increments_per_decade", n.increments_per_decade},
-          {"switch_tol_force", a.switch_tol_force},
-          {"switch_tol_energy", a.switch_tol_energy},
-          {"auto_attempt_iterations", a.attempt_iterations},
-          {"auto_minimizer_tol", a.minimizer_tol},
-          {"auto_minimizer_first", a.minimizer_first},
-          {"minimizer_tol", m.tol_force}};
+// The recorded fields of `options` into `record`, by keyword: numbers and choices as they
+// are, a negated flag as the flag's state (!member). `skip`: fields set per level.
+template <class Options>
+void record_fields(const Options& options, nlohmann::json& record,
+                   const std::vector<std::string>& skip = {}) {
+  Options::for_each_field(options, [&](const FieldInfo& f, const auto& member) {
+    if (!f.recorded || std::find(skip.begin(), skip.end(), f.name) != skip.end()) return;
+    using T = std::decay_t<decltype(member)>;
+    if constexpr (std::is_same_v<T, bool>)
+      record[f.name] = f.negated ? !member : member;
+    else if constexpr (std::is_same_v<T, ChoiceRef>)
+      record[f.name] = member.get();
+    else
+      record[f.name] = member;
+  });
 }
 
 }  // namespace
 
 nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
-  const DemOptions& d = o.dem;
-  // DEM reads none of the quasistatic options: its directories resume whatever they are.
   const bool quasistatic = o.solver != SolverKind::Dem;
-  nlohmann::json p = quasistatic ? quasistatic_parameters(o.newton, o.automatic, o.minimize)
-                                 : quasistatic_parameters({}, {}, {});
-  p.update({{"input_digest", digest},
-             {"p0", p0},
-             {"pmax", o.max_pressure},
-             {"factor", o.factor},
-             {"imax_up", o.inertia_up},
-             {"imax_down", o.inertia_down},
-             {"imax_down_contraction", o.inertia_down_contraction},
-             {"mu", o.friction},
-             {"solver", to_string(o.solver)},
-             {"tol_force", d.criteria.tol_force},
-             {"tol_energy", d.criteria.tol_energy},
-             {"dt_fraction", d.time_step_fraction},
-             {"skin", d.skin},
-             {"cell_mass", d.cell_mass_factor},
-             {"cell_damping", d.cell_damping},
-             {"check_interval", d.check_interval},
-             {"quench_free_grains", d.quench_free_grains},
-             // Only auto reads it: DEM directories resume whatever the flag.
-             {"carry_switch_tol", o.solver != SolverKind::Auto || o.carry_switch_tolerance}});
+  const CycleOptions defaults;
+  nlohmann::json p = {{"input_digest", digest}, {"p0", p0}};
+  record_fields(o, p);
+  if (o.solver != SolverKind::Auto) p["fixed_switch_tol"] = false;  // only auto reads it
+  record_fields(o.dem.criteria, p);
+  record_fields(o.dem, p, {"imax", "imax_contraction"});  // the cycle's bounds, per level
+  record_fields(quasistatic ? o.newton : defaults.newton, p);
+  record_fields(quasistatic ? o.automatic : defaults.automatic, p);
+  record_fields(quasistatic ? o.minimize : defaults.minimize, p);
+  return p;
+}
+
+nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
+  if (schema != 1)
+    throw InputError("summary.json schema " + std::to_string(schema) + " is not one this "
+                     "granpack reads (1 to " + std::to_string(kCycleSchema) + ")");
+  // Schema 1 -> 2. The parameters schema 1 did not record, at their values then: the
+  // ones no option could set (their defaults, as today), and
+  //   imax_down_contraction  0 (before it existed: inertia_down both ways);
+  //   newton_rotation_bound  1 for a frictional newton or auto cycle (before it was a
+  //                          parameter Newton bounded rotations as translations).
+  CycleOptions then;
+  then.solver = solver_kind_from_string(was.value("solver", std::string("dem")));
+  then.friction = was.value("mu", then.friction);
+  then.inertia_down_contraction = 0.0;
+  if (then.solver != SolverKind::Dem && then.friction > 0.0) then.newton.rotation_step_bound = 1.0;
+  nlohmann::json now = cycle_parameters(then, was.value("p0", 0.0), was.value("input_digest", ""));
+  // Keys renamed to the fields' keywords; the negated flags record the flag's state.
+  const std::vector<std::pair<std::string, std::string>> renamed = {
+      {"switch_tol_force", "switch_tol"}};
+  const std::vector<std::pair<std::string, std::string>> negated = {
+      {"auto_minimizer_first", "auto_dem_first"},
+      {"inexact", "exact_linear_solves"},
+      {"reuse_factors", "fresh_factors"},
+      {"single_precision_preconditioner", "double_precision_preconditioner"},
+      {"carry_switch_tol", "fixed_switch_tol"}};
+  for (auto it = was.begin(); it != was.end(); ++it) {
+    std::string key = it.key();
+    nlohmann::json value = it.value();
+    for (const auto& [old_key, new_key] : renamed)
+      if (key == old_key) key = new_key;
+    for (const auto& [old_key, new_key] : negated)
+      if (key == old_key && value.is_boolean()) {
+        key = new_key;
+        value = !value.get<bool>();
+      }
+    now[key] = value;
+  }
+  return now;
+}
+
+nlohmann::json current_cycle_parameters(const nlohmann::json& summary) {
+  nlohmann::json p = summary.value("parameters", nlohmann::json::object());
+  const int schema = summary.value("schema", 1);
+  if (schema > kCycleSchema) upgrade_cycle_parameters(p, schema);  // throws: unknown schema
+  for (int s = schema; s < kCycleSchema; ++s) p = upgrade_cycle_parameters(p, s);
   return p;
 }
 
@@ -223,220 +249,257 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
   return rows;
 }
 
-CycleRunResult run_cycle(const CycleRunOptions& ro) {
-  const CycleOptions& o = ro.cycle;
-  o.validate();
-  if (!(ro.collapse_stress_ratio >= 0.0 && ro.collapse_stress_ratio < 1.0))
-    throw InputError("collapse stress ratio " + fmt(ro.collapse_stress_ratio) +
-                     ": must be in [0, 1) (a fraction of the level's pressure)");
-  if (ro.out_dir.empty()) throw InputError("out: the cycle needs an output directory");
-  Packing input = read_state(ro.input);
-  const double p0 = o.initial_pressure > 0.0 ? o.initial_pressure : input.pressure;
-  if (!(p0 > 0.0))
-    throw InputError(ro.input + " records no pressure: give P0 (--pmin)");
-  const std::vector<CycleLevel> levels = cycle_levels(p0, o.max_pressure, o.factor);
-  const int n_levels = static_cast<int>(levels.size());
-  const nlohmann::json params = cycle_parameters(o, p0, file_digest(ro.input));
+namespace {
 
-  const fs::path dir(ro.out_dir), states = dir / "states";
-  const fs::path csv = dir / "cycle.csv", summary_path = dir / "summary.json";
-  std::error_code ec;
-  fs::create_directories(states, ec);
-  if (ec) throw InputError("cannot create " + states.string() + ": " + ec.message());
+// The files of a cycle directory (cycle_run.hpp).
+struct CycleFiles {
+  fs::path dir, states, csv, summary;
+  explicit CycleFiles(const std::string& out)
+      : dir(out), states(dir / "states"), csv(dir / "cycle.csv"), summary(dir / "summary.json") {}
+  fs::path state(std::size_t level, const char* suffix = "") const {
+    return states / state_name(static_cast<int>(level), suffix);
+  }
+};
 
-  // A directory started before: the same parameters, or refuse.
-  if (fs::exists(csv) && !fs::exists(summary_path))
-    throw InputError(dir.string() + " has a cycle.csv but no summary.json: its parameters "
-                     "cannot be checked; use another --out");
-  if (fs::exists(summary_path)) {
-    const nlohmann::json old = read_json_file(summary_path.string());
-    const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
-    std::string diff;
-    // Parameters added since a directory was started take their default there.
-    nlohmann::json added = quasistatic_parameters({}, {}, {});
-    added["carry_switch_tol"] = true;
-    added["imax_down_contraction"] = 0.0;  // before 2026-12-21: inertia_down both ways
-    // (such a directory resumes with --imax-down-contraction 0, and the message says so)
-    // Before it was a parameter, Newton bounded rotations as translations (1x): a
-    // frictional auto or newton directory from then resumes only with
-    // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for
-    // mu = 0 there are no rotation unknowns).
-    if (o.solver != SolverKind::Dem && o.friction > 0.0) added["newton_rotation_bound"] = 1.0;
-    for (auto it = params.begin(); it != params.end(); ++it) {
-      const bool same = was.contains(it.key()) ? was[it.key()] == it.value()
-                                               : added.contains(it.key()) && added[it.key()] == it.value();
-      if (!same)
-        diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
-                (was.contains(it.key())     ? was[it.key()].dump()
-                 : added.contains(it.key()) ? "not recorded (" + added[it.key()].dump() + " then)"
-                                            : std::string("(none)")) +
-                " in " + dir.string() + ", " + it.value().dump() + " now";
+// A directory started before must have the same parameters (its summary.json's, upgraded
+// to the current schema): else InputError naming each one that differs.
+void require_same_parameters(const CycleFiles& files, const nlohmann::json& params) {
+  if (fs::exists(files.csv) && !fs::exists(files.summary))
+    throw InputError(files.dir.string() + " has a cycle.csv but no summary.json: its "
+                     "parameters cannot be checked; use another --out");
+  if (!fs::exists(files.summary)) return;
+  const nlohmann::json was = current_cycle_parameters(read_json_file(files.summary.string()));
+  std::string diff;
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    if (was.contains(it.key()) && was[it.key()] == it.value()) continue;
+    diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
+            (was.contains(it.key()) ? was[it.key()].dump() : std::string("(none)")) + " in " +
+            files.dir.string() + ", " + it.value().dump() + " now";
+  }
+  if (!diff.empty())
+    throw InputError(files.dir.string() + " holds a cycle run with other parameters (" + diff +
+                     "): run with the same input and options to resume, or use another --out");
+}
+
+// Delta Phi_irr(P) and Delta w~_ext (eq. 14) of a complete cycle into the summary: the up
+// branch, and the down branch with the Pmax level it starts from.
+void add_irreversibility(nlohmann::json& s, const std::vector<nlohmann::json>& rows,
+                         double modulus) {
+  std::vector<BranchPoint> up, down;
+  for (const auto& r : rows) {
+    const BranchPoint b{r["pressure"].get<double>(), r["phi"].get<double>()};
+    (r["branch"].get<std::string>() == "up" ? up : down).push_back(b);
+  }
+  down.push_back(up.back());
+  try {  // a table edited by hand could have unmatched levels: report, do not fail the run
+    const CycleIrreversibility irr = cycle_irreversibility(up, down, modulus);
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& q : irr.points)
+      pts.push_back({{"pressure", q.pressure}, {"delta_phi", q.delta_phi}});
+    s["delta_phi_irr"] = pts;
+    s["delta_w_ext"] = irr.delta_w_ext;  // E~ a^3 per grain
+  } catch (const InputError& e) {
+    s["delta_phi_irr_error"] = e.what();
+  }
+}
+
+// The finished levels of a cycle directory: their table rows, and auto's switch
+// tolerance carried from each (next_switch_tolerance, kept in summary.json so that a
+// resumed run makes the same choices). Writes the table and the summary.
+class CycleRecord {
+ public:
+  CycleRecord(const CycleRunOptions& ro, const CycleFiles& files,
+              std::vector<CycleLevel> levels, nlohmann::json params, double modulus)
+      : ro_(ro), files_(files), levels_(std::move(levels)), params_(std::move(params)),
+        modulus_(modulus) {}
+
+  // Consecutive rows from level 0 of the pressures of this cycle whose state file exists.
+  void read_finished() {
+    if (fs::exists(files_.summary)) {
+      const nlohmann::json old = read_json_file(files_.summary.string());
+      if (old.contains("switch_tol") && old["switch_tol"].is_array())
+        for (const auto& v : old["switch_tol"])
+          if (v.is_number()) carried_.push_back(v.get<double>());
     }
-    if (!diff.empty())
-      throw InputError(dir.string() + " holds a cycle run with other parameters (" + diff +
-                       "): run with the same input and options to resume, or use another "
-                       "--out");
-  }
-
-  // Finished levels: consecutive rows from level 0 whose state file exists.
-  std::vector<std::string> lines;
-  std::vector<nlohmann::json> row_objects;
-  // auto: per finished level, the switch tolerance the next level on its branch starts
-  // with (next_switch_tolerance), kept in summary.json so that a resumed run makes the
-  // same choices. Written before the level's table row, so never behind the table.
-  std::vector<double> carried;
-  if (fs::exists(summary_path)) {
-    const nlohmann::json old = read_json_file(summary_path.string());
-    if (old.contains("switch_tol") && old["switch_tol"].is_array())
-      for (const auto& v : old["switch_tol"])
-        if (v.is_number()) carried.push_back(v.get<double>());
-  }
-  if (fs::exists(csv)) {
-    const auto rows = read_cycle_table(csv.string());
-    for (const auto& f : rows) {
-      const int k = static_cast<int>(lines.size());
-      if (k >= n_levels || std::atoi(f[0].c_str()) != k || f[1] != to_string(levels[k].branch) ||
-          std::fabs(std::strtod(f[2].c_str(), nullptr) - levels[k].pressure) >
-              1e-9 * levels[k].pressure ||
-          !fs::exists(states / state_name(k)))
-        break;
+    if (!fs::exists(files_.csv)) return;
+    for (const auto& f : read_cycle_table(files_.csv.string())) {
+      const std::size_t k = lines_.size();
+      if (k >= levels_.size() || !same_level(f, levels_[k]) || !fs::exists(files_.state(k))) break;
       std::string line;
-      for (const auto& s : f) line += (line.empty() ? "" : ",") + s;
-      lines.push_back(line);
-      row_objects.push_back(fields_json(f));
+      for (const auto& field : f) line += (line.empty() ? "" : ",") + field;
+      lines_.push_back(line);
+      rows_.push_back(fields_json(f));
     }
   }
 
-  CycleRunResult result;
-  result.levels_total = n_levels;
-  result.levels_resumed = static_cast<int>(lines.size());
-  result.levels_done = result.levels_resumed;
+  int done() const { return static_cast<int>(lines_.size()); }
+  bool complete() const { return lines_.size() == levels_.size(); }
+  // The switch tolerance auto starts level k with (0: AutoOptions' own).
+  double carried_to(int k) const {
+    const bool carry = ro_.cycle.solver == SolverKind::Auto && ro_.cycle.carry_switch_tolerance &&
+                       k > 0 && levels_[k - 1].branch == levels_[k].branch &&
+                       static_cast<int>(carried_.size()) >= k;
+    return carry ? carried_[k - 1] : 0.0;
+  }
+
+  // A finished level k: its tolerance first (never behind the table), then its row.
+  void add(int k, const CycleRow& row, double next_tolerance) {
+    carried_.resize(k, 0.0);  // 0: the default (an older directory kept none)
+    carried_.push_back(next_tolerance);
+    write_summary("running", "");
+    lines_.push_back(format_cycle_row(row));
+    rows_.push_back(fields_json(split_csv(lines_.back())));
+    write_table();
+    write_summary(complete() ? "complete" : "running", "");
+  }
+
+  void write_table() const {
+    std::string text = header_line() + "\n";
+    for (const auto& l : lines_) text += l + "\n";
+    write_text_atomic(files_.csv.string(), text);
+  }
 
   // Finished levels whose network collapsed (CycleRunOptions::collapse_stress_ratio).
-  auto collapsed_levels = [&] {
-    std::vector<int> levels_collapsed;
-    for (const auto& r : row_objects)
+  std::vector<int> collapses() const {
+    std::vector<int> levels;
+    for (const auto& r : rows_)
       if (r["min_stress_ratio"].is_number() &&
-          r["min_stress_ratio"].get<double>() < ro.collapse_stress_ratio)
-        levels_collapsed.push_back(r["level"].get<int>());
-    return levels_collapsed;
-  };
-  auto write_table = [&] {
-    std::string text = header_line() + "\n";
-    for (const auto& l : lines) text += l + "\n";
-    write_text_atomic(csv.string(), text);
-  };
-  const double modulus = input.material.effective_modulus();  // E~ of eq. (14), Pa
-  auto write_summary = [&](const std::string& status, const std::string& message) {
+          r["min_stress_ratio"].get<double>() < ro_.collapse_stress_ratio)
+        levels.push_back(r["level"].get<int>());
+    return levels;
+  }
+
+  void write_summary(const std::string& status, const std::string& message) const {
     nlohmann::json s;
     s["format"] = "granpack-cycle 1";
-    s["input"] = ro.input;
-    s["parameters"] = params;
-    s["levels_total"] = n_levels;
-    s["levels_done"] = static_cast<int>(lines.size());
-    s["complete"] = static_cast<int>(lines.size()) == n_levels;
+    s["schema"] = kCycleSchema;
+    s["input"] = ro_.input;
+    s["parameters"] = params_;
+    s["levels_total"] = static_cast<int>(levels_.size());
+    s["levels_done"] = done();
+    s["complete"] = complete();
     s["status"] = status;
     s["message"] = message;
-    s["switch_tol"] = carried;
+    s["switch_tol"] = carried_;
     nlohmann::json pressures = nlohmann::json::array(), branches = nlohmann::json::array();
-    for (const auto& l : levels) {
+    for (const auto& l : levels_) {
       pressures.push_back(l.pressure);
       branches.push_back(to_string(l.branch));
     }
     s["pressures"] = pressures;
     s["branches"] = branches;
+    add_results(s);
+    write_text_atomic(files_.summary.string(), s.dump(2) + "\n");
+  }
+
+ private:
+  static bool same_level(const std::vector<std::string>& f, const CycleLevel& level) {
+    return std::atoi(f[0].c_str()) == level.index && f[1] == to_string(level.branch) &&
+           std::fabs(std::strtod(f[2].c_str(), nullptr) - level.pressure) <= 1e-9 * level.pressure;
+  }
+
+  // Totals, collapses, the first, top and last rows, and a complete cycle's changes.
+  void add_results(nlohmann::json& s) const {
     long steps = 0;
     double wall = 0.0;
-    for (const auto& r : row_objects) {
+    for (const auto& r : rows_) {
       steps += r["steps"].get<long>();
       wall += r["wall_seconds"].get<double>();
     }
     s["total_steps"] = steps;
     s["total_wall_seconds"] = wall;
-    s["collapse_stress_ratio"] = ro.collapse_stress_ratio;
-    s["collapses"] = collapsed_levels();
-    s["initial"] = row_objects.empty() ? nlohmann::json() : row_objects.front();
-    const int top = n_levels / 2;  // index of the Pmax level
-    s["top"] = static_cast<int>(row_objects.size()) > top ? row_objects[top] : nlohmann::json();
-    const bool complete = static_cast<int>(row_objects.size()) == n_levels;
-    s["final"] = complete ? row_objects.back() : nlohmann::json();
-    s["delta_phi_cycle"] =
-        complete ? nlohmann::json(row_objects.back()["phi"].get<double>() -
-                                  row_objects.front()["phi"].get<double>())
-                 : nlohmann::json();
-    // Delta Phi_irr(P) and Delta w~_ext (eq. 14) of a complete cycle: the up branch, and the
-    // down branch with the Pmax level it starts from.
+    s["collapse_stress_ratio"] = ro_.collapse_stress_ratio;
+    s["collapses"] = collapses();
+    s["initial"] = rows_.empty() ? nlohmann::json() : rows_.front();
+    const std::size_t top = levels_.size() / 2;  // index of the Pmax level
+    s["top"] = rows_.size() > top ? rows_[top] : nlohmann::json();
+    const bool whole = complete();
+    s["final"] = whole ? rows_.back() : nlohmann::json();
+    s["delta_phi_cycle"] = whole ? nlohmann::json(rows_.back()["phi"].get<double>() -
+                                                  rows_.front()["phi"].get<double>())
+                                 : nlohmann::json();
     s["delta_phi_irr"] = nlohmann::json();
     s["delta_w_ext"] = nlohmann::json();
-    if (complete && n_levels >= 3) {
-      std::vector<BranchPoint> up, down;
-      for (const auto& r : row_objects) {
-        const BranchPoint b{r["pressure"].get<double>(), r["phi"].get<double>()};
-        (r["branch"].get<std::string>() == "up" ? up : down).push_back(b);
-      }
-      down.push_back(up.back());
-      try {  // a table edited by hand could have unmatched levels: report, do not fail the run
-        const CycleIrreversibility irr = cycle_irreversibility(up, down, modulus);
-        nlohmann::json pts = nlohmann::json::array();
-        for (const auto& q : irr.points)
-          pts.push_back({{"pressure", q.pressure}, {"delta_phi", q.delta_phi}});
-        s["delta_phi_irr"] = pts;
-        s["delta_w_ext"] = irr.delta_w_ext;  // E~ a^3 per grain
-      } catch (const InputError& e) {
-        s["delta_phi_irr_error"] = e.what();
-      }
-    }
-    write_text_atomic(summary_path.string(), s.dump(2) + "\n");
-  };
+    if (whole && levels_.size() >= 3) add_irreversibility(s, rows_, modulus_);
+  }
 
-  write_table();  // drops rows of levels no longer finished (state file deleted)
-  write_summary(lines.size() == levels.size() ? "complete" : "running", "");
+  const CycleRunOptions& ro_;
+  const CycleFiles& files_;
+  const std::vector<CycleLevel> levels_;
+  const nlohmann::json params_;
+  const double modulus_;  // E~ of eq. (14), Pa
+  std::vector<std::string> lines_;
+  std::vector<nlohmann::json> rows_;
+  std::vector<double> carried_;
+};
 
-  Packing packing =
-      lines.empty() ? std::move(input) : read_state((states / state_name(lines.size() - 1)).string());
-  for (int k = static_cast<int>(lines.size()); k < n_levels; ++k) {
+// The run ends early (interrupted, or a level short of equilibrium).
+CycleRunResult stop_run(CycleRunResult result, Termination termination, std::string message,
+                        const CycleRecord& record) {
+  result.termination = termination;
+  result.message = std::move(message);
+  record.write_summary(to_string(termination), result.message);
+  result.collapses = record.collapses();
+  return result;
+}
+
+}  // namespace
+
+CycleRunResult run_cycle(const CycleRunOptions& ro) {
+  const CycleOptions& o = ro.cycle;
+  o.validate();
+  check_fields(ro, "CycleRunOptions");
+  if (ro.out_dir.empty()) throw InputError("out: the cycle needs an output directory");
+  Packing input = read_state(ro.input);
+  const double p0 = o.initial_pressure > 0.0 ? o.initial_pressure : input.pressure;
+  if (!(p0 > 0.0)) throw InputError(ro.input + " records no pressure: give P0 (--pmin)");
+  const std::vector<CycleLevel> levels = cycle_levels(p0, o.max_pressure, o.factor);
+  const int n_levels = static_cast<int>(levels.size());
+  const nlohmann::json params = cycle_parameters(o, p0, file_digest(ro.input));
+
+  const CycleFiles files(ro.out_dir);
+  std::error_code ec;
+  fs::create_directories(files.states, ec);
+  if (ec) throw InputError("cannot create " + files.states.string() + ": " + ec.message());
+  require_same_parameters(files, params);
+  CycleRecord record(ro, files, levels, params, input.material.effective_modulus());
+  record.read_finished();
+
+  CycleRunResult result;
+  result.levels_total = n_levels;
+  result.levels_resumed = result.levels_done = record.done();
+  record.write_table();  // drops rows of levels no longer finished (state file deleted)
+  record.write_summary(record.complete() ? "complete" : "running", "");
+
+  Packing packing = record.done() == 0 ? std::move(input)
+                                       : read_state(files.state(record.done() - 1).string());
+  for (int k = record.done(); k < n_levels; ++k) {
     const CycleLevel& level = levels[k];
-    if (o.dem.interrupted && o.dem.interrupted()) {
-      result.termination = Termination::Interrupted;
-      result.message = "interrupted before level " + std::to_string(k);
-      write_summary(to_string(result.termination), result.message);
-      result.collapses = collapsed_levels();
-      return result;
-    }
+    if (o.dem.interrupted && o.dem.interrupted())
+      return stop_run(result, Termination::Interrupted,
+                      "interrupted before level " + std::to_string(k), record);
     if (ro.on_level_start) ro.on_level_start(level, n_levels);
-    const bool carry = o.solver == SolverKind::Auto && o.carry_switch_tolerance && k > 0 &&
-                       levels[k - 1].branch == level.branch &&
-                       static_cast<int>(carried.size()) >= k;
-    LevelOutcome out = run_level(packing, level, o, carry ? carried[k - 1] : 0.0);
+    LevelOutcome out = run_level(packing, level, o, record.carried_to(k));
     if (!out.summary.equilibrium()) {
-      write_state(packing, (states / state_name(k, "-unfinished")).string());
-      result.termination = out.summary.termination;
-      result.message = "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
-                       " Pa): " + out.summary.message;
-      write_summary(to_string(out.summary.termination), result.message);
-      result.collapses = collapsed_levels();
-      return result;
+      write_state(packing, files.state(k, "-unfinished").string());
+      return stop_run(result, out.summary.termination,
+                      "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
+                          " Pa): " + out.summary.message,
+                      record);
     }
-    const fs::path state = states / state_name(k);
-    write_state(packing, state.string());
-    fs::remove(states / state_name(k, "-unfinished"), ec);
-    carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
-    carried.push_back(next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
-                                            o.dem.criteria.tol_force, o.automatic.retry_factor));
-    write_summary("running", "");
-    lines.push_back(format_cycle_row(out.row));
-    row_objects.push_back(fields_json(split_csv(lines.back())));
-    write_table();
-    write_summary(k + 1 == n_levels ? "complete" : "running", "");
+    write_state(packing, files.state(k).string());
+    fs::remove(files.state(k, "-unfinished"), ec);
+    record.add(k, out.row,
+               next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
+                                     o.dem.criteria.tol_force, o.automatic.retry_factor));
     result.rows_run.push_back(out.row);
     result.levels_done = k + 1;
     if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
-    // The next level starts from the file, as a resumed run would.
-    packing = read_state(state.string());
+    packing = read_state(files.state(k).string());  // from the file, as a resumed run would
   }
   result.termination = Termination::Converged;
   result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";
-  result.collapses = collapsed_levels();
+  result.collapses = record.collapses();
   return result;
 }
 

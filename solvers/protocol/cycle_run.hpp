@@ -56,6 +56,16 @@ struct CycleRunOptions {
   // Called after each finished level with its row and what its relaxation did
   // (RelaxSummary::message); may be empty.
   std::function<void(const CycleRow&, const std::string& message, int n_levels)> on_level_done;
+
+  // The run's own field (model/option_fields.hpp); `cycle` has its list.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("collapse_ratio", "A level whose mean static stress fell below this fraction "
+                                      "of P during its DEM relaxation collapsed: said on stderr, "
+                                      "listed in summary.json \"collapses\"; reporting only")
+              .in(closed_open_range(0.0, 1.0)).grouped(kDiagnostics).not_recorded(),
+          o.collapse_stress_ratio);
+  }
 };
 
 struct CycleRunResult {
@@ -73,10 +83,26 @@ struct CycleRunResult {
 CycleRunResult run_cycle(const CycleRunOptions& options);
 
 // The parameters a resumed run must share with the one that started DIR (summary.json
-// "parameters"): everything that changes the states. input_digest: hex FNV-1a of the input
-// file's bytes; p0: the resolved P0.
+// "parameters"): the recorded fields of the cycle's option lists (everything that changes
+// the states; budgets and reporting knobs may change), keyed by their keywords, plus
+// input_digest (hex FNV-1a of the input file's bytes) and p0 (the resolved P0). DEM reads
+// none of the quasistatic back-ends' options: a DEM cycle records their defaults, so that
+// its directory resumes whatever they are; likewise fixed_switch_tol (auto only).
 nlohmann::json cycle_parameters(const CycleOptions& options, double p0,
                                 const std::string& input_digest);
+
+// summary.json's "schema": 2 keys the parameters by the fields' keywords. A summary
+// without the number is schema 1 (granpack before the field lists: some keys named after
+// the struct members, each parameter recorded from the day it became one).
+constexpr int kCycleSchema = 2;
+
+// The "parameters" of schema `schema` as schema `schema` + 1 records them: renamed keys,
+// and the parameters added since at the values they had then. Throws InputError for an
+// unknown schema.
+nlohmann::json upgrade_cycle_parameters(const nlohmann::json& parameters, int schema);
+
+// The parameters of a summary.json, upgraded to kCycleSchema.
+nlohmann::json current_cycle_parameters(const nlohmann::json& summary);
 
 // Rows of DIR/cycle.csv as text fields, header checked (InputError otherwise); a table
 // without the cost columns (older runs) gives them as empty fields.

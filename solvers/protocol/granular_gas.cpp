@@ -153,10 +153,7 @@ void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& r
 }  // namespace
 
 void GasOptions::validate() const {
-  require_range("n", n, 2.0, 1e9, true);
-  require_range("diameter", diameter, 0.0, INFINITY, false);
-  require_range("polydispersity", polydispersity, 0.0, 0.9, true);
-  require_range("solid_fraction", solid_fraction, 0.0, kMaxGasSolidFraction * (1.0 + 1e-12), false);
+  check_fields(*this, "GasOptions");
   material.validate();
 }
 

@@ -8,6 +8,7 @@
 // growth is too fast for crystals to form; analyze --bond-order checks it).
 #include <cstdint>
 
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -23,6 +24,23 @@ struct GasOptions {
   double solid_fraction = 0.35;  // (0, 0.55]; >= 0.38: RSA + Monte Carlo growth
   std::uint64_t seed = 1;
   Material material;
+
+  // The gas's fields (model/option_fields.hpp); the material is the commands' own.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("n", "Number of grains").in(closed_open_range(2.0, 1e9)), o.n);
+    visit(FieldInfo("seed", "Random seed of the gas"), o.seed);
+    visit(FieldInfo("phi0", "Solid fraction of the initial gas, at rest: random sequential "
+                            "addition below 0.38; from 0.38 to 0.55 RSA at 0.30 grown by "
+                            "hard-sphere Monte Carlo (a dense random fluid)")
+              .in(open_closed_range(0.0, kMaxGasSolidFraction)),
+          o.solid_fraction);
+    visit(FieldInfo("diameter", "Grain diameter a, m").in(above(0.0)), o.diameter);
+    visit(FieldInfo("polydispersity", "Radii uniform in R(1 +- this); 0 = equal spheres as in "
+                                      "the paper")
+              .in(closed_open_range(0.0, 0.9)),
+          o.polydispersity);
+  }
   void validate() const;
 };
 

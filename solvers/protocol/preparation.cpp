@@ -29,11 +29,7 @@ std::string to_string(Protocol p) {
 }
 
 void VibrationOptions::validate() const {
-  require_range("taps", taps, 1.0, 1e6, true);
-  require_range("dilation", dilation, 0.0, 0.2, false);
-  require_range("agitation", agitation, 0.0, 1e4, true);
-  require_range("agitation_time", agitation_time, 0.0, 1e6, true);
-  require_range("vibration friction", friction, 0.0, 10.0, true);
+  check_fields(*this, "VibrationOptions");
 }
 
 void PreparationOptions::validate() const {

@@ -49,6 +49,30 @@ struct VibrationOptions {
   double agitation = 10.0;
   double agitation_time = 0;   // free agitation before recompression, in sqrt(m/(aP)), >= 0
   double friction = 0.3;       // mu during agitation and recompression (the state's mu)
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    const char* g = kPreparation;
+    visit(FieldInfo("taps", "Protocol C: number of taps (dilation, agitation, recompression)")
+              .in(closed_open_range(1.0, 1e6)).grouped(g),
+          o.taps);
+    visit(FieldInfo("dilation", "Protocol C: homogeneous dilation of each tap, relative increase "
+                                "of the cell lengths and positions")
+              .in(open_range(0.0, 0.2)).grouped(g),
+          o.dilation);
+    visit(FieldInfo("agitation", "Protocol C: rms speed of the random velocities given after the "
+                                 "dilation, in sqrt(a^3 P/m) (~ sqrt(P/rho))")
+              .in(closed_open_range(0.0, 1e4)).grouped(g),
+          o.agitation);
+    visit(FieldInfo("agitation_time", "Protocol C: free agitation in the fixed dilated cell before "
+                                      "the recompression, in sqrt(m/(aP))")
+              .in(closed_open_range(0.0, 1e6)).grouped(g),
+          o.agitation_time);
+    visit(FieldInfo("tap_mu", "Protocol C: friction coefficient during agitation and "
+                              "recompression (the state's mu)")
+              .in(closed_open_range(0.0, 10.0)).grouped(g),
+          o.friction);
+  }
   void validate() const;
 };
 

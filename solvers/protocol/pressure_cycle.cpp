@@ -42,13 +42,7 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
 }
 
 void CycleOptions::validate() const {
-  if (initial_pressure > 0.0) require_range("pmin", initial_pressure, 0.0, INFINITY, false);
-  require_range("pmax", max_pressure, 0.0, INFINITY, false);
-  require_range("factor", factor, 1.0, INFINITY, false);
-  require_range("imax_up", inertia_up, 0.0, 1.0, false);
-  require_range("imax_down", inertia_down, 0.0, 1.0, false);
-  require_range("imax_down_contraction", inertia_down_contraction, 0.0, 1.0, true);
-  require_range("mu", friction, 0.0, INFINITY, true);
+  check_fields(*this, "CycleOptions");
   // The pressure is set per level; any valid level checks the rest.
   level_relax_options(*this, {0, Branch::Up, max_pressure}).validate();
 }

@@ -76,6 +76,44 @@ struct CycleOptions {
   NewtonOptions newton;
   AutoOptions automatic;
   MinimizeOptions minimize;
+
+  // The cycle's own fields (model/option_fields.hpp); dem, newton, automatic and minimize
+  // have their lists.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("pmin", "P0, Pa: first and last level (0: the input state's pressure)")
+              .in(at_least(0.0)).not_recorded(),  // recorded resolved, as p0
+          o.initial_pressure);
+    visit(FieldInfo("pmax", "Highest pressure Pmax, Pa (paper: 1e8)").in(above(0.0)), o.max_pressure);
+    visit(FieldInfo("factor", "Ratio of successive pressure levels (paper: sqrt(10) = 3.16228)")
+              .in(above(1.0)),
+          o.factor);
+    visit(FieldInfo("imax_up", "Bound on I = eps_dot sqrt(m/(aP)) on the way up (paper: 1e-3)")
+              .in(open_range(0.0, 1.0)),
+          o.inertia_up);
+    visit(FieldInfo("imax_down", "Bound on I on the way down (paper: 1e-4; 1e-5 for D)")
+              .in(open_range(0.0, 1.0)),
+          o.inertia_down);
+    visit(FieldInfo("imax_down_contraction", "On the way down, the bound on I while the cell "
+                                             "contracts, if > 0 (0: --imax-down both ways); D at "
+                                             "--imax-down 1e-5 both ways collapses "
+                                             "(docs/validation.md)")
+              .in(closed_open_range(0.0, 1.0)),
+          o.inertia_down_contraction);
+    visit(FieldInfo("mu", "Friction coefficient of every level, level 0 included (paper: 0.3; 0 "
+                          "for the A0 series)")
+              .in(at_least(0.0)),
+          o.friction);
+    visit(FieldInfo("solver", "Back-end of each level's relaxation: dem, newton, auto (DEM then "
+                              "Newton), lbfgs or fire (mu = 0 only); see docs/solvers.md"),
+          choice(o.solver, {"dem", "newton", "auto", "lbfgs", "fire"}, to_string,
+                 solver_kind_from_string));
+    visit(FieldInfo("fixed_switch_tol", "auto: start every level's DEM stage at --switch-tol "
+                                        "instead of one retry factor looser than the tolerance "
+                                        "the level before converged from (for comparison)")
+              .grouped(kAutoStrategy).flag_sets_false(),
+          o.carry_switch_tolerance);
+  }
   void validate() const;  // throws InputError
 };
 

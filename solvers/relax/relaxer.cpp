@@ -30,15 +30,7 @@ std::string to_string(SolverKind k) {
   return "?";
 }
 
-void AutoOptions::validate() const {
-  require_range("switch_tol_force", switch_tol_force, 0.0, 1.0, false);
-  require_range("switch_tol_energy", switch_tol_energy, 0.0, 1.0, false);
-  require_range("retry_factor", retry_factor, 1.0, 1e6 + 1e-9, false);
-  require_range("max_attempts", max_attempts, 1.0, 100.0 + 1e-9, true);
-  require_range("attempt_iterations", attempt_iterations, 1.0, 1e6 + 1e-9, true);
-  require_range("minimizer_tol", minimizer_tol, 0.0, 1.0, true);
-  require_range("minimizer_seconds", minimizer_seconds, 0.0, INFINITY, true);
-}
+void AutoOptions::validate() const { check_fields(*this, "AutoOptions"); }
 
 namespace {
 

@@ -57,7 +57,46 @@ struct AutoOptions {
   // where from DEM's 1e-2 state it needed 90 000, and FIRE then takes its stall at ~5e-5
   // to 1e-6 in 1 300 (docs/performance.md). false: DEM first, as before.
   bool minimizer_first = true;
-  void validate() const;
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    const char* g = kAutoStrategy;
+    visit(FieldInfo("switch_tol", "auto: DEM runs until force, moment and stress residuals are "
+                                  "below this, then Newton takes over")
+              .in(open_range(0.0, 1.0)).grouped(g),
+          o.switch_tol_force);
+    visit(FieldInfo("switch_tol_energy", "auto: and the kinetic energy per grain is below this, "
+                                         "in P a^3")
+              .in(open_range(0.0, 1.0)).grouped(g),
+          o.switch_tol_energy);
+    visit(FieldInfo("auto_attempt_iterations", "auto: Newton iterations per increment allowed to "
+                                               "each attempt but the last; one that needs more "
+                                               "hands back to DEM")
+              .in(closed_range(1.0, 1e6)).grouped(g),
+          o.attempt_iterations);
+    visit(FieldInfo("auto_minimizer_tol", "auto, mu = 0: L-BFGS (FIRE if it fails) finishes the "
+                                          "rearrangement to this force residual before Newton "
+                                          "(0: straight from DEM to Newton)")
+              .in(closed_open_range(0.0, 1.0)).grouped(g),
+          o.minimizer_tol);
+    visit(FieldInfo("auto_dem_first", "auto, mu = 0: start with DEM to --switch-tol as with "
+                                      "friction, instead of L-BFGS from the input state (for "
+                                      "comparison)")
+              .grouped(g).flag_sets_false(),
+          o.minimizer_first);
+    visit(FieldInfo("auto_retry_factor", "auto: after a failed Newton attempt DEM goes on to "
+                                         "switch tolerances this much tighter")
+              .in(open_closed_range(1.0, 1e6)).programmatic(),
+          o.retry_factor);
+    visit(FieldInfo("auto_max_attempts", "auto: Newton attempts before DEM alone finishes")
+              .in(closed_range(1.0, 100.0)).programmatic(),
+          o.max_attempts);
+    visit(FieldInfo("auto_minimizer_seconds", "auto, mu = 0: the minimisers' wall-time budget, s "
+                                              "(0: none)")
+              .in(at_least(0.0)).programmatic().not_recorded(),
+          o.minimizer_seconds);
+  }
+  void validate() const;  // throws InputError
 };
 
 struct RelaxOptions {
@@ -72,6 +111,16 @@ struct RelaxOptions {
   AutoOptions automatic;
   // Minimisers, mu = 0 only (pressure and interrupted taken from `dem`).
   MinimizeOptions minimize;
+
+  // The back-end switch; dem, newton, automatic and minimize have their lists.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("solver", "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then "
+                              "L-BFGS/FIRE to --auto-minimizer-tol, then Newton; back to DEM if "
+                              "Newton fails), lbfgs or fire (mu = 0 only)"),
+          choice(o.solver, {"dem", "newton", "auto", "lbfgs", "fire"}, to_string,
+                 solver_kind_from_string));
+  }
   void validate() const;
 };
 

@@ -91,7 +91,7 @@ rc=0
 grep -q "newton_tol" "$T/auto-refused.err" || fail "refusal does not name newton_tol: $(cat "$T/auto-refused.err")"
 "$GP" cycle "$T/init.gps" --pmax 1e5 --solver auto --switch-tol 1e-3 --newton-tol 1e-8 \
   --out "$T/auto-tol" > /dev/null 2> "$T/auto-tol.err"
-grep -q '"switch_tol_force": 0.001' "$T/auto-tol/summary.json" || fail "summary.json: switch_tol_force not recorded"
+grep -q '"switch_tol": 0.001' "$T/auto-tol/summary.json" || fail "summary.json: switch_tol not recorded"
 grep -q "auto: DEM [0-9]* steps to eps_F = 0.001 " "$T/auto-tol.err" \
   || fail "--switch-tol did not reach the first level: $(head -3 "$T/auto-tol.err")"
 # A DEM directory resumes whatever the quasistatic options.

@@ -29,7 +29,7 @@ grep -q '"seed": 12' "$T/ens/sample-1/prepare.json" || fail "sample 1 seed"
   > "$T/auto.out" || fail "ensemble --solver auto: $(cat "$T/auto.out")"
 grep -q '"newton_tol": 1e-08' "$T/ens-auto/sample-0/summary.json" \
   || fail "worker did not get --newton-tol: $(grep newton_tol "$T/ens-auto/sample-0/summary.json")"
-grep -q '"switch_tol_force": 0.003' "$T/ens-auto/sample-0/summary.json" \
+grep -q '"switch_tol": 0.003' "$T/ens-auto/sample-0/summary.json" \
   || fail "worker did not get --switch-tol"
 
 # A third sample on its own, then aggregation over whatever exists.

@@ -42,7 +42,7 @@ def level_list(text, n):
 
 
 # Quasistatic parameters of summary.json and the relax option that sets each
-# (cycle_run.cpp, quasistatic_parameters; tools/cli/shared_options.cpp). A key that an older
+# (cycle_run.cpp, cycle_parameters: the fields' keywords, which are the options' names). A key that an older
 # cycle did not record is not passed: the binary's default applies (an older binary may not
 # know the option).
 VALUE_OPTIONS = [("linear_solver", "--linear-solver"), ("preconditioner", "--preconditioner"),
@@ -54,7 +54,13 @@ VALUE_OPTIONS = [("linear_solver", "--linear-solver"), ("preconditioner", "--pre
                  ("auto_attempt_iterations", "--auto-attempt-iterations"),
                  ("auto_minimizer_tol", "--auto-minimizer-tol")]
 # (key, the value that needs the flag, flag)
+# Schema 2 (summary.json "schema": 2) records a negated flag by its own keyword; schema 1
+# by the struct member it clears.
 FLAG_OPTIONS = [("newton_unsettled", True, "--newton-unsettled"),
+                ("exact_linear_solves", True, "--exact-linear-solves"),
+                ("fresh_factors", True, "--fresh-factors"),
+                ("double_precision_preconditioner", True, "--double-precision-preconditioner"),
+                ("auto_dem_first", True, "--auto-dem-first"),
                 ("inexact", False, "--exact-linear-solves"),
                 ("single_precision_preconditioner", False, "--double-precision-preconditioner"),
                 ("auto_minimizer_first", False, "--auto-dem-first")]
@@ -87,11 +93,12 @@ def relax_args(summary, k, start):
         opts += [(o, as_word(par[key])) for key, o in VALUE_OPTIONS if key in par]
         opts += [(o, None) for key, value, o in FLAG_OPTIONS if key in par and par[key] == value]
     if par["solver"] == "auto":
-        base, energy = par["switch_tol_force"], par["switch_tol_energy"]
+        base, energy = par.get("switch_tol", par.get("switch_tol_force")), par["switch_tol_energy"]
         tol = base
         carried = summary.get("switch_tol", [])
         # The level after the top starts a branch: the base tolerance (cycle_run.cpp).
-        if par.get("carry_switch_tol", True) and k > 0 and k - 1 < len(carried) and \
+        carry = not par.get("fixed_switch_tol", not par.get("carry_switch_tol", True))
+        if carry and k > 0 and k - 1 < len(carried) and \
                 summary["branches"][k - 1] == branch:
             tol = carried[k - 1]
         opts += [("--switch-tol", repr(tol)), ("--switch-tol-energy", repr(energy * tol / base))]
