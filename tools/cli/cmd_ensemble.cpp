@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "field_options.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -37,12 +38,11 @@ namespace fs = std::filesystem;
 namespace {
 
 struct EnsembleArgs {
-  std::string out, protocol = "A", solver = "dem";
+  std::string out, protocol = "A";
   int samples = 5, sample = -1, jobs = 0;
   bool aggregate_only = false, quiet = false;
   PreparationOptions prep;
   CycleOptions cycle;
-  QuasistaticArgs quasistatic;
   double prep_imax = 1e-2;
 };
 
@@ -93,8 +93,7 @@ int run_sample(const EnsembleArgs& a, int k) {
   run.input = files.state.string();
   run.out_dir = dir.string();
   run.cycle = a.cycle;
-  run.cycle.solver = solver_kind_from_string(a.solver);
-  apply_quasistatic_args(a.quasistatic, run.cycle.newton, run.cycle.minimize);
+  share_newton_target(run.cycle.newton, run.cycle.minimize);
   auto printer = std::make_shared<std::unique_ptr<ProgressPrinter>>();
   const bool quiet = a.quiet;
   run.on_level_start = [printer, quiet, k](const CycleLevel& l, int n) {
@@ -125,33 +124,28 @@ int worker_threads(const EnsembleArgs& a) {
   return std::max(1, cores() / std::max(1, std::min(worker_jobs(a), a.samples)));
 }
 
-// The command line of one worker: this ensemble with --sample k.
+// The command line of one worker: this ensemble with --sample k (the cycle's and the
+// back-ends' options from their field lists).
 std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
   const PreparationOptions& p = a.prep;
   const CycleOptions& c = a.cycle;
-  const DemOptions& d = c.dem;
-  const auto x = exact_number;
+  const auto x = shortest_number;
   std::vector<std::string> v = {
       "granpack", "ensemble", "--out", a.out, "--sample", std::to_string(k),
-      "--protocol", a.protocol, "--n", std::to_string(p.gas.n),
-      "--seed", std::to_string(p.gas.seed), "--pressure", x(p.pressure),
-      "--phi0", x(p.gas.solid_fraction), "--diameter", x(p.gas.diameter),
+      "--protocol", a.protocol, "--pressure", x(p.pressure),
       "--mu-d", x(p.gas.material.friction), "--mu0", x(p.friction_b),
-      "--taps", std::to_string(p.vibration.taps), "--dilation", x(p.vibration.dilation),
-      "--agitation", x(p.vibration.agitation),
-      "--agitation-time", x(p.vibration.agitation_time),
-      "--tap-mu", x(p.vibration.friction), "--prep-imax", x(a.prep_imax),
-      "--pmax", x(c.max_pressure), "--factor", x(c.factor),
-      "--imax-up", x(c.inertia_up), "--imax-down", x(c.inertia_down),
-      "--imax-down-contraction", x(c.inertia_down_contraction),
-      "--mu", x(c.friction), "--solver", a.solver,
-      "--tol-force", x(d.criteria.tol_force), "--tol-energy", x(d.criteria.tol_energy),
-      "--max-steps", std::to_string(d.max_steps), "--dt-fraction", x(d.time_step_fraction),
-      "--skin", x(d.skin), "--cell-mass", x(d.cell_mass_factor),
-      "--cell-damping", x(d.cell_damping), "--checkpoint-seconds", x(d.checkpoint_seconds),
+      "--prep-imax", x(a.prep_imax),
+      "--checkpoint-seconds", x(c.dem.checkpoint_seconds),
       "--threads", std::to_string(worker_threads(a))};
-  for (std::string& w : quasistatic_words(c.newton, c.automatic, c.minimize, a.quasistatic))
-    v.push_back(std::move(w));
+  auto add = [&v](std::vector<std::string> words) {
+    for (std::string& w : words) v.push_back(std::move(w));
+  };
+  add(field_words(p.gas, {"polydispersity"}));
+  add(field_words(p.vibration));
+  add(field_words(c, {"pmin"}));
+  add(field_words(c.dem.criteria));
+  add(field_words(c.dem, {"imax", "imax_contraction", "threads"}));
+  add(quasistatic_words(c.newton, c.automatic, c.minimize));
   if (a.quiet) v.push_back("--quiet");
   return v;
 }
@@ -225,20 +219,37 @@ void print_aggregate(const std::string& dir) {
               dir.c_str());
 }
 
-}  // namespace
+constexpr const char* kEnsembleHelp =
+    "K samples of one series: for each sample K (seed = --seed + K), prepare a state "
+    "(DIR/sample-K/initial.gps) and run its pressure cycle (DIR/sample-K/cycle.csv, as "
+    "granpack cycle). Without --sample, runs the samples in parallel worker processes "
+    "(--jobs) and then aggregates (DIR/mean.csv: mean and standard deviation per level, "
+    "DIR/prepare-mean.csv: the prepared states, as in Table I). With --sample K, runs "
+    "that sample only, in this process (for batch schedulers); `granpack aggregate DIR` "
+    "then collects. Interrupted and run again, every sample resumes.";
 
-Command add_ensemble(CLI::App& app) {
-  auto args = std::make_shared<EnsembleArgs>();
-  EnsembleArgs& a = *args;
-  CLI::App* sub = app.add_subcommand(
-      "ensemble",
-      "K samples of one series: for each sample K (seed = --seed + K), prepare a state "
-      "(DIR/sample-K/initial.gps) and run its pressure cycle (DIR/sample-K/cycle.csv, as "
-      "granpack cycle). Without --sample, runs the samples in parallel worker processes "
-      "(--jobs) and then aggregates (DIR/mean.csv: mean and standard deviation per level, "
-      "DIR/prepare-mean.csv: the prepared states, as in Table I). With --sample K, runs "
-      "that sample only, in this process (for batch schedulers); `granpack aggregate DIR` "
-      "then collects. Interrupted and run again, every sample resumes.");
+// How each sample is prepared (as prepare; the seed is the base seed).
+void add_sample_preparation_options(CLI::App* sub, EnsembleArgs& a) {
+  sub->add_option("--protocol", a.protocol, "Preparation procedure A, B, C or D (A0: A, --mu 0)")
+      ->capture_default_str()->check(CLI::IsMember({"A", "B", "C", "D", "a", "b", "c", "d"}));
+  add_fields(sub, a.prep.gas, {"polydispersity"});
+  sub->get_option("--seed")->description("Base seed; sample K uses seed + K");
+  sub->add_option("--pressure,-p", a.prep.pressure,
+                  "Preparation pressure = P0 of the cycle, Pa (paper: 1e4 for A and C, 1e3 "
+                  "for B and D)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  const char* g = kPreparation;
+  sub->add_option("--mu-d", a.prep.gas.material.friction,
+                  "Assembling friction coefficient of protocol D")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  sub->add_option("--mu0", a.prep.friction_b, "Assembling friction coefficient of protocol B")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  add_fields(sub, a.prep.vibration);  // protocol C
+  sub->add_option("--prep-imax", a.prep_imax, "Bound on I during the preparation")
+      ->capture_default_str()->check(CLI::Range(1e-12, 1.0))->group(g);
+}
+
+void add_ensemble_options(CLI::App* sub, EnsembleArgs& a) {
   sub->add_option("--out,-o", a.out, "Ensemble directory DIR")->required();
   sub->add_option("--samples", a.samples, "Number of samples K = 0 .. samples-1")
       ->capture_default_str()->check(CLI::Range(1, 100000));
@@ -248,69 +259,25 @@ Command add_ensemble(CLI::App& app) {
       ->check(CLI::Range(1, 4096));
   sub->add_flag("--aggregate", a.aggregate_only, "Only aggregate the samples present in DIR");
   sub->add_flag("--quiet,-q", a.quiet, "No progress lines");
-  sub->add_option("--protocol", a.protocol, "Preparation procedure A, B, C or D (A0: A, --mu 0)")
-      ->capture_default_str()->check(CLI::IsMember({"A", "B", "C", "D", "a", "b", "c", "d"}));
-  sub->add_option("--n", a.prep.gas.n, "Number of grains per sample")
-      ->capture_default_str()->check(CLI::Range(2, 100000000));
-  sub->add_option("--seed", a.prep.gas.seed, "Base seed; sample K uses seed + K")
-      ->capture_default_str();
-  sub->add_option("--pressure,-p", a.prep.pressure,
-                  "Preparation pressure = P0 of the cycle, Pa (paper: 1e4 for A and C, 1e3 "
-                  "for B and D)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--phi0", a.prep.gas.solid_fraction,
-                  "Solid fraction of the initial gas (as prepare --phi0: RSA below 0.38, "
-                  "Monte Carlo growth up to 0.55)")
-      ->capture_default_str()->check(CLI::Range(0.01, kMaxGasSolidFraction));
-  sub->add_option("--diameter", a.prep.gas.diameter, "Grain diameter a, m")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--mu-d", a.prep.gas.material.friction,
-                  "Assembling friction coefficient of protocol D")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--mu0", a.prep.friction_b, "Assembling friction coefficient of protocol B")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  VibrationOptions& v = a.prep.vibration;
-  sub->add_option("--taps", v.taps, "Protocol C: number of taps")
-      ->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--dilation", v.dilation, "Protocol C: homogeneous dilation of each tap")
-      ->capture_default_str()->check(CLI::Range(1e-9, 0.2));
-  sub->add_option("--agitation", v.agitation, "Protocol C: rms agitation speed, in sqrt(a^3 P/m) (~ sqrt(P/rho))")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  sub->add_option("--agitation-time", v.agitation_time,
-                  "Protocol C: free agitation time before recompression, in sqrt(m/(aP))")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  sub->add_option("--tap-mu", v.friction, "Protocol C: friction during agitation and recompression")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--prep-imax", a.prep_imax, "Bound on I during the preparation")
-      ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
+  add_sample_preparation_options(sub, a);
   CycleOptions& c = a.cycle;
-  sub->add_option("--pmax", c.max_pressure, "Highest pressure of the cycle, Pa")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--factor", c.factor, "Ratio of successive pressure levels")
-      ->capture_default_str()->check(CLI::Range(1.000001, 1e6));
-  sub->add_option("--imax-up", c.inertia_up, "Bound on I on the way up")
-      ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
-  sub->add_option("--imax-down", c.inertia_down, "Bound on I on the way down")
-      ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
-  sub->add_option("--imax-down-contraction", c.inertia_down_contraction,
-                  "On the way down, the bound on I while the cell contracts (0: --imax-down "
-                  "both ways; as for cycle)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  sub->add_option("--mu", c.friction, "Friction coefficient of the cycle (0: series A0)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  add_solver_option(sub, a.solver, "Back-end of each level's relaxation (as for cycle)");
-  add_quasistatic_options(sub, c.newton, c.automatic, c.minimize, a.quasistatic);
-  add_dem_options(sub, c.dem, 1e-3);
+  add_fields(sub, c, {"pmin"});  // P0 is the preparation pressure
+  add_quasistatic_options(sub, c.newton, c.automatic, c.minimize);
+  add_dem_options(sub, c.dem, 1e-3, {"imax", "imax_contraction"});
   add_checkpoint_option(sub, c.dem);
-  sub->remove_option(sub->get_option("--imax"));
+}
 
+}  // namespace
+
+Command add_ensemble(CLI::App& app) {
+  auto args = std::make_shared<EnsembleArgs>();
+  add_ensemble_options(app.add_subcommand("ensemble", kEnsembleHelp), *args);
   return [args]() {
     const EnsembleArgs& a = *args;
     if (a.aggregate_only) {
       print_aggregate(a.out);
       return kExitOk;
     }
-    solver_kind_from_string(a.solver);  // fail early on a bad name
     fs::create_directories(a.out);
     if (a.sample >= 0) return run_sample(a, a.sample);
     const int rc = run_workers(a);

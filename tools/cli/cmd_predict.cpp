@@ -92,135 +92,154 @@ void predict_targets(const PredictArgs& a, std::ostream& out) {
                  pred.reference_phi(), a.phi.size() + a.pressure.size());
 }
 
-// Every level of a cycle beside the prediction from the lowest-pressure level of the up
-// branch (up) or from the highest-pressure level (down).
-void predict_cycle(const PredictArgs& a, std::ostream& out) {
-  const std::string table = a.cycle + "/cycle.csv";
-  const auto rows = read_cycle_table(table);
-  if (rows.empty()) throw InputError(table + ": no level in the table");
-  // Columns of the cycle table (docs/cycle.md): level, branch, pressure, kappa, phi, z.
-  auto state_of = [&](const std::vector<std::string>& r) {
-    return a.cycle + "/states/level-" +
-           std::string(3 - std::min<std::size_t>(3, r[0].size()), '0') + r[0] + ".gps";
-  };
-  auto value = [&](const std::vector<std::string>& r, int column, long line) {
-    try {
-      return std::stod(r.at(column));
-    } catch (const std::exception&) {
-      throw FileError(table, line, "column " + std::to_string(column + 1) + " is not a number");
-    }
-  };
-  // References: the lowest pressure of the up branch (shrinking), the highest pressure of
-  // the table (expansion, for the down branch).
-  std::vector<double> pressure(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    pressure[k] = value(rows[k], 2, static_cast<long>(k) + 2);  // line k + 2 of the table
-  std::size_t low = rows.size(), top = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (rows[k][1] == "up" && (low == rows.size() || pressure[k] < pressure[low])) low = k;
-    if (pressure[k] > pressure[top]) top = k;
-  }
-  if (low == rows.size()) throw InputError(table + ": no level on the up branch");
-  struct Reference {
-    std::size_t row;
-    Packing state, pushed;
-    std::unique_ptr<HomogeneousStrainPredictor> z, zII;
-  };
-  auto make = [&](std::size_t k) {
-    auto r = std::make_unique<Reference>();
-    r->row = k;
-    r->state = read_state(state_of(rows[k]));
-    r->z = std::make_unique<HomogeneousStrainPredictor>(r->state, a.options);
-    if (a.push) {
-      r->pushed = pushed_state(r->state, a.push_options);
-      r->zII = std::make_unique<HomogeneousStrainPredictor>(r->pushed, pushed_options(a));
-    }
-    return r;
-  };
-  const std::unique_ptr<Reference> up = make(low);
-  bool any_down = false;
-  for (const auto& r : rows) any_down |= r[1] == "down";
-  const std::unique_ptr<Reference> down = any_down ? make(top) : nullptr;
+// A cycle directory's table: rows as text, numbers read with the table's line in errors.
+struct CycleTable {
+  std::string dir, path;
+  std::vector<std::vector<std::string>> rows;
 
+  explicit CycleTable(const std::string& cycle_dir)
+      : dir(cycle_dir), path(cycle_dir + "/cycle.csv"), rows(read_cycle_table(path)) {
+    if (rows.empty()) throw InputError(path + ": no level in the table");
+  }
+  // Column `column` of row k (columns of docs/cycle.md: level, branch, pressure, kappa,
+  // phi, z, ...).
+  double value(std::size_t k, int column) const {
+    try {
+      return std::stod(rows[k].at(column));
+    } catch (const std::exception&) {
+      throw FileError(path, static_cast<long>(k) + 2,  // line k + 2 of the table
+                      "column " + std::to_string(column + 1) + " is not a number");
+    }
+  }
+  double pressure(std::size_t k) const { return value(k, 2); }
+  std::string state(std::size_t k) const {
+    const std::string& level = rows[k][0];
+    return dir + "/states/level-" + std::string(3 - std::min<std::size_t>(3, level.size()), '0') +
+           level + ".gps";
+  }
+};
+
+// A reference level and its predictors (of z, and of z^II with --push).
+struct Reference {
+  std::size_t row = 0;
+  Packing state, pushed;
+  std::unique_ptr<HomogeneousStrainPredictor> z, zII;
+};
+
+std::unique_ptr<Reference> make_reference(const PredictArgs& a, const CycleTable& t, std::size_t k) {
+  auto r = std::make_unique<Reference>();
+  r->row = k;
+  r->state = read_state(t.state(k));
+  r->z = std::make_unique<HomogeneousStrainPredictor>(r->state, a.options);
+  if (a.push) {
+    r->pushed = pushed_state(r->state, a.push_options);
+    r->zII = std::make_unique<HomogeneousStrainPredictor>(r->pushed, pushed_options(a));
+  }
+  return r;
+}
+
+// Level k measured, beside the prediction from `ref` at its Phi and at its P.
+void predict_level(const PredictArgs& a, const CycleTable& t, std::size_t k, const Reference& ref,
+                   std::ostream& out) {
+  const auto& r = t.rows[k];
+  const double P = t.pressure(k), z = t.value(k, 5);
+  const Packing state = read_state(t.state(k));
+  // The state's own Phi, not the table's rounded one: at the reference level the
+  // prediction is then the state itself.
+  const double phi = state.solid_fraction();
+  const StrainPrediction at_phi = ref.z->at_phi(phi), at_p = ref.z->at_pressure(P);
+  const double z0 = touching_z(state);
+  out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z) << ','
+      << number(z0) << ',' << t.rows[ref.row][0] << ',' << number(at_phi.z) << ','
+      << number(at_phi.pressure) << ',' << number(at_p.phi) << ',' << number(at_p.z);
+  if (a.push)
+    out << ',' << number(pushed_z(pushed_state(state, a.push_options))) << ','
+        << number(ref.zII->at_phi(phi).z) << ',' << number(ref.zII->at_pressure(P).z);
+  out << '\n';
+  if (!a.quiet)
+    std::fprintf(stderr,
+                 "level %s (%zu of %zu) %s P %.3g Pa: z %.4f, predicted %.4f at Phi, %.4f at P\n",
+                 r[0].c_str(), k + 1, t.rows.size(), r[1].c_str(), P, z0, at_phi.z, at_p.z);
+}
+
+// Every level of a cycle beside the prediction from the lowest-pressure level of the up
+// branch (shrinking) or from the highest-pressure level of the table (expansion, for the
+// down branch).
+void predict_cycle(const PredictArgs& a, std::ostream& out) {
+  const CycleTable t(a.cycle);
+  const std::size_t n = t.rows.size();
+  std::size_t low = n, top = 0;
+  bool any_down = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (t.rows[k][1] == "up" && (low == n || t.pressure(k) < t.pressure(low))) low = k;
+    if (t.pressure(k) > t.pressure(top)) top = k;
+    any_down |= t.rows[k][1] == "down";
+  }
+  if (low == n) throw InputError(t.path + ": no level on the up branch");
+  const std::unique_ptr<Reference> up = make_reference(a, t, low);
+  const std::unique_ptr<Reference> down = any_down ? make_reference(a, t, top) : nullptr;
   out << "level,branch,pressure,phi,z,zI0,reference_level,z_at_phi,pressure_at_phi,"
          "phi_at_pressure,z_at_pressure"
       << (a.push ? ",zII0,zII_at_phi,zII_at_pressure" : "") << '\n';
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const auto& r = rows[k];
-    const long line = static_cast<long>(k) + 2;
-    const double P = pressure[k], z = value(r, 5, line);
-    const Reference& ref = r[1] == "up" ? *up : *down;
-    const Packing state = read_state(state_of(r));
-    // The state's own Phi, not the table's rounded one: at the reference level the
-    // prediction is then the state itself.
-    const double phi = state.solid_fraction();
-    const StrainPrediction at_phi = ref.z->at_phi(phi), at_p = ref.z->at_pressure(P);
-    const double z0 = touching_z(state);
-    out << r[0] << ',' << r[1] << ',' << number(P) << ',' << number(phi) << ',' << number(z) << ','
-        << number(z0) << ',' << rows[ref.row][0] << ',' << number(at_phi.z) << ','
-        << number(at_phi.pressure) << ',' << number(at_p.phi) << ',' << number(at_p.z);
-    if (a.push)
-      out << ',' << number(pushed_z(pushed_state(state, a.push_options))) << ','
-          << number(ref.zII->at_phi(phi).z) << ',' << number(ref.zII->at_pressure(P).z);
-    out << '\n';
-    if (!a.quiet)
-      std::fprintf(stderr,
-                   "level %s (%zu of %zu) %s P %.3g Pa: z %.4f, predicted %.4f at Phi, %.4f at P\n",
-                   r[0].c_str(), k + 1, rows.size(), r[1].c_str(), P, z0, at_phi.z, at_p.z);
-  }
+  for (std::size_t k = 0; k < n; ++k) predict_level(a, t, k, t.rows[k][1] == "up" ? *up : *down, out);
 }
 
-}  // namespace
+constexpr const char* kPredictHelp =
+    "Homogeneous-strain predictions (paper II, section III.D): every distance of a "
+    "reference state rescaled by (Phi_ref/Phi)^(1/3), grains unchanged; z = 2 N_c/n of the "
+    "pairs that then overlap and P from their Hertz forces (eqs. 1, 5). Shrinking "
+    "(Phi > Phi_ref) predicts compression from a low-pressure state, expansion "
+    "(Phi < Phi_ref) decompression from a high-pressure one. Writes CSV: a row per "
+    "--phi and --pressure target of REF, or with --cycle DIR a row per level of that "
+    "cycle beside its prediction.";
 
-Command add_predict(CLI::App& app) {
-  auto args = std::make_shared<PredictArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "predict",
-      "Homogeneous-strain predictions (paper II, section III.D): every distance of a "
-      "reference state rescaled by (Phi_ref/Phi)^(1/3), grains unchanged; z = 2 N_c/n of the "
-      "pairs that then overlap and P from their Hertz forces (eqs. 1, 5). Shrinking "
-      "(Phi > Phi_ref) predicts compression from a low-pressure state, expansion "
-      "(Phi < Phi_ref) decompression from a high-pressure one. Writes CSV: a row per "
-      "--phi and --pressure target of REF, or with --cycle DIR a row per level of that "
-      "cycle beside its prediction.");
-  sub->add_option("input", args->input,
-                  "Reference state (.gps, .xyz, .data, .dump); not with --cycle")
+void add_predict_options(CLI::App* sub, PredictArgs& a) {
+  sub->add_option("input", a.input, "Reference state (.gps, .xyz, .data, .dump); not with --cycle")
       ->check(CLI::ExistingFile);
-  sub->add_option("--phi", args->phi,
-                  "Solid fractions to predict at (z, P, contacts closed and opened)")
+  sub->add_option("--phi", a.phi, "Solid fractions to predict at (z, P, contacts closed and opened)")
       ->delimiter(',')
       ->check(CLI::Range(1e-9, 0.999999));
-  sub->add_option("--pressure,-p", args->pressure,
+  sub->add_option("--pressure,-p", a.pressure,
                   "Pressures to predict at, Pa (the Phi with that P, and z there)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
-  sub->add_option("--cycle", args->cycle,
+  sub->add_option("--cycle", a.cycle,
                   "A cycle directory (granpack cycle --out DIR): every level's measured P, "
                   "Phi and z beside the prediction from the lowest-pressure level of the up "
                   "branch (shrinking) or from the highest-pressure level (expansion, for the "
                   "down branch), at the level's Phi and at its P")
       ->check(CLI::ExistingDirectory);
   CLI::Option* push = sub->add_flag(
-      "--push", args->push,
+      "--push", a.push,
       "Also predict z^II(0): the same rescaling of the state with its rattlers pushed "
       "against the backbone (analyze --zh); with --cycle, each level's z^II(0) too");
-  sub->add_option("--push-seed", args->push_options.seed, "Seed of the random push directions")
+  sub->add_option("--push-seed", a.push_options.seed, "Seed of the random push directions")
       ->capture_default_str()
       ->needs(push);
-  sub->add_option("-o,--output", args->output, "CSV file (default: standard output)");
-  sub->add_flag("-q,--quiet", args->quiet, "No summary or progress lines on stderr");
+  sub->add_option("-o,--output", a.output, "CSV file (default: standard output)");
+  sub->add_flag("-q,--quiet", a.quiet, "No summary or progress lines on stderr");
+}
 
+// A reference state with --phi/--pressure targets, or --cycle alone.
+void check_targets(const PredictArgs& a) {
+  if (a.input.empty() && a.cycle.empty())
+    throw InputError("predict: give a reference state, or --cycle DIR");
+  if (!a.input.empty() && !a.cycle.empty())
+    throw InputError("predict: give a reference state or --cycle DIR, not both");
+  if (!a.input.empty() && a.phi.empty() && a.pressure.empty())
+    throw InputError("predict " + a.input + ": give the targets, --phi and/or --pressure");
+  if (!a.cycle.empty() && !(a.phi.empty() && a.pressure.empty()))
+    throw InputError("predict --cycle: the targets are the cycle's levels (no --phi, --pressure)");
+}
+
+}  // namespace
+
+Command add_predict(CLI::App& app) {
+  auto args = std::make_shared<PredictArgs>();
+  add_predict_options(app.add_subcommand("predict", kPredictHelp), *args);
   return [args]() {
     const PredictArgs& a = *args;
-    if (a.input.empty() && a.cycle.empty())
-      throw InputError("predict: give a reference state, or --cycle DIR");
-    if (!a.input.empty() && !a.cycle.empty())
-      throw InputError("predict: give a reference state or --cycle DIR, not both");
-    if (!a.input.empty() && a.phi.empty() && a.pressure.empty())
-      throw InputError("predict " + a.input + ": give the targets, --phi and/or --pressure");
-    if (!a.cycle.empty() && !(a.phi.empty() && a.pressure.empty()))
-      throw InputError(
-          "predict --cycle: the targets are the cycle's levels (no --phi, --pressure)");
+    check_targets(a);
     std::ostringstream text;
     if (a.cycle.empty())
       predict_targets(a, text);

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "field_options.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "preparation_record.hpp"
@@ -40,80 +41,54 @@ nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
           {"cell_damping", d.cell_damping}};
 }
 
-}  // namespace
+constexpr const char* kPrepareHelp =
+    "Assemble an isotropic equilibrium state (paper I, Table I): A = granular gas "
+    "compressed with mu = 0; B = the same with mu0 = 0.02; C = 'vibration': an A state "
+    "tapped (homogeneous dilation, random agitation, recompression with mu = 0.3); "
+    "D = gas compressed with mu = 0.3. The state keeps its assembling mu (cycle --mu sets "
+    "0.3). Writes OUT in every case; exits 3 if equilibrium was not reached.";
 
-Command add_prepare(CLI::App& app) {
-  auto args = std::make_shared<PrepareArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "prepare",
-      "Assemble an isotropic equilibrium state (paper I, Table I): A = granular gas "
-      "compressed with mu = 0; B = the same with mu0 = 0.02; C = 'vibration': an A state "
-      "tapped (homogeneous dilation, random agitation, recompression with mu = 0.3); "
-      "D = gas compressed with mu = 0.3. The state keeps its assembling mu (cycle --mu sets "
-      "0.3). Writes OUT in every case; exits 3 if equilibrium was not reached.");
-  sub->add_option("--protocol", args->protocol, "Preparation procedure: A, B, C or D")
+// The procedure, the gas, P and OUT first; then the material, protocol C's taps and DEM.
+void add_prepare_options(CLI::App* sub, PrepareArgs& a) {
+  sub->add_option("--protocol", a.protocol, "Preparation procedure: A, B, C or D")
       ->capture_default_str()->check(CLI::IsMember({"A", "B", "C", "D", "a", "b", "c", "d"}));
-  sub->add_option("--n", args->prep.gas.n, "Number of grains")
-      ->capture_default_str()->check(CLI::Range(2, 100000000));
-  sub->add_option("--seed", args->prep.gas.seed, "Random seed of the gas")->capture_default_str();
-  sub->add_option("--pressure,-p", args->prep.pressure, "Final pressure P, Pa")
+  add_fields(sub, a.prep.gas);  // --n, --seed, --phi0, --diameter, --polydispersity
+  sub->add_option("--pressure,-p", a.prep.pressure, "Final pressure P, Pa")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--phi0", args->prep.gas.solid_fraction,
-                  "Solid fraction of the initial gas, at rest: random sequential addition "
-                  "below 0.38; from 0.38 to 0.55 RSA at 0.30 grown by hard-sphere Monte Carlo "
-                  "(a dense random fluid)")
-      ->capture_default_str()->check(CLI::Range(0.01, kMaxGasSolidFraction));
-  sub->add_option("--gas-agitation", args->prep.gas_agitation,
-                  "rms speed of the initial gas, in sqrt(a^3 P/m) (~ sqrt(P/rho)); 0: at rest")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  sub->add_option("--diameter", args->prep.gas.diameter, "Grain diameter a, m")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--polydispersity", args->prep.gas.polydispersity,
-                  "Radii uniform in R(1 +- this); 0 = equal spheres as in the paper")
-      ->capture_default_str()->check(CLI::Range(0.0, 0.9));
-  Material& m = args->prep.gas.material;
-  sub->add_option("--young", m.young, "Young modulus E, Pa")->capture_default_str();
-  sub->add_option("--poisson", m.poisson, "Poisson ratio nu")->capture_default_str();
-  sub->add_option("--mu", m.friction, "Friction coefficient of protocol D")->capture_default_str();
-  sub->add_option("--mu0", args->prep.friction_b,
+  sub->add_option("-o,--output", a.output, "Output state file (.gps, .xyz, .data or .dump; "
+                  "only .gps keeps the contact history)")->required();
+  sub->add_flag("--json", a.json, "Print the result as JSON");
+  sub->add_flag("--quiet,-q", a.quiet, "No progress lines on stderr");
+  sub->add_option("--mu0", a.prep.friction_b,
                   "Assembling friction coefficient of protocol B (paper: 0.02)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  VibrationOptions& v = args->prep.vibration;
-  sub->add_option("--taps", v.taps,
-                  "Protocol C: number of taps (dilation, agitation, recompression)")
-      ->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--dilation", v.dilation,
-                  "Protocol C: homogeneous dilation of each tap, relative increase of the "
-                  "cell lengths and positions")
-      ->capture_default_str()->check(CLI::Range(1e-9, 0.2));
-  sub->add_option("--agitation", v.agitation,
-                  "Protocol C: rms speed of the random velocities given after the dilation, "
-                  "in sqrt(a^3 P/m) (~ sqrt(P/rho))")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  sub->add_option("--agitation-time", v.agitation_time,
-                  "Protocol C: free agitation in the fixed dilated cell before the "
-                  "recompression, in sqrt(m/(aP))")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  sub->add_option("--tap-mu", v.friction,
-                  "Protocol C: friction coefficient during agitation and recompression "
-                  "(the state's mu)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str();
+  Material& m = a.prep.gas.material;
+  const char* g = "Material";
+  sub->add_option("--mu", m.friction, "Friction coefficient of protocol D")->capture_default_str()->group(g);
+  sub->add_option("--young", m.young, "Young modulus E, Pa")->capture_default_str()->group(g);
+  sub->add_option("--poisson", m.poisson, "Poisson ratio nu")->capture_default_str()->group(g);
+  sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str()->group(g);
   sub->add_option("--damping", m.damping, "zeta, fraction of critical normal damping")
-      ->capture_default_str();
-  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
-  sub->add_flag("--json", args->json, "Print the result as JSON");
-  sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
-  add_dem_options(sub, args->prep.dem, 1e-2);
+      ->capture_default_str()->group(g);
+  sub->add_option("--gas-agitation", a.prep.gas_agitation,
+                  "rms speed of the initial gas, in sqrt(a^3 P/m) (~ sqrt(P/rho)); 0: at rest")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4))->group(kPreparation);
+  add_fields(sub, a.prep.vibration);  // protocol C
+  add_dem_options(sub, a.prep.dem, 1e-2, {"imax_contraction"});
   sub->get_option("--imax")->description(
       "Bound on I = eps_dot sqrt(m/(aP)) while the gas is compressed and relaxed");
-
-  add_checkpoint_option(sub, args->prep.dem);
+  add_checkpoint_option(sub, a.prep.dem);
   sub->footer(
       "An unfinished preparation (Ctrl-C, SIGTERM, a kill, a crash, --max-steps used up) keeps OUT and "
       "OUT.resume.json, written at the end and every --checkpoint-seconds: the same command "
       "run again resumes it from there. With other parameters it starts over.");
+}
 
+}  // namespace
+
+Command add_prepare(CLI::App& app) {
+  auto args = std::make_shared<PrepareArgs>();
+  add_prepare_options(app.add_subcommand("prepare", kPrepareHelp), *args);
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     PreparationOptions prep = args->prep;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "field_options.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "progress.hpp"
@@ -17,6 +18,7 @@
 namespace granpack::cli {
 
 namespace {
+
 struct RelaxArgs {
   std::string input, output;
   double pressure = 0.0;
@@ -24,72 +26,116 @@ struct RelaxArgs {
   double dilate = 0.0, agitate = 0.0;  // applied to the input first (0: not)
   std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false;
-  std::string solver = "dem";
-  QuasistaticArgs quasistatic;
   RelaxOptions relax;
 };
-}  // namespace
 
-Command add_relax(CLI::App& app) {
-  auto args = std::make_shared<RelaxArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "relax",
-      "Relax a state to mechanical equilibrium at pressure P: damped dynamics of the grains "
-      "and the stress-controlled cell (dem), sparse Newton on the contact network (newton), "
-      "DEM until the network is settled then Newton (auto), or, for mu = 0, enthalpy "
-      "minimisation (lbfgs, fire). Writes OUT in every case; exits 3 if equilibrium was not "
-      "reached, 130 if interrupted.");
-  sub->add_option("input", args->input, "State file (.gps native, .xyz extended XYZ, .data LAMMPS data, .dump LAMMPS dump)")
+constexpr const char* kRelaxHelp =
+    "Relax a state to mechanical equilibrium at pressure P: damped dynamics of the grains "
+    "and the stress-controlled cell (dem), sparse Newton on the contact network (newton), "
+    "DEM until the network is settled then Newton (auto), or, for mu = 0, enthalpy "
+    "minimisation (lbfgs, fire). Writes OUT in every case; exits 3 if equilibrium was not "
+    "reached, 130 if interrupted.";
+
+// What a user needs first (the state, P, OUT, the back-end and the criteria), then the
+// preparation of the input, then the back-ends' groups.
+void add_relax_options(CLI::App* sub, RelaxArgs& a) {
+  sub->add_option("input", a.input, "State file (.gps native, .xyz extended XYZ, .data LAMMPS "
+                  "data, .dump LAMMPS dump)")
       ->required()->check(CLI::ExistingFile);
-  sub->add_option("--pressure,-p", args->pressure, "Target pressure P, Pa")
+  sub->add_option("--pressure,-p", a.pressure, "Target pressure P, Pa")
       ->required()->check(CLI::PositiveNumber);
-  sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
+  sub->add_option("-o,--output", a.output, "Output state file (.gps, .xyz, .data or .dump; "
+                  "only .gps keeps the contact history)")->required();
+  add_fields(sub, a.relax);  // --solver
+  add_dem_options(sub, a.relax.dem, 1e-3);  // --tol-force, --tol-energy, --imax; DEM tuning
+  sub->add_flag("--json", a.json, "Print the result as JSON");
+  sub->add_flag("--quiet,-q", a.quiet, "No progress lines on stderr");
+  sub->add_option("--mu", a.mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
-  add_solver_option(sub, args->solver,
-                  "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
-                  "--auto-minimizer-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
-                  "(mu = 0 only)");
-  add_quasistatic_options(sub, args->relax.newton, args->relax.automatic, args->relax.minimize,
-                          args->quasistatic);
-  sub->add_option("--dilate", args->dilate,
-                  "Before relaxing, dilate the state homogeneously: cell lengths and positions "
-                  "times (1 + this), every contact opened (protocol C's tap, on any state). "
-                  "With a small --imax the cell then contracts at that strain-rate bound "
-                  "until the grains jam again: an assembly from below at a bounded rate. "
-                  "Not applied to a checkpoint: to resume, run relax on OUT without it")
-      ->check(CLI::Range(0.0, 0.2));
-  sub->add_option("--agitate", args->agitate,
-                  "With --dilate: random velocities of this rms speed, in sqrt(a^3 P/m) "
-                  "(Gaussian, zero total momentum; 0: at rest)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e4));
-  sub->add_option("--seed", args->seed, "Random seed of --agitate")->capture_default_str();
-  sub->add_option("--checkpoint-seconds", args->relax.dem.checkpoint_seconds,
+  sub->add_option("--checkpoint-seconds", a.relax.dem.checkpoint_seconds,
                   "Wall time between checkpoints: OUT is rewritten with the current state "
                   "of the DEM stage (.gps keeps velocities and contact history; relax OUT "
                   "goes on from there after a crash or a kill)")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_flag("--newton-log", args->newton_log, "Trace every Newton iteration on stderr");
-  sub->add_flag("--json", args->json, "Print the result as JSON");
-  sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
-  add_dem_options(sub, args->relax.dem, 1e-3);
-  sub->add_option("--imax-contraction", args->relax.dem.inertia_max_contraction,
-                  "Bound on I while the cell contracts, if > 0 (0: --imax both ways). An "
-                  "unloading step whose network starts to fail needs the cell to contract: "
-                  "a D state unloaded at --imax 1e-5 collapses, with --imax-contraction 1e-4 "
-                  "it does not (docs/validation.md)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  const char* g = kPreparation;
+  sub->add_option("--dilate", a.dilate,
+                  "Before relaxing, dilate the state homogeneously: cell lengths and positions "
+                  "times (1 + this), every contact opened (protocol C's tap, on any state); "
+                  "not applied to a checkpoint: to resume, run relax on OUT without it")
+      ->check(CLI::Range(0.0, 0.2))->group(g);
+  sub->add_option("--agitate", a.agitate,
+                  "With --dilate: random velocities of this rms speed, in sqrt(a^3 P/m) "
+                  "(Gaussian, zero total momentum; 0: at rest)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e4))->group(g);
+  sub->add_option("--seed", a.seed, "Random seed of --agitate")->capture_default_str()->group(g);
+  add_quasistatic_options(sub, a.relax.newton, a.relax.automatic, a.relax.minimize);
+  sub->add_flag("--newton-log", a.newton_log, "Trace every Newton iteration on stderr")
+      ->group(kDiagnostics);
+}
 
+// The input state, with --mu and --dilate/--agitate applied.
+Packing read_input(const RelaxArgs& a) {
+  Packing p = read_state(a.input);
+  if (a.mu >= 0.0) p.material.friction = a.mu;
+  if (a.agitate > 0.0 && a.dilate <= 0.0)
+    throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
+  if (a.dilate > 0.0) dilate_and_agitate(p, a.dilate, a.agitate, a.pressure, a.seed);
+  return p;
+}
+
+void print_relax_json(const StateReport& r, const RelaxSummary& s, double wall) {
+  nlohmann::json j = to_json(r);
+  j["solver"] = to_string(s.solver);
+  j["iterations"] = s.iterations;
+  j["factorizations"] = s.factorizations;
+  j["krylov_iterations"] = s.krylov_iterations;
+  j["stagnated_solves"] = s.stagnated_solves;
+  j["dem_steps"] = s.dem_steps;
+  j["dem_rebuilds"] = s.dem_rebuilds;
+  j["dem_simulated_time"] = s.dem_simulated_time;
+  j["minimizer_steps"] = s.minimizer_steps;
+  j["steps"] = s.dem_steps;
+  j["newton_attempts"] = s.newton_attempts;
+  j["min_stress_ratio"] = std::isnan(s.min_stress_ratio) ? nlohmann::json() : nlohmann::json(s.min_stress_ratio);
+  j["solver_seconds"] = s.wall_seconds;
+  j["seconds"] = {{"dem", s.dem_seconds},
+                  {"newton", s.newton_seconds},
+                  {"newton_assembly", s.assembly_seconds},
+                  {"newton_linear_solves", s.linear_seconds},
+                  {"newton_factorizations", s.factorization_seconds}};
+  j["wall_seconds"] = wall;
+  j["termination"] = to_string(s.termination);
+  j["message"] = s.message;
+  std::cout << j.dump(2) << std::endl;
+}
+
+void print_relax_text(const StateReport& r, const RelaxSummary& s, double wall) {
+  std::cout << format_report(r);
+  std::printf("solver: %s, %s (%s)\n", to_string(s.solver).c_str(),
+              to_string(s.termination).c_str(), s.message.c_str());
+  std::printf("cost: %ld DEM steps, %ld FIRE steps, %ld iterations, %ld factorizations, %.3f s\n",
+              s.dem_steps, s.minimizer_steps, s.iterations, s.factorizations, s.wall_seconds);
+  if (s.newton_attempts > 0)
+    std::printf("time: DEM %.3f s, Newton %.3f s (assembly %.3f s, linear solves %.3f s, of which "
+                "factorisations %.3f s)\n",
+                s.dem_seconds, s.newton_seconds, s.assembly_seconds, s.linear_seconds,
+                s.factorization_seconds);
+  if (!std::isnan(s.min_stress_ratio))
+    std::printf("least mean static stress on the way: %.3g P%s\n", s.min_stress_ratio,
+                s.min_stress_ratio < 1e-2 ? " (the network collapsed and jammed again)" : "");
+  std::printf("wall time: %.3f s\n", wall);
+}
+
+}  // namespace
+
+Command add_relax(CLI::App& app) {
+  auto args = std::make_shared<RelaxArgs>();
+  add_relax_options(app.add_subcommand("relax", kRelaxHelp), *args);
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
-    Packing p = read_state(args->input);
-    if (args->mu >= 0.0) p.material.friction = args->mu;
-    if (args->agitate > 0.0 && args->dilate <= 0.0)
-      throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
-    if (args->dilate > 0.0) dilate_and_agitate(p, args->dilate, args->agitate, args->pressure, args->seed);
+    Packing p = read_input(*args);
     RelaxOptions o = args->relax;
-    o.solver = solver_kind_from_string(args->solver);
-    apply_quasistatic_args(args->quasistatic, o.newton, o.minimize);
+    share_newton_target(o.newton, o.minimize);
     o.dem.pressure = args->pressure;
     ProgressPrinter printer(args->quiet, "relax");
     o.dem.progress = [&printer](const DemProgress& pr) { printer(pr); };
@@ -108,46 +154,10 @@ Command add_relax(CLI::App& app) {
     write_state(p, args->output);
     const StateReport r = analyze_state(p, o.dem.pressure, {}, &s.residual);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (args->json) {
-      nlohmann::json j = to_json(r);
-      j["solver"] = to_string(s.solver);
-      j["iterations"] = s.iterations;
-      j["factorizations"] = s.factorizations;
-      j["krylov_iterations"] = s.krylov_iterations;
-      j["stagnated_solves"] = s.stagnated_solves;
-      j["dem_steps"] = s.dem_steps;
-      j["dem_rebuilds"] = s.dem_rebuilds;
-      j["dem_simulated_time"] = s.dem_simulated_time;
-      j["minimizer_steps"] = s.minimizer_steps;
-      j["steps"] = s.dem_steps;
-      j["newton_attempts"] = s.newton_attempts;
-      j["min_stress_ratio"] = std::isnan(s.min_stress_ratio) ? nlohmann::json() : nlohmann::json(s.min_stress_ratio);
-      j["solver_seconds"] = s.wall_seconds;
-      j["seconds"] = {{"dem", s.dem_seconds},
-                      {"newton", s.newton_seconds},
-                      {"newton_assembly", s.assembly_seconds},
-                      {"newton_linear_solves", s.linear_seconds},
-                      {"newton_factorizations", s.factorization_seconds}};
-      j["wall_seconds"] = wall;
-      j["termination"] = to_string(s.termination);
-      j["message"] = s.message;
-      std::cout << j.dump(2) << std::endl;
-    } else {
-      std::cout << format_report(r);
-      std::printf("solver: %s, %s (%s)\n", to_string(s.solver).c_str(),
-                  to_string(s.termination).c_str(), s.message.c_str());
-      std::printf("cost: %ld DEM steps, %ld FIRE steps, %ld iterations, %ld factorizations, %.3f s\n",
-                  s.dem_steps, s.minimizer_steps, s.iterations, s.factorizations, s.wall_seconds);
-      if (s.newton_attempts > 0)
-        std::printf("time: DEM %.3f s, Newton %.3f s (assembly %.3f s, linear solves %.3f s, of which "
-                    "factorisations %.3f s)\n",
-                    s.dem_seconds, s.newton_seconds, s.assembly_seconds, s.linear_seconds,
-                    s.factorization_seconds);
-      if (!std::isnan(s.min_stress_ratio))
-        std::printf("least mean static stress on the way: %.3g P%s\n", s.min_stress_ratio,
-                    s.min_stress_ratio < 1e-2 ? " (the network collapsed and jammed again)" : "");
-      std::printf("wall time: %.3f s\n", wall);
-    }
+    if (args->json)
+      print_relax_json(r, s, wall);
+    else
+      print_relax_text(r, s, wall);
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
     return s.equilibrium() ? kExitOk : kExitNotConverged;
   };

@@ -10,35 +10,23 @@
 
 namespace granpack::cli {
 
-// --tol-force, --tol-energy, --imax, --max-steps, --dt-fraction, --skin, --cell-mass,
-// --cell-damping into `dem` (defaults from the paper).
-void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax);
+// The equilibrium criteria (--tol-force, --tol-energy) and DEM's fields (--imax, the
+// "DEM tuning" group) into `dem`, from their field lists; `skip`: DEM fields the command
+// sets itself (cycle: imax and imax_contraction, per level).
+void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax,
+                     const std::vector<std::string>& skip = {});
 
-// The quasistatic back-ends' options of `relax` and `cycle` (docs/cli.md): --newton-tol,
-// --linear-solver, --preconditioner and the other Newton tuning, auto's --switch-tol and
-// attempts, the minimisers' --max-seconds. The two named choices are parsed afterwards
-// (apply_quasistatic_args).
-struct QuasistaticArgs {
-  std::string linear_solver = "auto";
-  std::string preconditioner = "slip-free";
-};
+// The quasistatic back-ends' fields of `relax`, `cycle` and `ensemble` (docs/cli.md): the
+// "Newton tuning", "Auto strategy" and "Minimizer tuning" groups.
 void add_quasistatic_options(CLI::App* sub, NewtonOptions& newton, AutoOptions& automatic,
-                             MinimizeOptions& minimize, QuasistaticArgs& args);
-// After parsing: the named linear solver and preconditioner into `newton`; the
-// minimisers' target is Newton's (--newton-tol).
-void apply_quasistatic_args(const QuasistaticArgs& args, NewtonOptions& newton,
-                            MinimizeOptions& minimize);
-// v with 17 significant digits: read back, the same double (command lines of workers).
-std::string exact_number(double v);
+                             MinimizeOptions& minimize);
+// After parsing: the minimisers' target is Newton's (--newton-tol).
+void share_newton_target(const NewtonOptions& newton, MinimizeOptions& minimize);
 
 // The command-line words that give these options again (ensemble's worker processes).
 std::vector<std::string> quasistatic_words(const NewtonOptions& newton,
                                            const AutoOptions& automatic,
-                                           const MinimizeOptions& minimize,
-                                           const QuasistaticArgs& args);
-
-// --solver NAME: one of dem, newton, auto, lbfgs, fire (relax/relaxer.hpp), checked.
-void add_solver_option(CLI::App* sub, std::string& solver, const std::string& help);
+                                           const MinimizeOptions& minimize);
 
 // --checkpoint-seconds: how often a long preparation writes its state and record.
 void add_checkpoint_option(CLI::App* sub, DemOptions& dem);

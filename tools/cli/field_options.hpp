@@ -1,0 +1,46 @@
+#pragma once
+// The CLI options of an Options struct, registered from its field list
+// (model/option_fields.hpp): --name (the keyword with '-' for '_'), the one-line meaning,
+// the default, the range as CLI11 validator (the field's own check: no second one here),
+// and the option group. Bool fields are flags (a negated field's flag sets it false).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "model/option_fields.hpp"
+
+namespace granpack::cli {
+
+// The CLI11 validator of a numeric field: a number inside the field's range.
+CLI::Validator field_validator(const FieldInfo& field);
+
+template <class Options>
+void add_fields(CLI::App* sub, Options& options, const std::vector<std::string>& skip = {}) {
+  Options::for_each_field(options, [&](const FieldInfo& f, auto&& member) {
+    if (!f.command_line) return;
+    for (const auto& s : skip)
+      if (s == f.name) return;
+    using T = std::decay_t<decltype(member)>;
+    CLI::Option* opt = nullptr;
+    if constexpr (std::is_same_v<T, bool>) {
+      bool* target = &member;
+      const bool value = !f.negated;
+      opt = sub->add_flag_callback(f.flag(), [target, value] { *target = value; }, f.meaning);
+    } else if constexpr (std::is_same_v<T, ChoiceRef>) {
+      auto set = member.set;
+      opt = sub->add_option_function<std::string>(
+                   f.flag(), [set](const std::string& s) { set(s); }, f.meaning)
+                ->default_str(member.get())
+                ->check(CLI::IsMember(member.names));
+    } else {
+      opt = sub->add_option(f.flag(), member, f.meaning)->capture_default_str();
+      const FieldRange& r = f.range;  // an unbounded field (a seed) has nothing to check
+      if (std::isfinite(r.lo) || std::isfinite(r.hi) || r.or_zero) opt->check(field_validator(f));
+    }
+    if (!f.group.empty()) opt->group(f.group);
+  });
+}
+
+}  // namespace granpack::cli
