@@ -10,10 +10,8 @@
 namespace granpack {
 
 void GapCoordinationOptions::validate() const {
-  require_range("gap_coordination.h_max", h_max, 0.0, 10.0 * (1.0 + 1e-12), false);
-  require_range("gap_coordination.h_step", h_step, 0.0, h_max * (1.0 + 1e-12), false);
-  require_range("gap_coordination.contact_tolerance", contact_tolerance, 0.0, 1e-3, true);
-  require_range("gap_coordination.phi0", phi0, 0.0, 1.0, true);
+  check_fields(*this, "GapCoordinationOptions");
+  require_range("GapCoordinationOptions::zh_step", h_step, 0.0, h_max * (1.0 + 1e-12), false);
   if (h_max / h_step > 1e7)
     throw InputError("gap_coordination: h_max / h_step = " + std::to_string(h_max / h_step) +
                      ": must be <= 1e7 grid points");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/rattler_push.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -23,6 +24,21 @@ struct GapCoordinationOptions {
   double h_step = 0.001;             // a. Range (0, h_max].
   double contact_tolerance = 1e-9;   // a. Range [0, 1e-3).
   double phi0 = 0.0;                 // Phi0 of h*; 0: h* = h. Range [0, 1).
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("zh_max", "Largest gap h of z(h), in a")
+              .in(open_closed_range(0.0, 10.0)).grouped(kDistributions),
+          o.h_max);
+    visit(FieldInfo("zh_step", "Grid step of z(h), in a (at most --zh-max)")
+              .in(above(0.0)).grouped(kDistributions),
+          o.h_step);
+    visit(FieldInfo("zh_contact_tolerance", "Gaps below this count as contacts, in a")
+              .in(closed_open_range(0.0, 1e-3)).programmatic(),
+          o.contact_tolerance);
+    visit(FieldInfo("zh_phi0", "Phi0 of h* (0: h* = h)").in(closed_open_range(0.0, 1.0)).programmatic(),
+          o.phi0);
+  }
   void validate() const;
 };
 

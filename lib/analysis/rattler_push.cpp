@@ -12,14 +12,7 @@
 
 namespace granpack {
 
-void RattlerPushOptions::validate() const {
-  if (max_moves < 1 || max_moves > 1000000)
-    throw InputError("rattler_push.max_moves = " + std::to_string(max_moves) +
-                     ": must be in [1, 1000000]");
-  require_range("rattler_push.max_travel", max_travel, 0.0, 1e3 * (1.0 + 1e-12), false);
-  if (sweeps < 1 || sweeps > 100)
-    throw InputError("rattler_push.sweeps = " + std::to_string(sweeps) + ": must be in [1, 100]");
-}
+void RattlerPushOptions::validate() const { check_fields(*this, "RattlerPushOptions"); }
 
 namespace {
 

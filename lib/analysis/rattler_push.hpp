@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "analysis/backbone.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -37,6 +38,20 @@ struct RattlerPushOptions {
   // Sweeps over the rattlers: after the first, those left with < 3 contacts (their
   // support was a rattler pushed later) fall again in a new direction. Range [1, 100].
   int sweeps = 3;
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("push_seed", "Seed of the random push directions of the rattlers")
+              .grouped(kDistributions),
+          o.seed);
+    visit(FieldInfo("push_max_moves", "Moves per rattler").in(closed_range(1.0, 1e6)).programmatic(),
+          o.max_moves);
+    visit(FieldInfo("push_max_travel", "Free-flight length per rattler, in a")
+              .in(open_closed_range(0.0, 1e3)).programmatic(),
+          o.max_travel);
+    visit(FieldInfo("push_sweeps", "Sweeps over the rattlers").in(closed_range(1.0, 100.0)).programmatic(),
+          o.sweeps);
+  }
   void validate() const;
 };
 
