@@ -1,12 +1,14 @@
 // The Hertz-Mindlin law of paper section II.A against closed forms.
 #include <doctest/doctest.h>
 
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
 #include <Eigen/Geometry>
 
 #include "approx.hpp"
+#include "contact/contact_linearization.hpp"
 #include "contact/hertz_mindlin.hpp"
 
 using namespace granpack;
@@ -180,4 +182,153 @@ TEST_CASE("contact: a T off the tangent plane is put into the new plane with |T|
   CHECK(r.norm() == rel(t.norm(), 1e-15));
   // T along the new normal has no tangential part left: zero, not NaN.
   CHECK(rotate_tangential(Vec3(0, 0, 2.0), n_old, n_old, 0.0).norm() == 0.0);
+}
+
+namespace {
+
+// One contact taken through one increment in the two forms of the law: the DEM's step
+// (hertz_mindlin_step over one dt, relative velocity = displacement / dt, spins = rotations
+// / dt, as DemSolver assembles them) and Newton's (evaluate_contact, return mapping on).
+// Both start from the history (T0, n0, h0) at branch r0 and end at branch r with grain
+// rotations theta_i, theta_j.
+struct TwoForms {
+  Vec3 t_dem, t_newton;
+  bool sliding_dem = false, sliding_newton = false;
+  double normal_dem = 0.0, normal_newton = 0.0;
+  Vec3 moment_i_dem, moment_i_newton, moment_j_dem, moment_j_newton;
+};
+
+constexpr double kR = 0.5e-3;  // both radii, m
+
+TwoForms one_increment(const PairParams& law, const Vec3& t0, const Vec3& n0, const Vec3& r0,
+                       const Vec3& r, const Vec3& theta_i, const Vec3& theta_j) {
+  const double h0 = 2 * kR - r0.norm();
+  TwoForms out;
+  {
+    const double dt = 1e-6;  // s; any value: velocities are displacements / dt
+    const double d = r.norm();
+    ContactKinematics kin;
+    kin.normal = r / d;
+    kin.overlap = 2 * kR - d;
+    const double arm = contact_arm(kR, kin.overlap);
+    kin.rel_velocity = (r - r0) / dt + contact_point_spin_motion(arm, theta_i / dt, arm,
+                                                                 theta_j / dt, kin.normal);
+    kin.twist_rate = twist_about_normal(theta_i / dt, theta_j / dt, kin.normal);
+    Vec3 t = t0, n_old = n0;
+    double h_old = h0;
+    const ContactResponse c = hertz_mindlin_step(law, kin, dt, t, n_old, h_old);
+    out.t_dem = t;
+    out.sliding_dem = c.sliding;
+    out.normal_dem = c.normal_elastic;
+    const ContactMoments m = contact_moments(kin.normal, t, arm, arm);
+    out.moment_i_dem = m.i;
+    out.moment_j_dem = m.j;
+  }
+  IncrementStart st;
+  st.t0 = t0;
+  st.n0 = n0;
+  st.h0 = h0;
+  st.r0 = r0;
+  const ContactState cs =
+      evaluate_contact(law, kR, kR, r, theta_i, theta_j, st, StatusRule::ReturnMapping, nullptr);
+  out.t_newton = cs.tangential;
+  out.sliding_newton = cs.sliding;
+  out.normal_newton = cs.normal_force;
+  out.moment_i_newton = cs.moment_i;
+  out.moment_j_newton = cs.moment_j;
+  return out;
+}
+
+// An orthonormal pair (e1, e2) of the plane normal to n.
+void tangent_basis(const Vec3& n, Vec3& e1, Vec3& e2) {
+  e1 = n.cross(Vec3(0, 0, 1)).normalized();
+  e2 = n.cross(e1);
+}
+
+}  // namespace
+
+TEST_CASE("contact: one increment in the DEM form and in Newton's form gives the same T to round-off") {
+  // No rotation of the normal and no twist (r moves along n0; the grains roll about axes
+  // in the tangent plane): Newton's first-order transport P_n (T0 + w_t n0 x T0) is then
+  // the DEM's exact rotation, and the two forms must agree to round-off in every branch of
+  // eq. (2): loading and unloading (T0 scaled by K_T(h)/K_T(h0)), stick and slip (Coulomb
+  // return onto |T| = mu N). Tolerance: the tangential displacement is a difference of
+  // vectors of length ~R_i + R_j (Newton: -P_n r0; DEM: P_n (r - r0)), so each form knows
+  // K_T du_T to ~K_T eps (R_i + R_j), and T0's transport to ~eps |T0|: 16 eps (|T0| +
+  // K_T (R_i + R_j)), ~1e-12 N here against T ~ 1e-2 N. A wrong arm (R instead of R - h/2)
+  // would differ by K_T theta h/2 ~ 1e-6 N, a wrong unloading scale by ~1e-3 N.
+  const Material m = glass();
+  const PairParams law = PairParams::make(m, kR, kR, 1.3e-6, 1.3e-6);
+  const Vec3 n0 = Vec3(0.3, -0.5, 0.8).normalized();
+  Vec3 e1, e2;
+  tangent_basis(n0, e1, e2);
+  const double h0 = 2e-7;
+  const Vec3 r0 = (2 * kR - h0) * n0;
+  const double limit0 = law.friction * hertz_normal_force(law.modulus, law.eff_radius, h0);
+  const Vec3 t0 = 0.6 * limit0 * (0.8 * e1 + 0.6 * e2);
+  struct Case {
+    const char* name;
+    double h;          // overlap at the end, m
+    double rotation;   // rolling angle of each grain, rad
+    bool slides;
+  };
+  for (const Case& k : {Case{"loading, stick", 2.2e-7, 2e-7, false},
+                        Case{"unloading, stick", 1.5e-7, 2e-7, false},
+                        Case{"loading, slip", 2.1e-7, 2e-4, true},
+                        Case{"unloading, slip", 1.2e-7, 2e-4, true}}) {
+    CAPTURE(k.name);
+    const Vec3 r = (2 * kR - k.h) * n0;
+    const Vec3 theta_i = k.rotation * e1, theta_j = -0.4 * k.rotation * e1 + 0.7 * k.rotation * e2;
+    const TwoForms f = one_increment(law, t0, n0, r0, r, theta_i, theta_j);
+    const double kt = law.tangential_ratio * hertz_normal_stiffness(law.modulus, law.eff_radius, k.h);
+    const double tol = 16 * DBL_EPSILON * (t0.norm() + kt * 2 * kR);
+    CAPTURE(f.t_dem.transpose());
+    CAPTURE(f.t_newton.transpose());
+    CHECK(f.sliding_dem == k.slides);
+    CHECK(f.sliding_newton == k.slides);
+    CHECK(f.normal_dem == f.normal_newton);  // the same kernel on the same h
+    CHECK((f.t_dem - f.t_newton).norm() < tol);
+    CHECK((f.t_dem - t0).norm() > 1e4 * tol);  // the increment changed T
+    const double arm = contact_arm(kR, k.h);
+    CHECK((f.moment_i_dem - f.moment_i_newton).norm() < arm * tol);
+    CHECK((f.moment_j_dem - f.moment_j_newton).norm() < arm * tol);
+    if (k.slides) CHECK(f.t_dem.norm() == rel(law.friction * f.normal_dem, 1e-14));
+  }
+}
+
+TEST_CASE("contact: with a turning normal and a twist the two forms differ at second order only") {
+  // Newton linearises the transport of T0 (projection onto the new tangent plane, twist to
+  // first order): its T must differ from the DEM's exact rotation by O(lambda^2) for an
+  // increment scaled by lambda: the pair turned rigidly by omega ~ 1.5e-3 lambda rad (the
+  // normal turns, and the grains' common rotation omega . n0 twists T), plus some rolling
+  // (a stick increment of T) and an overlap change. The gap must fall 4x per halving of
+  // lambda, and be ~|omega|^2 |T0|.
+  const Material m = glass();
+  const PairParams law = PairParams::make(m, kR, kR, 1.3e-6, 1.3e-6);
+  const Vec3 n0 = Vec3(-0.2, 0.7, 0.4).normalized();
+  Vec3 e1, e2;
+  tangent_basis(n0, e1, e2);
+  const double h0 = 2e-7;
+  const Vec3 r0 = (2 * kR - h0) * n0;
+  const double limit0 = law.friction * hertz_normal_force(law.modulus, law.eff_radius, h0);
+  const Vec3 t0 = 0.5 * limit0 * (0.6 * e1 - 0.8 * e2);
+  auto gap = [&](double lambda) {
+    const Vec3 omega = 1e-3 * lambda * (e1 + 0.5 * e2 + n0);
+    const Vec3 n = Eigen::AngleAxisd(omega.norm(), omega.normalized()) * n0;
+    const Vec3 r = (2 * kR - h0 * (1.0 + 0.1 * lambda)) * n;
+    const Vec3 theta_i = omega + 1e-7 * lambda * e2;
+    const Vec3 theta_j = omega - 2e-7 * lambda * e1;
+    const TwoForms f = one_increment(law, t0, n0, r0, r, theta_i, theta_j);
+    CHECK(!f.sliding_dem);
+    CHECK(!f.sliding_newton);
+    CHECK((f.t_dem - t0).norm() > 1e-3 * lambda * t0.norm());  // T turned and grew
+    return (f.t_dem - f.t_newton).norm();
+  };
+  const double g1 = gap(1.0), g2 = gap(0.5), g4 = gap(0.25);
+  CAPTURE(g1);
+  CAPTURE(g2);
+  CAPTURE(g4);
+  CHECK(g1 < 1e-5 * t0.norm());  // |omega|^2 = 2.25e-6, times |T0| and a factor of order 1
+  CHECK(g1 / g2 == doctest::Approx(4.0).epsilon(0.1));
+  CHECK(g2 / g4 == doctest::Approx(4.0).epsilon(0.1));
 }

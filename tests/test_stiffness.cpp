@@ -478,7 +478,7 @@ TEST_CASE("stiffness: an opening sliding contact's preconditioner terms take the
 }
 
 TEST_CASE("stiffness: one contact's local Jacobian (stick and slip) matches finite differences") {
-  ContactLaw law;
+  PairParams law;
   law.modulus = 7.7e10;
   law.eff_radius = 0.25 * kDiameter;
   law.tangential_ratio = 0.82;
@@ -495,9 +495,9 @@ TEST_CASE("stiffness: one contact's local Jacobian (stick and slip) matches fini
   for (SlipStatus status : {SlipStatus::Stick, SlipStatus::Slip}) {
     st.status = status;
     ContactJacobian J;
-    evaluate_contact(law, R, R, r, ti, tj, st, &J);
+    evaluate_contact(law, R, R, r, ti, tj, st, StatusRule::Fixed, &J);
     auto out = [&](const Vec3& rr, const Vec3& a, const Vec3& b) {
-      const ContactState s = evaluate_contact(law, R, R, rr, a, b, st, nullptr);
+      const ContactState s = evaluate_contact(law, R, R, rr, a, b, st, StatusRule::Fixed, nullptr);
       Eigen::Matrix<double, 9, 1> v;
       v << s.force, s.moment_i, s.moment_j;
       return v;

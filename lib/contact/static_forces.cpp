@@ -21,8 +21,7 @@ ContactForces compute_static_forces(const Packing& p) {
     const double d = r.norm();
     if (h <= 0.0 || d == 0.0) continue;
     const Vec3 n = r / d;
-    const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
-    const double nf = hertz_normal_force(modulus, rstar, h);
+    const double nf = hertz_normal_force(modulus, effective_radius(p.radius[a], p.radius[b]), h);
     const Vec3 t = frictional ? history.rotated(a, b, n) : Vec3(Vec3::Zero());
     f.i.push_back(a);
     f.j.push_back(b);
@@ -44,18 +43,18 @@ void accumulate_grain_loads(const Packing& p, const ContactForces& f, std::vecto
     const Vec3 fc = f.force(c);
     force[b] += fc;
     force[a] -= fc;
-    // Torque of -F at arm_a n on a and of F at -arm_b n on b: both -arm n x T, with the
-    // contact point at R - h/2 from each centre (as in the DEM loop).
-    const Vec3 nxt = f.normal[c].cross(f.tangential[c]);
-    moment[a] -= (p.radius[a] - 0.5 * f.overlap[c]) * nxt;
-    moment[b] -= (p.radius[b] - 0.5 * f.overlap[c]) * nxt;
+    const ContactMoments m =
+        contact_moments(f.normal[c], f.tangential[c], contact_arm(p.radius[a], f.overlap[c]),
+                        contact_arm(p.radius[b], f.overlap[c]));
+    moment[a] += m.i;
+    moment[b] += m.j;
   }
 }
 
 Mat3 stress_tensor(const Packing& p, const ContactForces& f) {
   Mat3 s = Mat3::Zero();
   for (int k = 0; k < p.size(); ++k) s += p.mass(k) * p.velocity[k] * p.velocity[k].transpose();
-  for (std::size_t c = 0; c < f.size(); ++c) s += f.force(c) * f.branch[c].transpose();
+  for (std::size_t c = 0; c < f.size(); ++c) s += stress_share(f.force(c), f.branch[c]);
   s = 0.5 * (s + s.transpose());
   return s / p.cell.volume();
 }

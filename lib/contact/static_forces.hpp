@@ -6,6 +6,7 @@
 // analyses and as the starting point of the Newton solver.
 #include <vector>
 
+#include "contact/hertz_mindlin.hpp"
 #include "model/packing.hpp"
 #include "model/vec.hpp"
 
@@ -20,13 +21,13 @@ struct ContactForces {
   std::vector<Vec3> tangential;    // T, N (force on j by i)
 
   std::size_t size() const { return i.size(); }
-  Vec3 force(std::size_t c) const { return normal_force[c] * normal[c] + tangential[c]; }
+  Vec3 force(std::size_t c) const { return contact_force(normal_force[c], normal[c], tangential[c]); }
 };
 
 ContactForces compute_static_forces(const Packing& packing);
 
 // Net force and moment on every grain from a set of contact forces: the residuals an
-// equilibrium must drive to zero. Moment arms are (R - h/2) n.
+// equilibrium must drive to zero (contact_moments, arms contact_arm = R - h/2).
 void accumulate_grain_loads(const Packing& packing, const ContactForces& forces,
                             std::vector<Vec3>& force, std::vector<Vec3>& moment);
 

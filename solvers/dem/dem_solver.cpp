@@ -13,6 +13,31 @@
 
 namespace granpack {
 
+// The scales of a run, fixed at its start (section II.B, III.A).
+struct DemSolver::RunScales {
+  double pressure;         // P, Pa
+  double time_unit;        // sqrt(m/(aP)), s
+  double rate_max;         // I_max / time_unit: bound on the cell's expansion rate, eq. (8), 1/s
+  double contraction_max;  // the same on contraction, 1/s
+  double skin;             // Verlet skin, m
+  double max_radius;       // m
+  double cell_mass;        // M, kg
+  double k_floor;          // K_N at the typical deflection h = a / kappa of P, N/m
+  double min_mass;         // kg
+  bool stress_control, frictional;
+};
+
+// What a run carries from step to step besides the packing.
+struct DemSolver::RunState {
+  DemSummary summary;
+  long step = 0;
+  double dt = 0.0;         // s
+  double sim_time = 0.0;   // s
+  Vec3 build_length;       // cell lengths at the last pair-list build
+  double travel = 0.0;     // upper bound of any grain's displacement since the last build
+  std::chrono::steady_clock::time_point start, last_progress, last_checkpoint;
+};
+
 DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
   opt_.validate();
 #ifdef _OPENMP
@@ -22,172 +47,183 @@ DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
 #endif
 }
 
+// One pair's response over dt (its history updated in place); false if it does not touch.
+// The kinematics of contact k: normal, overlap, the velocity of j's contact point relative
+// to i's (affine term eps_dot . r included) and the twist rate, as hertz_mindlin_step wants.
+__attribute__((always_inline)) inline bool DemSolver::pair_load(const Packing& p,
+                                                                const ForceStep& f,
+                                                                std::size_t k, PairLoad& out) {
+  const bool frictional = f.frictional;
+  const auto& R = p.radius;
+  const int a = pairs_.i[k], b = pairs_.j[k];
+  const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+  const double rs = R[a] + R[b];
+  const double d2 = r.squaredNorm();
+  if (d2 >= rs * rs) {
+    pairs_.overlap[k] = 0.0;  // separated: the history goes
+    pairs_.tangential_force[k].setZero();
+    return false;
+  }
+  const double d = std::sqrt(d2);
+  ContactKinematics kin;
+  kin.normal = r / d;
+  kin.overlap = rs - d;
+  kin.rel_velocity = p.velocity[b] - p.velocity[a] + f.strain_rate.cwiseProduct(r);
+  kin.twist_rate = 0.0;
+  const double arm_a = contact_arm(R[a], kin.overlap), arm_b = contact_arm(R[b], kin.overlap);
+  if (frictional) {
+    const auto& w = p.angular_velocity;
+    kin.rel_velocity += contact_point_spin_motion(arm_a, w[a], arm_b, w[b], kin.normal);
+    kin.twist_rate = twist_about_normal(w[a], w[b], kin.normal);
+  }
+  PairParams q = f.law;
+  q.eff_radius = pair_eff_radius_[k];
+  q.eff_mass = pair_eff_mass_[k];
+  const ContactResponse c = hertz_mindlin_step(q, kin, f.dt, pairs_.tangential_force[k],
+                                               pairs_.normal[k], pairs_.overlap[k]);
+  out.force = c.force;
+  if (f.elastic_loads) out.elastic = c.force - c.normal_viscous * kin.normal;
+  out.branch = r;
+  out.kcell = c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
+  out.k_normal = c.k_normal;
+  if (frictional) {
+    const ContactMoments m = contact_moments(kin.normal, pairs_.tangential_force[k], arm_a, arm_b);
+    out.moment_a = m.i;
+    out.moment_b = m.j;
+  }
+  return true;
+}
+
+// Pair k's share of the grain loads, the stress (eq. (5), contact part) and the cell
+// stiffness, added into `t`.
+__attribute__((always_inline)) inline void DemSolver::add_load(LoadSums& t, const ForceStep& f,
+                                                               std::size_t k,
+                                                               const PairLoad& l) const {
+  const bool elastic_loads = f.elastic_loads, frictional = f.frictional;
+  const int a = pairs_.i[k], b = pairs_.j[k];
+  t.force[b] += l.force;
+  t.force[a] -= l.force;
+  t.contact[a] = t.contact[b] = 1;
+  if (elastic_loads) {
+    t.elastic[b] += l.elastic;
+    t.elastic[a] -= l.elastic;
+    t.s_elastic += stress_share(l.elastic, l.branch);
+  }
+  if (frictional) {
+    t.moment[a] += l.moment_a;
+    t.moment[b] += l.moment_b;
+  }
+  t.s += stress_share(l.force, l.branch);
+  t.kcell += l.kcell;
+  t.kmax = std::max(t.kmax, l.k_normal);
+  ++t.touching;
+}
+
 void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
-  const int n = p.size();
-  const Material& mat = p.material;
-  const double modulus = mat.effective_modulus();
-  const double alpha_t = mat.tangential_ratio();
-  const bool frictional = mat.friction > 0.0;
-  const Vec3 edot = p.cell.strain_rate;
+  ForceStep f;
+  f.law = PairParams::of_material(p.material);
+  f.strain_rate = p.cell.strain_rate;
+  f.dt = dt;
+  f.elastic_loads = elastic_loads;
+  f.frictional = f.law.friction > 0.0;
+  const bool frictional = f.frictional;
   std::fill(force_.begin(), force_.end(), Vec3::Zero());
   if (elastic_loads) std::fill(elastic_force_.begin(), elastic_force_.end(), Vec3::Zero());
   std::fill(in_contact_.begin(), in_contact_.end(), 0);
   if (frictional) std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
-  Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
-  Vec3 kcell = Vec3::Zero();
-  double kmax = 0.0;
-  long touching = 0;
-
-  const auto& x = p.position;
-  const auto& u = p.velocity;
-  const auto& w = p.angular_velocity;
-  const auto& R = p.radius;
-  PairParams pp;
-  pp.modulus = modulus;
-  pp.tangential_ratio = alpha_t;
-  pp.friction = mat.friction;
-  pp.damping = mat.damping;
-
-  // One pair's response (its history updated in place); false if it does not touch.
-  auto pair_load = [&](std::size_t k, PairLoad& out) __attribute__((always_inline)) {
-    const int a = pairs_.i[k], b = pairs_.j[k];
-    const Vec3 r = p.cell.minimum_image(x[b] - x[a]);
-    const double rs = R[a] + R[b];
-    const double d2 = r.squaredNorm();
-    if (d2 >= rs * rs) {
-      pairs_.overlap[k] = 0.0;  // separated: the history goes
-      pairs_.tangential_force[k].setZero();
-      return false;
-    }
-    const double d = std::sqrt(d2);
-    ContactKinematics kin;
-    kin.normal = r / d;
-    kin.overlap = rs - d;
-    kin.rel_velocity = u[b] - u[a] + edot.cwiseProduct(r);
-    kin.twist_rate = 0.0;
-    // Contact point at R - h/2 from each centre: the arms add up to d, so a rigid motion
-    // of the pair gives no relative velocity (objectivity).
-    const double arm_a = R[a] - 0.5 * kin.overlap, arm_b = R[b] - 0.5 * kin.overlap;
-    if (frictional) {
-      kin.rel_velocity -= (arm_a * w[a] + arm_b * w[b]).cross(kin.normal);
-      kin.twist_rate = 0.5 * (w[a] + w[b]).dot(kin.normal);
-    }
-    PairParams q = pp;
-    q.eff_radius = pair_eff_radius_[k];
-    q.eff_mass = pair_eff_mass_[k];
-    const ContactResponse c = hertz_mindlin_step(q, kin, dt, pairs_.tangential_force[k],
-                                                 pairs_.normal[k], pairs_.overlap[k]);
-    out.force = c.force;
-    if (elastic_loads) out.elastic = c.force - c.normal_viscous * kin.normal;
-    out.branch = r;
-    out.kcell = c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
-    out.k_normal = c.k_normal;
-    if (frictional) {
-      const Vec3 nxt = kin.normal.cross(pairs_.tangential_force[k]);
-      out.moment_a = arm_a * nxt;
-      out.moment_b = arm_b * nxt;
-    }
-    return true;
-  };
-  // Its share of the grain loads, the stress (eq. 5, contact part) and the cell stiffness,
-  // added into `t`.
-  auto add_load = [&](LoadSums& t, std::size_t k, const PairLoad& l) __attribute__((always_inline)) {
-    const int a = pairs_.i[k], b = pairs_.j[k];
-    t.force[b] += l.force;
-    t.force[a] -= l.force;
-    t.contact[a] = t.contact[b] = 1;
-    if (elastic_loads) {
-      t.elastic[b] += l.elastic;
-      t.elastic[a] -= l.elastic;
-      t.s_elastic.noalias() += l.elastic * l.branch.transpose();
-    }
-    if (frictional) {
-      t.moment[a] -= l.moment_a;
-      t.moment[b] -= l.moment_b;
-    }
-    t.s.noalias() += l.force * l.branch.transpose();
-    t.kcell += l.kcell;
-    t.kmax = std::max(t.kmax, l.k_normal);
-    ++t.touching;
-  };
   const std::size_t np = pairs_.size();
   const int threads = std::min<int>(opt_.threads, std::max<std::size_t>(1, np / 256));
+  LoadSums sums;
   if (threads <= 1) {
-    LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
+    sums = LoadSums{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
     PairLoad l;
     for (std::size_t k = 0; k < np; ++k)
-      if (pair_load(k, l)) add_load(t, k, l);
-    s = t.s;
-    s_elastic = t.s_elastic;
-    kcell = t.kcell;
-    kmax = t.kmax;
-    touching = t.touching;
+      if (pair_load(p, f, k, l)) add_load(sums, f, k, l);
   } else {
-    // Each thread sums its static share of the pairs into its own grain arrays (kept in
-    // its cache), then the threads add them up per grain: the sums are associated by
-    // thread, so the bits depend on the thread count (not on the run).
-    if (static_cast<int>(thread_force_.size()) < threads) {
-      thread_force_.resize(threads);
-      thread_elastic_.resize(threads);
-      thread_moment_.resize(threads);
-      thread_contact_.resize(threads);
-      thread_sums_.resize(threads);
-    }
-    const long npl = static_cast<long>(np);
-    int team = 1;  // the threads OpenMP gives (OMP_THREAD_LIMIT etc. may give fewer)
+    sums = sum_loads_threaded(p, f, threads);
+  }
+  finish_loads(p, sums, elastic_loads);
+}
+
+DemSolver::LoadSums DemSolver::sum_loads_threaded(const Packing& p, const ForceStep& f,
+                                                  int threads) {
+  // Each thread sums its static share of the pairs into its own grain arrays (kept in
+  // its cache), then the threads add them up per grain: the sums are associated by
+  // thread, so the bits depend on the thread count (not on the run).
+  const int n = p.size();
+  const bool frictional = f.frictional, elastic_loads = f.elastic_loads;
+  if (static_cast<int>(thread_force_.size()) < threads) {
+    thread_force_.resize(threads);
+    thread_elastic_.resize(threads);
+    thread_moment_.resize(threads);
+    thread_contact_.resize(threads);
+    thread_sums_.resize(threads);
+  }
+  const long npl = static_cast<long>(pairs_.size());
+  int team = 1;  // the threads OpenMP gives (OMP_THREAD_LIMIT etc. may give fewer)
 #pragma omp parallel num_threads(threads)
-    {
+  {
 #ifdef _OPENMP
-      const int id = omp_get_thread_num();
+    const int id = omp_get_thread_num();
 #pragma omp single
-      team = omp_get_num_threads();  // implicit barrier: every thread sees it below
+    team = omp_get_num_threads();  // implicit barrier: every thread sees it below
 #else
-      const int id = 0;
+    const int id = 0;
 #endif
-      thread_force_[id].assign(n, Vec3::Zero());
-      thread_moment_[id].assign(frictional ? n : 0, Vec3::Zero());
-      thread_elastic_[id].assign(elastic_loads ? n : 0, Vec3::Zero());
-      thread_contact_[id].assign(n, 0);
-      // On this thread's stack (the sums of several threads side by side in memory would
-      // share cache lines: measured 0.7x).
-      LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
-                 thread_moment_[id].data(), thread_contact_[id].data()};
-      PairLoad l;
+    thread_force_[id].assign(n, Vec3::Zero());
+    thread_moment_[id].assign(frictional ? n : 0, Vec3::Zero());
+    thread_elastic_[id].assign(elastic_loads ? n : 0, Vec3::Zero());
+    thread_contact_[id].assign(n, 0);
+    // On this thread's stack (the sums of several threads side by side in memory would
+    // share cache lines: measured 0.7x).
+    LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
+               thread_moment_[id].data(), thread_contact_[id].data()};
+    PairLoad l;
 #pragma omp for schedule(static)
-      for (long k = 0; k < npl; ++k)
-        if (pair_load(static_cast<std::size_t>(k), l)) add_load(t, static_cast<std::size_t>(k), l);
-      thread_sums_[id] = t;
+    for (long k = 0; k < npl; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (pair_load(p, f, kk, l)) add_load(t, f, kk, l);
+    }
+    thread_sums_[id] = t;
 #pragma omp for schedule(static)
-      for (int q = 0; q < n; ++q) {
-        for (int th = 0; th < team; ++th) {
-          force_[q] += thread_force_[th][q];
-          in_contact_[q] |= thread_contact_[th][q];
-          if (frictional) moment_[q] += thread_moment_[th][q];
-          if (elastic_loads) elastic_force_[q] += thread_elastic_[th][q];
-        }
+    for (int q = 0; q < n; ++q) {
+      for (int th = 0; th < team; ++th) {
+        force_[q] += thread_force_[th][q];
+        in_contact_[q] |= thread_contact_[th][q];
+        if (frictional) moment_[q] += thread_moment_[th][q];
+        if (elastic_loads) elastic_force_[q] += thread_elastic_[th][q];
       }
     }
-    for (int th = 0; th < team; ++th) {
-      const LoadSums& t = thread_sums_[th];
-      s += t.s;
-      s_elastic += t.s_elastic;
-      kcell += t.kcell;
-      kmax = std::max(kmax, t.kmax);
-      touching += t.touching;
-    }
   }
+  LoadSums total;
+  for (int th = 0; th < team; ++th) {
+    const LoadSums& t = thread_sums_[th];
+    total.s += t.s;
+    total.s_elastic += t.s_elastic;
+    total.kcell += t.kcell;
+    total.kmax = std::max(total.kmax, t.kmax);
+    total.touching += t.touching;
+  }
+  return total;
+}
+
+void DemSolver::finish_loads(const Packing& p, const LoadSums& sums, bool elastic_loads) {
   Mat3 s_kinetic = Mat3::Zero();
-  for (int q = 0; q < n; ++q) s_kinetic.noalias() += mass_[q] * u[q] * u[q].transpose();
+  for (int q = 0; q < p.size(); ++q)
+    s_kinetic.noalias() += mass_[q] * p.velocity[q] * p.velocity[q].transpose();
   const double vol = p.cell.volume();
-  s += s_kinetic;
-  s_elastic += s_kinetic;
+  const Mat3 s = sums.s + s_kinetic;
   stress_ = 0.5 * (s + s.transpose()) / vol;
   // The static stress and grain loads are what check() judges: only at the steps that
   // ask for them (every check_interval), not at every step.
-  if (elastic_loads) static_stress_ = 0.5 * (s_elastic + s_elastic.transpose()) / vol;
-  for (int a = 0; a < 3; ++a) cell_stiffness_[a] = kcell[a] / (p.cell.length[a] * p.cell.length[a]);
-  k_normal_max_ = kmax;
-  touching_ = touching;
+  if (elastic_loads) {
+    const Mat3 s_elastic = sums.s_elastic + s_kinetic;
+    static_stress_ = 0.5 * (s_elastic + s_elastic.transpose()) / vol;
+  }
+  for (int a = 0; a < 3; ++a)
+    cell_stiffness_[a] = sums.kcell[a] / (p.cell.length[a] * p.cell.length[a]);
+  k_normal_max_ = sums.kmax;
+  touching_ = sums.touching;
 }
 
 void DemSolver::rebuild_pairs(const Packing& p, double skin) {
@@ -197,8 +233,8 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin) {
   pair_eff_mass_.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
-    pair_eff_radius_[k] = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
-    pair_eff_mass_[k] = mass_[a] * mass_[b] / (mass_[a] + mass_[b]);
+    pair_eff_radius_[k] = effective_radius(p.radius[a], p.radius[b]);
+    pair_eff_mass_[k] = effective_mass(mass_[a], mass_[b]);
   }
 }
 
@@ -237,182 +273,211 @@ EquilibriumReport DemSolver::check(const Packing& p) const {
 }
 
 DemSummary DemSolver::run(Packing& p) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
+  RunState rs;
+  rs.start = rs.last_progress = rs.last_checkpoint = std::chrono::steady_clock::now();
   p.validate();
-  const int n = p.size();
-  const double P = opt_.pressure;
-  const bool frictional = p.material.friction > 0.0;
-  const bool stress_control = opt_.cell_control == CellControl::Stress;
-  if (!stress_control) p.cell.strain_rate.setZero();
-  if (!frictional)
-    for (auto& w : p.angular_velocity) w.setZero();  // mu = 0: rotations play no part
+  const RunScales sc = begin_run(p);
+  rebuild_pairs(p, sc.skin);
+  pairs_.load_history(p.contacts);
+  rs.build_length = p.cell.length;
+  compute_forces(p, 0.0, true);
+  rs.dt = time_step(sc);
+  rs.summary.residual = check(p);
+  track_stress(rs.summary);
+  while (!should_stop_before_step(rs, sc)) {
+    advance(p, sc, rs);
+    if (rs.step % opt_.check_interval == 0 && !check_step(p, rs, sc)) break;
+  }
+  return end_run(p, rs, sc);
+}
 
+DemSolver::RunScales DemSolver::begin_run(Packing& p) {
+  const int n = p.size();
+  RunScales sc;
+  sc.pressure = opt_.pressure;
+  sc.frictional = p.material.friction > 0.0;
+  sc.stress_control = opt_.cell_control == CellControl::Stress;
+  if (!sc.stress_control) p.cell.strain_rate.setZero();
+  if (!sc.frictional)
+    for (auto& w : p.angular_velocity) w.setZero();  // mu = 0: rotations play no part
   mass_.resize(n);
   inv_mass_.resize(n);
   inv_inertia_.resize(n);
-  double m_total = 0.0, m_min = INFINITY;
+  double m_total = 0.0;
+  sc.min_mass = INFINITY;
   for (int k = 0; k < n; ++k) {
     mass_[k] = p.mass(k);
     inv_mass_[k] = 1.0 / mass_[k];
     inv_inertia_[k] = 1.0 / p.inertia(k);
     m_total += mass_[k];
-    m_min = std::min(m_min, mass_[k]);
+    sc.min_mass = std::min(sc.min_mass, mass_[k]);
   }
   force_.assign(n, Vec3::Zero());
   elastic_force_.assign(n, Vec3::Zero());
   moment_.assign(n, Vec3::Zero());
   in_contact_.assign(n, 0);
-
   const double a = p.mean_diameter();
   const double m = m_total / n;
-  const double time_unit = std::sqrt(m / (a * P));           // sqrt(m/(aP)), s
-  const double rate_max = opt_.inertia_max / time_unit;     // eq. (8)
-  const double contraction_max =
-      opt_.inertia_max_contraction > 0.0 ? opt_.inertia_max_contraction / time_unit : rate_max;
-  const double skin = opt_.skin * a;
-  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
-  const double cell_mass = opt_.cell_mass_factor * m_total;
-  // Stiffness floor: K_N at the typical deflection h = a / kappa of pressure P.
-  const double kappa = reduced_stiffness(p.material, P);
-  const double k_floor =
-      hertz_normal_stiffness(p.material.effective_modulus(), a / 4.0, a / kappa);
+  sc.time_unit = std::sqrt(m / (a * sc.pressure));
+  sc.rate_max = opt_.inertia_max / sc.time_unit;  // eq. (8)
+  sc.contraction_max = opt_.inertia_max_contraction > 0.0
+                           ? opt_.inertia_max_contraction / sc.time_unit
+                           : sc.rate_max;
+  sc.skin = opt_.skin * a;
+  sc.max_radius = *std::max_element(p.radius.begin(), p.radius.end());
+  sc.cell_mass = opt_.cell_mass_factor * m_total;
+  const double kappa = reduced_stiffness(p.material, sc.pressure);
+  sc.k_floor = hertz_normal_stiffness(p.material.effective_modulus(), a / 4.0, a / kappa);
+  return sc;
+}
 
-  auto time_step = [&] {
-    return opt_.time_step_fraction * std::sqrt(m_min / std::max(k_normal_max_, k_floor));
-  };
+double DemSolver::time_step(const RunScales& sc) const {
+  return opt_.time_step_fraction * std::sqrt(sc.min_mass / std::max(k_normal_max_, sc.k_floor));
+}
 
-  rebuild_pairs(p, skin);
-  pairs_.load_history(p.contacts);
-  Vec3 build_length = p.cell.length;
-  double travel = 0.0;  // upper bound of any grain's displacement since the last build
+// Cell acceleration from the current stress (the affine stiffness sets the damping):
+// eps_dot_a' = (sigma_aa - P) Omega / (M L_a^2) - eta_a eps_dot_a, 1/s^2.
+double DemSolver::cell_acceleration(const Packing& p, const RunScales& sc, int ax) const {
+  const double L = p.cell.length[ax];
+  const double drive = (stress_(ax, ax) - sc.pressure) * p.cell.volume() / (sc.cell_mass * L * L);
+  const double eta = 2.0 * opt_.cell_damping * std::sqrt(cell_stiffness_[ax] / sc.cell_mass);
+  return drive - eta * p.cell.strain_rate[ax];
+}
 
-  DemSummary sum;
-  double dt = 0.0;
-  compute_forces(p, 0.0, true);
-  dt = time_step();
-  // Cell acceleration from the current stress (affine stiffness sets the damping).
-  auto cell_accel = [&](int ax) {
-    const double L = p.cell.length[ax];
-    const double drive = (stress_(ax, ax) - P) * p.cell.volume() / (cell_mass * L * L);
-    const double eta = 2.0 * opt_.cell_damping * std::sqrt(cell_stiffness_[ax] / cell_mass);
-    return drive - eta * p.cell.strain_rate[ax];
-  };
+// Half kick of grains (m u' = F - m eps_dot . u, I w' = M) and of the cell.
+void DemSolver::half_kick(Packing& p, const RunScales& sc, double dt) const {
+  const int n = p.size();
+  for (int k = 0; k < n; ++k)
+    p.velocity[k] += 0.5 * dt *
+                     (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
+  if (sc.frictional)
+    for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
+  if (sc.stress_control)
+    for (int ax = 0; ax < 3; ++ax) {
+      double& e = p.cell.strain_rate[ax];
+      e = std::clamp(e + 0.5 * dt * cell_acceleration(p, sc, ax), -sc.contraction_max, sc.rate_max);
+    }
+}
 
-  // Half kick of grains (m u' = F - m eps_dot . u, I w' = M) and of the cell.
-  auto half_kick = [&] {
-    for (int k = 0; k < n; ++k)
-      p.velocity[k] += 0.5 * dt *
-                       (force_[k] * inv_mass_[k] - p.cell.strain_rate.cwiseProduct(p.velocity[k]));
-    if (frictional)
-      for (int k = 0; k < n; ++k) p.angular_velocity[k] += 0.5 * dt * inv_inertia_[k] * moment_[k];
-    if (stress_control)
-      for (int ax = 0; ax < 3; ++ax) {
-        double& e = p.cell.strain_rate[ax];
-        e = std::clamp(e + 0.5 * dt * cell_accel(ax), -contraction_max, rate_max);
-      }
-  };
+// Drift: fluctuating motion, then the affine map of positions and cell; the pair list
+// rebuilt when a pair might have come within reach unseen.
+void DemSolver::drift(Packing& p, const RunScales& sc, RunState& rs) {
+  const double dt = rs.dt;
+  double vmax2 = 0.0;
+  const Vec3 g = (Vec3::Ones() + dt * p.cell.strain_rate);
+  for (int k = 0; k < p.size(); ++k) {
+    p.position[k] = (p.position[k] + dt * p.velocity[k]).cwiseProduct(g);
+    vmax2 = std::max(vmax2, p.velocity[k].squaredNorm());
+  }
+  p.cell.length = p.cell.length.cwiseProduct(g);
+  rs.travel += std::sqrt(vmax2) * dt;
+  // Relative motion of two grains (2 travel) plus the affine change of the longest listed
+  // pair.
+  const double strain =
+      (p.cell.length.cwiseQuotient(rs.build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
+  if (2.0 * rs.travel + (2.0 * sc.max_radius + sc.skin) * strain >= sc.skin) {
+    for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
+    rebuild_pairs(p, sc.skin);
+    rs.build_length = p.cell.length;
+    rs.travel = 0.0;
+    ++rs.summary.rebuilds;
+  }
+}
 
-  auto last_progress = t0, last_checkpoint = t0;
-  // The mean static stress relative to P at each check (DemSummary::min_stress_ratio).
-  auto track_stress = [&] {
-    const double ratio = static_stress_.trace() / (3.0 * P);
-    if (!(sum.min_stress_ratio <= ratio)) sum.min_stress_ratio = ratio;  // NaN at first
-  };
+// One velocity-Verlet step of grains and cell.
+void DemSolver::advance(Packing& p, const RunScales& sc, RunState& rs) {
+  p.position_fine.clear();  // the DEM moves the rounded positions and cell (no-op after
+  p.cell.length_fine.setZero();  // step 0)
+  half_kick(p, sc, rs.dt);
+  drift(p, sc, rs);
+  compute_forces(p, rs.dt, (rs.step + 1) % opt_.check_interval == 0);
+  half_kick(p, sc, rs.dt);
+  ++rs.step;
+  rs.sim_time += rs.dt;
+  rs.dt = time_step(sc);
+}
+
+bool DemSolver::should_stop_before_step(RunState& rs, const RunScales& sc) const {
+  DemSummary& sum = rs.summary;
+  if (sum.residual.equilibrium && sc.stress_control) {
+    sum.termination = Termination::Converged;
+    sum.message = "equilibrium reached";
+    return true;
+  }
+  if (rs.step >= opt_.max_steps) {
+    sum.termination = Termination::NoConvergence;
+    sum.message = "step budget (" + std::to_string(opt_.max_steps) + ") used up";
+    return true;
+  }
+  return false;
+}
+
+// The mean static stress relative to P at each check (DemSummary::min_stress_ratio).
+void DemSolver::track_stress(DemSummary& sum) const {
+  const double ratio = static_stress_.trace() / (3.0 * opt_.pressure);
+  if (!(sum.min_stress_ratio <= ratio)) sum.min_stress_ratio = ratio;  // NaN at first
+}
+
+// The equilibrium check of every check_interval steps, with the quench, the progress
+// report, the interrupt and the checkpoint; false when the run must stop.
+bool DemSolver::check_step(Packing& p, RunState& rs, const RunScales& sc) {
+  DemSummary& sum = rs.summary;
   sum.residual = check(p);
-  track_stress();
-  long step = 0;
-  double sim_time = 0.0;
-  auto report_progress = [&] {
-    if (!opt_.progress) return;
-    DemProgress pr;
-    pr.step = step;
-    pr.time = sim_time / time_unit;
-    pr.mean_stress = stress_.trace() / 3.0;
-    pr.solid_fraction = p.solid_fraction();
-    pr.coordination = 2.0 * touching_ / n;
-    pr.residual = sum.residual;
-    opt_.progress(pr);
-  };
-
-  for (;;) {
-    if (sum.residual.equilibrium && stress_control) {
-      sum.termination = Termination::Converged;
-      sum.message = "equilibrium reached";
-      break;
-    }
-    if (step >= opt_.max_steps) {
-      sum.termination = Termination::NoConvergence;
-      sum.message = "step budget (" + std::to_string(opt_.max_steps) + ") used up";
-      break;
-    }
-    p.position_fine.clear();  // the DEM moves the rounded positions and cell (no-op after
-    p.cell.length_fine.setZero();  // step 0)
-    half_kick();
-    // Drift: fluctuating motion, then the affine map of positions and cell.
-    double vmax2 = 0.0;
-    const Vec3 g = (Vec3::Ones() + dt * p.cell.strain_rate);
-    for (int k = 0; k < n; ++k) {
-      p.position[k] = (p.position[k] + dt * p.velocity[k]).cwiseProduct(g);
-      vmax2 = std::max(vmax2, p.velocity[k].squaredNorm());
-    }
-    p.cell.length = p.cell.length.cwiseProduct(g);
-    travel += std::sqrt(vmax2) * dt;
-    // Rebuild when a pair might have come within reach unseen: relative motion of two
-    // grains (2 travel) plus the affine change of the longest listed pair.
-    const double strain = (p.cell.length.cwiseQuotient(build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
-    if (2.0 * travel + (2.0 * rmax + skin) * strain >= skin) {
-      for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
-      rebuild_pairs(p, skin);
-      build_length = p.cell.length;
-      travel = 0.0;
-      ++sum.rebuilds;
-    }
-    compute_forces(p, dt, (step + 1) % opt_.check_interval == 0);
-    half_kick();
-    ++step;
-    sim_time += dt;
-    dt = time_step();
-
-    if (step % opt_.check_interval == 0) {
-      sum.residual = check(p);
-      track_stress();
-      if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
-        sum.quenched += quench_free_grains(p);
-      if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
-        sum.termination = Termination::NumericalFailure;
-        sum.message = "non-finite forces or cell at step " + std::to_string(step);
-        break;
-      }
-      const auto now = clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() >= opt_.progress_seconds) {
-        last_progress = now;
-        report_progress();
-        if (opt_.interrupted && opt_.interrupted()) {
-          sum.termination = Termination::Interrupted;
-          sum.message = "interrupted at step " + std::to_string(step);
-          break;
-        }
-      }
-      if (opt_.checkpoint &&
-          std::chrono::duration<double>(now - last_checkpoint).count() >= opt_.checkpoint_seconds) {
-        last_checkpoint = now;
-        Packing copy = p;
-        export_state(copy);
-        opt_.checkpoint(copy, step);
-      }
+  track_stress(sum);
+  if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
+    sum.quenched += quench_free_grains(p);
+  if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
+    sum.termination = Termination::NumericalFailure;
+    sum.message = "non-finite forces or cell at step " + std::to_string(rs.step);
+    return false;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - rs.last_progress).count() >= opt_.progress_seconds) {
+    rs.last_progress = now;
+    report_progress(p, rs, sc);
+    if (opt_.interrupted && opt_.interrupted()) {
+      sum.termination = Termination::Interrupted;
+      sum.message = "interrupted at step " + std::to_string(rs.step);
+      return false;
     }
   }
-  for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
-  compute_forces(p, 0.0, true);  // loads of the final state (a zero step: history unchanged)
+  if (opt_.checkpoint &&
+      std::chrono::duration<double>(now - rs.last_checkpoint).count() >= opt_.checkpoint_seconds) {
+    rs.last_checkpoint = now;
+    Packing copy = p;
+    export_state(copy);
+    opt_.checkpoint(copy, rs.step);
+  }
+  return true;
+}
+
+void DemSolver::report_progress(const Packing& p, const RunState& rs, const RunScales& sc) const {
+  if (!opt_.progress) return;
+  DemProgress pr;
+  pr.step = rs.step;
+  pr.time = rs.sim_time / sc.time_unit;
+  pr.mean_stress = stress_.trace() / 3.0;
+  pr.solid_fraction = p.solid_fraction();
+  pr.coordination = 2.0 * touching_ / p.size();
+  pr.residual = rs.summary.residual;
+  opt_.progress(pr);
+}
+
+// The loads of the final state (a zero step: history unchanged), the history stored, the
+// summary's last residual and costs.
+DemSummary DemSolver::end_run(Packing& p, RunState& rs, const RunScales& sc) {
+  DemSummary& sum = rs.summary;
+  for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
+  compute_forces(p, 0.0, true);
   export_state(p);
   sum.residual = check(p);
   if (sum.termination == Termination::Converged && !sum.residual.equilibrium)
     sum.termination = Termination::NoConvergence;
-  report_progress();
-  sum.steps = step;
-  sum.simulated_time = sim_time / time_unit;
-  sum.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  report_progress(p, rs, sc);
+  sum.steps = rs.step;
+  sum.simulated_time = rs.sim_time / sc.time_unit;
+  sum.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - rs.start).count();
   return sum;
 }
 

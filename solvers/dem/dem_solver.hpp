@@ -12,6 +12,7 @@
 // contact/hertz_mindlin.hpp. The run ends when the paper's four criteria hold.
 #include <vector>
 
+#include "contact/hertz_mindlin.hpp"
 #include "contact/pair_list.hpp"
 #include "dem/dem_options.hpp"
 #include "model/packing.hpp"
@@ -27,10 +28,59 @@ class DemSolver {
   DemSummary run(Packing& packing);
 
  private:
-  struct Loads;
+  struct RunScales;
+  struct RunState;
+  // A touching pair's loads: total and elastic force on j, branch vector r, its term of the
+  // affine cell stiffness, the moments on i and j (contact_moments), K_N.
+  struct PairLoad {
+    Vec3 force, branch, kcell;
+    Vec3 elastic = Vec3::Zero();  // set only when the elastic loads are asked for
+    Vec3 moment_a = Vec3::Zero(), moment_b = Vec3::Zero();  // M_i, M_j; set for mu > 0 only
+    double k_normal;
+  };
+  // Where add_load sums a pair's loads: grain arrays (the solver's own, or one thread's)
+  // and the cell sums.
+  struct LoadSums {
+    Vec3* force = nullptr;
+    Vec3* elastic = nullptr;
+    Vec3* moment = nullptr;
+    char* contact = nullptr;
+    Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
+    Vec3 kcell = Vec3::Zero();
+    double kmax = 0.0;
+    long touching = 0;
+  };
+  // What every pair of one force evaluation shares (copied once: no aliasing with the
+  // history the pair loop writes).
+  struct ForceStep {
+    PairParams law;         // the material's constants (R*, m* per pair)
+    Vec3 strain_rate;       // eps_dot, 1/s
+    double dt;              // s; 0 leaves the history unchanged
+    bool elastic_loads, frictional;
+  };
+
+  // run(): the scales of the run, then velocity-Verlet steps (half kick, drift with the
+  // pair list rebuilt when needed, forces, half kick) with a check every check_interval.
+  RunScales begin_run(Packing& p);
+  double time_step(const RunScales& sc) const;
+  bool should_stop_before_step(RunState& rs, const RunScales& sc) const;
+  void advance(Packing& p, const RunScales& sc, RunState& rs);
+  void half_kick(Packing& p, const RunScales& sc, double dt) const;
+  double cell_acceleration(const Packing& p, const RunScales& sc, int axis) const;
+  void drift(Packing& p, const RunScales& sc, RunState& rs);
+  bool check_step(Packing& p, RunState& rs, const RunScales& sc);
+  void track_stress(DemSummary& sum) const;
+  void report_progress(const Packing& p, const RunState& rs, const RunScales& sc) const;
+  DemSummary end_run(Packing& p, RunState& rs, const RunScales& sc);
+
   // Forces, moments and stress at the current state; with elastic_loads also the grain
   // loads without viscous forces (what the equilibrium test judges).
   void compute_forces(Packing& p, double dt, bool elastic_loads);
+  bool pair_load(const Packing& p, const ForceStep& f, std::size_t k, PairLoad& out);
+  void add_load(LoadSums& t, const ForceStep& f, std::size_t k, const PairLoad& l) const;
+  LoadSums sum_loads_threaded(const Packing& p, const ForceStep& f, int threads);
+  // Stress (kinetic part added), static stress, cell stiffness, K_N max, contact count.
+  void finish_loads(const Packing& p, const LoadSums& sums, bool elastic_loads);
   EquilibriumReport check(const Packing& p) const;
   bool static_criteria_met(const EquilibriumReport& r) const;
   long quench_free_grains(Packing& p);
@@ -51,26 +101,6 @@ class DemSolver {
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
   Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
   Vec3 cell_stiffness_ = Vec3::Zero();  // affine sum K_N (r_a n_a)^2 / L_a^2, N/m
-  // A touching pair's loads: total and elastic force on j, branch vector r, its term of the
-  // affine cell stiffness, moment arms times n x T, K_N.
-  struct PairLoad {
-    Vec3 force, branch, kcell;
-    Vec3 elastic = Vec3::Zero();  // set only when the elastic loads are asked for
-    Vec3 moment_a = Vec3::Zero(), moment_b = Vec3::Zero();  // set for mu > 0 only
-    double k_normal;
-  };
-  // Where add_load sums a pair's loads: grain arrays (the solver's own, or one thread's)
-  // and the cell sums.
-  struct LoadSums {
-    Vec3* force = nullptr;
-    Vec3* elastic = nullptr;
-    Vec3* moment = nullptr;
-    char* contact = nullptr;
-    Mat3 s = Mat3::Zero(), s_elastic = Mat3::Zero();
-    Vec3 kcell = Vec3::Zero();
-    double kmax = 0.0;
-    long touching = 0;
-  };
   // Per-thread grain sums of the parallel force loop (DemOptions::threads > 1).
   std::vector<std::vector<Vec3>> thread_force_, thread_elastic_, thread_moment_;
   std::vector<std::vector<char>> thread_contact_;

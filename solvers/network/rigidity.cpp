@@ -147,7 +147,7 @@ EquilibriumMatrix equilibrium_matrix(const Packing& p, const ContactForces& f,
       add_column(i, j, n, n, 0.0, 0.0);
       continue;
     }
-    const double arm_i = p.radius[i] - 0.5 * f.overlap[c], arm_j = p.radius[j] - 0.5 * f.overlap[c];
+    const double arm_i = contact_arm(p.radius[i], f.overlap[c]), arm_j = contact_arm(p.radius[j], f.overlap[c]);
     const double N = f.normal_force[c], T = f.tangential[c].norm();
     const bool sliding = N > 0.0 && T >= (1.0 - o.sliding_tolerance) * p.material.friction * N;
     out.sliding += sliding;

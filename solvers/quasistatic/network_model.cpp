@@ -16,9 +16,7 @@ NetworkModel::NetworkModel(const Packing& p, double pressure, double skin)
   skin_ = skin * diameter_;
   max_radius_ = p.size() ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
   frictional_ = p.material.friction > 0.0;
-  law_.modulus = p.material.effective_modulus();
-  law_.tangential_ratio = p.material.tangential_ratio();
-  law_.friction = p.material.friction;
+  law_ = PairParams::of_material(p.material);
   rotation_.assign(p.size(), Vec3::Zero());
   force_.assign(p.size(), Vec3::Zero());
   moment_.assign(p.size(), Vec3::Zero());
@@ -96,8 +94,8 @@ void NetworkModel::begin_increment(const Packing& p) {
       // The same rule as compute_static_forces: the increment starts from the forces
       // `analyze` sees.
       s.t0 = history.rotated(a, b, n);
-      const double rstar = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
-      const double limit = law_.friction * hertz_normal_force(law_.modulus, rstar, h);
+      const double limit =
+          law_.friction * hertz_normal_force(law_.modulus, effective_radius(p.radius[a], p.radius[b]), h);
       if (s.t0.norm() >= (1.0 - 1e-9) * limit) s.status = SlipStatus::Slip;
     }
     start_index_.emplace(ContactStore::key(a, b), static_cast<int>(starts_.size()));
@@ -134,220 +132,60 @@ void NetworkModel::set_active(const std::vector<char>& active, int pinned) {
   pattern_valid_ = false;
 }
 
-void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
-  rebuild_if_needed(p);
-  const int n = p.size();
-  const double a = diameter_;
-  std::fill(force_.begin(), force_.end(), Vec3::Zero());
-  std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
-  Mat3 s = Mat3::Zero();
-  touching_ = sliding_ = 0;
-  double hsum = 0.0, energy = 0.0, energy_err = 0.0;  // energy: compensated sum
+namespace {
+
+// d(generalised forces)/d(local unknowns) of one contact, local unknowns [y_i, y_j,
+// theta_i, theta_j, e], rows y_i (-F), y_j (F), theta_i (M_i), theta_j (M_j), e_a (F_a r_a):
+// from J = d[F, M_i, M_j] / d[r, theta_i, theta_j] with dr = dy_j - dy_i + diag(r) de.
+using LocalMatrix = Eigen::Matrix<double, 15, 15>;
+void generalise(const ContactJacobian& J, const Vec3& r, LocalMatrix& D) {
+  Eigen::Matrix<double, 9, 15> G;
+  const auto Jr = J.block<9, 3>(0, 0);
+  G.block<9, 3>(0, 0) = -Jr;
+  G.block<9, 3>(0, 3) = Jr;
+  G.block<9, 3>(0, 6) = J.block<9, 3>(0, 3);
+  G.block<9, 3>(0, 9) = J.block<9, 3>(0, 6);
+  G.block<9, 3>(0, 12) = Jr * r.asDiagonal();
+  D.block<3, 15>(0, 0) = -G.topRows<3>();
+  D.block<3, 15>(3, 0) = G.topRows<3>();
+  D.block<3, 15>(6, 0) = G.middleRows<3>(3);
+  D.block<3, 15>(9, 0) = G.bottomRows<3>();
+  D.block<3, 15>(12, 0) = r.asDiagonal() * G.topRows<3>();
+}
+
+}  // namespace
+
+// What one evaluate() sums over the contacts, and where its stiffness goes.
+struct NetworkModel::Evaluation {
+  Mat3 s = Mat3::Zero();  // sum F r^T, N m
+  double hsum = 0.0;
+  double energy = 0.0, energy_err = 0.0;  // W_el, compensated (TwoSum)
   // Stiffness: written into the pattern of the last contact set; a contact that opened or
   // closed since (the pattern's touching flags differ) means a new pattern and a second
   // pass (rare: the contact set of a Newton iteration is mostly that of the last one).
-  bool pattern_ok = with_stiffness && pattern_valid_ && stiffness_.rows() == n_dofs_;
-  double* kval = nullptr;
-  const int* kouter = nullptr;
+  bool with_stiffness = false;
+  bool pattern_ok = false;
   // Preconditioner matrix (PreconditionerMatrix): the sliding contacts' terms are
   // collected as (entry of K~'s pattern, value) pairs (slip_terms_) and subtracted from or
   // added to a copy of K~ at the end.
-  const bool pc_terms = pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
-  if (pattern_ok) {
-    kval = stiffness_.valuePtr();
-    kouter = stiffness_.outerIndexPtr();
-    std::fill(kval, kval + stiffness_.nonZeros(), 0.0);
-    if (pc_terms) slip_terms_.clear();
-  }
-  const Vec3 inv_len = p.cell.length.cwiseInverse();
-  // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
-  // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 2 eps) (+ dT, below).
-  floor_sq_.assign(n, 0.0);
+  bool pc_terms = false;
+  double* kval = nullptr;
+  const int* kouter = nullptr;
+  double scale[15];  // S^-1 of the local unknowns (K~ = S^-1 K S^-1)
+};
 
-  ContactJacobian J, Jslip;
-  Eigen::Matrix<double, 9, 15> G;
-  Eigen::Matrix<double, 15, 15> D;
-  int idx[15];
-  double scale[15];
-  for (int q = 0; q < 3; ++q) scale[q] = scale[3 + q] = 1.0;
-  for (int q = 6; q < 12; ++q) scale[q] = 1.0 / a;
-  for (int q = 0; q < 3; ++q) scale[12 + q] = inv_len[q];
-  const int nloc = frictional_ ? 15 : 9;  // mu = 0: [y_i, y_j, e] only
-  auto local = [&](int q) { return frictional_ || q < 6 ? q : q + 6; };
-
+void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
+  rebuild_if_needed(p);
+  Evaluation ev = begin_evaluation(p, with_stiffness);
+  ContactJacobian J;
   for (std::size_t c = 0; c < list_.size(); ++c) {
-    const int i = list_.first()[c], j = list_.second()[c];
-    const double rs = p.radius[i] + p.radius[j];
-    // Cheap rejection of the pairs apart on the rounded positions (their error ~ulp(L)
-    // is far inside the 1e-9 margin); the double-double geometry only for the others.
-    const Vec3 r_rounded = p.cell.minimum_image(p.position[j] - p.position[i]);
-    if (r_rounded.squaredNorm() >= rs * rs * (1.0 + 1e-9)) {
-      state_[c].touching = false;
-      pair_start_[c] = -1;
-      continue;
-    }
-    Vec3 r = r_rounded;
-    const double h = precise_ ? p.overlap(i, j, r) : rs - r.norm();
-    const double d2 = r.squaredNorm();
-    if (h <= 0.0 || d2 == 0.0) {
-      state_[c].touching = false;
-      pair_start_[c] = -1;
-      continue;
-    }
-    const Vec3 n_ij = r / std::sqrt(d2);
-    // The pair's increment start, found once (hash lookup) and then kept by index.
-    IncrementStart& st = pair_start_[c] >= 0 ? starts_[pair_start_[c]] : start_of(i, j, r, n_ij);
-    pair_start_[c] = static_cast<int>(&st - starts_.data());
-    law_.eff_radius = p.radius[i] * p.radius[j] / rs;
-    const ContactState cs = evaluate_contact(law_, p.radius[i], p.radius[j], r, h, rotation_[i],
-                                             rotation_[j], st, with_stiffness ? &J : nullptr);
-    state_[c] = cs;
-    if (!cs.touching) {
-      pair_start_[c] = -1;
-      continue;
-    }
-    ++touching_;
-    if (law_.return_mapping) {
-      st.status = cs.sliding ? SlipStatus::Slip : SlipStatus::Stick;
-      st.unloading = cs.unloading;
-    }
-    if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
-    hsum += cs.overlap;
-    const double h_ulp = std::nextafter(cs.overlap, INFINITY) - cs.overlap;
-    double dn = cs.normal_force * (1.5 * h_ulp / cs.overlap + 2.0 * DBL_EPSILON);
-    // mu > 0: the elastic tangential displacement is formed from r and r0 (both ~2R) and
-    // carries eps 2R: dT ~ K_T eps (R_i + R_j), the floor of friction (~1e-11 P a^2 at
-    // 10 kPa, where K_T 2R / N ~ a / h).
-    if (frictional_) dn += law_.tangential_ratio * cs.k_normal * DBL_EPSILON * rs;
-    floor_sq_[i] += dn * dn;
-    floor_sq_[j] += dn * dn;
-    // Compensated (TwoSum) so that the minimisers' line searches see changes of W_el
-    // down to ulp(W_el), not the rounding of thousands of terms.
-    double sum, err;
-    fine::two_sum(energy, 0.4 * cs.normal_force * cs.overlap, sum, err);
-    energy = sum;
-    energy_err += err;
-    force_[j] += cs.force;
-    force_[i] -= cs.force;
-    moment_[i] += cs.moment_i;
-    moment_[j] += cs.moment_j;
-    s.noalias() += cs.force * r.transpose();
-    if (!with_stiffness) continue;
-
-    // A contact that opens: Newton on N ~ h^(3/2) -> 0 with the tangent K_N = (3/2) N / h
-    // goes to h / 3 per iteration (a root of multiplicity 3/2: linear convergence, ratio
-    // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations, 9 with the secant, one contact
-    // holding the residual). The secant N / h = (2/3) K_N predicts h -> 0 in one step.
-    // Used where h fell below half its value at the last stiffness evaluation and below
-    // half its increment start (any h, for a contact that was open at the start: h0 = 0,
-    // closed during the increment): a quasi-Newton stiffness for that contact only (a
-    // contact that stays closed then converges linearly, the line search guarding the step).
-    const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
-    const bool below_start = st.h0 <= 0.0 || cs.overlap < 0.5 * st.h0;
-    const bool opening = h_prev > 0.0 && cs.overlap < 0.5 * h_prev && below_start;
-    const double jac_scale = opening ? 2.0 / 3.0 : 1.0;
-    if (jac_scale != 1.0) J *= jac_scale;
-    // d[F, M_i, M_j] / d[y_i, y_j, theta_i, theta_j, e], with dr = dy_j - dy_i + diag(r) de,
-    // then d(generalised forces) / d(local unknowns): rows y_i (-F), y_j (F), theta_i
-    // (M_i), theta_j (M_j), e_a (F_a r_a).
-    auto generalise = [&](const ContactJacobian& Jc) {
-      const auto Jr = Jc.block<9, 3>(0, 0);
-      G.block<9, 3>(0, 0) = -Jr;
-      G.block<9, 3>(0, 3) = Jr;
-      G.block<9, 3>(0, 6) = Jc.block<9, 3>(0, 3);
-      G.block<9, 3>(0, 9) = Jc.block<9, 3>(0, 6);
-      G.block<9, 3>(0, 12) = Jr * r.asDiagonal();
-      D.block<3, 15>(0, 0) = -G.topRows<3>();
-      D.block<3, 15>(3, 0) = G.topRows<3>();
-      D.block<3, 15>(6, 0) = G.middleRows<3>(3);
-      D.block<3, 15>(9, 0) = G.bottomRows<3>();
-      D.block<3, 15>(12, 0) = r.asDiagonal() * G.topRows<3>();
-    };
-    generalise(J);
-    for (int q = 0; q < 3; ++q) {  // + F_a dr_a / d(y_i, y_j, e_a)
-      D(12 + q, q) -= cs.force[q];
-      D(12 + q, 3 + q) += cs.force[q];
-      D(12 + q, 12 + q) += cs.force[q] * r[q];
-    }
-    for (int q = 0; q < 3; ++q) {
-      idx[q] = ydof_[i] < 0 ? -1 : ydof_[i] + q;
-      idx[3 + q] = ydof_[j] < 0 ? -1 : ydof_[j] + q;
-      idx[6 + q] = tdof_[i] < 0 ? -1 : tdof_[i] + q;
-      idx[9 + q] = tdof_[j] < 0 ? -1 : tdof_[j] + q;
-      idx[12 + q] = edof_ + q;
-    }
-    if (!pattern_ok || !pattern_.touching()[c]) {
-      pattern_ok = false;  // the contact set changed: new pattern, second pass below
-      continue;
-    }
-    // Owner of a local unknown: 0 grain i, 1 grain j (i when i == j: a self-image), 2 cell.
-    const int gj = i == j ? 0 : 1;
-    const int owner[15] = {0, 0, 0, gj, gj, gj, 0, 0, 0, gj, gj, gj, 2, 2, 2};
-    const int grain[2] = {i, j};
-    const auto& off = pattern_.pair_offsets(c);
-    // add(pos, x) for each entry x of -S^-1 D S^-1 (K~ = -df~/dq~), pos its place in K~.
-    auto write = [&](auto&& add) {
-      for (int lc = 0; lc < nloc; ++lc) {
-        const int col = local(lc);
-        if (idx[col] < 0) continue;
-        const int base = kouter[idx[col]], gc = owner[col];
-        const int cell_rows = gc == 2 ? 0 : base + pattern_.cell_row_offset(grain[gc]) - edof_;
-        for (int lr = 0; lr < nloc; ++lr) {
-          const int row = local(lr);
-          if (idx[row] < 0) continue;
-          const double v = D(row, col);
-          if (v == 0.0) continue;
-          const int gr = owner[row];
-          int pos;
-          if (gc == 2)
-            pos = base + idx[row];  // dense cell column
-          else if (gr == 2)
-            pos = cell_rows + idx[row];
-          else
-            pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
-          add(pos, -v * scale[row] * scale[col]);
-        }
-      }
-    };
-    write([kval](int pos, double x) { kval[pos] += x; });
-    if (pc_terms && cs.sliding && cs.trial.squaredNorm() > 0.0) {
-      // w: d[F, M_i, M_j] of a unit tangential force along t^ (moments -a n x t^);
-      // SlipFree: the dropped mu dN t^ is J = -mu K_N w [n^T, 0, 0];
-      // Completed: a spring (mu/2)^2 K_N along t^ at the contact point, J = -k w w^T (the
-      // displacement of j's contact point relative to i's along t^ is w . [dr, dth_i, dth_j]).
-      const Vec3 that = cs.trial.normalized();
-      const Vec3 nxt = cs.normal.cross(that);
-      Eigen::Matrix<double, 9, 1> w;
-      w << that, -(p.radius[i] - 0.5 * cs.overlap) * nxt, -(p.radius[j] - 0.5 * cs.overlap) * nxt;
-      const double mk = law_.friction * cs.k_normal * jac_scale;
-      if (pc_kind_ == PreconditionerMatrix::SlipFree) {
-        Jslip.setZero();
-        Jslip.leftCols<3>() = -mk * w * cs.normal.transpose();
-      } else {
-        Jslip = (-0.25 * law_.friction * mk) * w * w.transpose();
-      }
-      generalise(Jslip);
-      write([this](int pos, double x) { slip_terms_.emplace_back(pos, x); });
-    }
+    Vec3 r;
+    if (!evaluate_pair(p, c, with_stiffness ? &J : nullptr, r)) continue;
+    add_pair_loads(p, c, r, ev);
+    if (with_stiffness) add_pair_stiffness(p, c, r, J, ev);
   }
-  const double vol = p.cell.volume();
-  stress_ = 0.5 * (s + s.transpose()) / vol;
-  mean_overlap_ = touching_ ? hsum / touching_ : 0.0;
-  elastic_energy_ = energy + energy_err;
-  round_off_floor_ =
-      n ? std::sqrt(*std::max_element(floor_sq_.begin(), floor_sq_.end())) / (pressure_ * a * a) : 0.0;
-
-  residual_.setZero(n_dofs_);
-  for (int k = 0; k < n; ++k) {
-    if (ydof_[k] >= 0) residual_.segment<3>(ydof_[k]) = force_[k];
-    if (tdof_[k] >= 0) residual_.segment<3>(tdof_[k]) = moment_[k] / a;
-  }
-  Vec3 fe;
-  for (int q = 0; q < 3; ++q) {
-    fe[q] = vol * (stress_(q, q) - pressure_);  // Omega (sigma_aa - P), N m
-    residual_[edof_ + q] = fe[q] * inv_len[q];
-  }
-  if (with_stiffness && !pattern_ok) {
+  finish_loads(p, ev);
+  if (with_stiffness && !ev.pattern_ok) {
     std::vector<char> touching(list_.size());
     for (std::size_t c = 0; c < list_.size(); ++c) touching[c] = state_[c].touching;
     pattern_.build(first_, size_, n_dofs_, list_.first(), list_.second(), touching, stiffness_);
@@ -356,32 +194,246 @@ void NetworkModel::evaluate(const Packing& p, bool with_stiffness) {
     evaluate(p, true);  // the same configuration: the same contacts, now in the pattern
     return;
   }
-  if (with_stiffness) {
-    opening_h_.resize(list_.size());
-    for (std::size_t c = 0; c < list_.size(); ++c) opening_h_[c] = state_[c].touching ? state_[c].overlap : 0.0;
-    // d[(1 + e) o F_k]/de at e = 0, and d[Omega (sigma_aa - P) / (1 + e_a)]/de beyond the
-    // contact terms: -P Omega (every b) - Omega (sigma_aa - P) (b = a).
-    for (int k = 0; k < n; ++k) {
-      if (ydof_[k] < 0) continue;
-      for (int q = 0; q < 3; ++q) kval[kouter[edof_ + q] + ydof_[k] + q] -= force_[k][q] * inv_len[q];
-    }
-    for (int q = 0; q < 3; ++q)
-      for (int b = 0; b < 3; ++b)
-        kval[kouter[edof_ + b] + edof_ + q] +=
-            (pressure_ * vol + (q == b ? fe[q] : 0.0)) * inv_len[q] * inv_len[b];
-    if (pc_terms) {
-      // Same structure as K: assigned once per pattern, then only the values are copied.
-      if (preconditioner_pattern_stale_) preconditioner_stiffness_ = stiffness_;
-      preconditioner_pattern_stale_ = false;
-      double* pv = preconditioner_stiffness_.valuePtr();
-      const double sign = pc_kind_ == PreconditionerMatrix::SlipFree ? -1.0 : 1.0;
-      std::copy(kval, kval + stiffness_.nonZeros(), pv);
-      for (const auto& [pos, x] : slip_terms_) pv[pos] += sign * x;
-    }
-  }
+  if (with_stiffness) finish_stiffness(p, ev);
   EquilibriumCriteria crit;
   report_ = check_equilibrium(p, force_, moment_, stress_, pressure_, crit);
   report_.kinetic_energy = 0.0;
+}
+
+NetworkModel::Evaluation NetworkModel::begin_evaluation(const Packing& p, bool with_stiffness) {
+  std::fill(force_.begin(), force_.end(), Vec3::Zero());
+  std::fill(moment_.begin(), moment_.end(), Vec3::Zero());
+  touching_ = sliding_ = 0;
+  // Round-off floor: every overlap is known to ~ulp(h) (Packing::overlap, from double-double
+  // positions) and every force sum to a few ulp: dN ~ N (3/2 ulp(h)/h + 2 eps) (+ dT, below).
+  floor_sq_.assign(p.size(), 0.0);
+  Evaluation ev;
+  ev.with_stiffness = with_stiffness;
+  ev.pattern_ok = with_stiffness && pattern_valid_ && stiffness_.rows() == n_dofs_;
+  ev.pc_terms = ev.pattern_ok && pc_kind_ != PreconditionerMatrix::Stiffness && frictional_;
+  if (ev.pattern_ok) {
+    ev.kval = stiffness_.valuePtr();
+    ev.kouter = stiffness_.outerIndexPtr();
+    std::fill(ev.kval, ev.kval + stiffness_.nonZeros(), 0.0);
+    if (ev.pc_terms) slip_terms_.clear();
+  }
+  const Vec3 inv_len = p.cell.length.cwiseInverse();
+  for (int q = 0; q < 3; ++q) ev.scale[q] = ev.scale[3 + q] = 1.0;
+  for (int q = 6; q < 12; ++q) ev.scale[q] = 1.0 / diameter_;
+  for (int q = 0; q < 3; ++q) ev.scale[12 + q] = inv_len[q];
+  return ev;
+}
+
+bool NetworkModel::evaluate_pair(const Packing& p, std::size_t c, ContactJacobian* J, Vec3& r) {
+  const int i = list_.first()[c], j = list_.second()[c];
+  const double rs = p.radius[i] + p.radius[j];
+  // Cheap rejection of the pairs apart on the rounded positions (their error ~ulp(L)
+  // is far inside the 1e-9 margin); the double-double geometry only for the others.
+  r = p.cell.minimum_image(p.position[j] - p.position[i]);
+  if (r.squaredNorm() >= rs * rs * (1.0 + 1e-9)) {
+    state_[c].touching = false;
+    pair_start_[c] = -1;
+    return false;
+  }
+  const double h = precise_ ? p.overlap(i, j, r) : rs - r.norm();
+  const double d2 = r.squaredNorm();
+  if (h <= 0.0 || d2 == 0.0) {
+    state_[c].touching = false;
+    pair_start_[c] = -1;
+    return false;
+  }
+  // The pair's increment start, found once (hash lookup) and then kept by index.
+  IncrementStart& st =
+      pair_start_[c] >= 0 ? starts_[pair_start_[c]] : start_of(i, j, r, r / std::sqrt(d2));
+  pair_start_[c] = static_cast<int>(&st - starts_.data());
+  law_.eff_radius = effective_radius(p.radius[i], p.radius[j]);
+  const ContactState& cs = state_[c] = evaluate_contact(
+      law_, p.radius[i], p.radius[j], r, h, rotation_[i], rotation_[j], st, status_rule_, J);
+  if (!cs.touching) {
+    pair_start_[c] = -1;
+    return false;
+  }
+  ++touching_;
+  if (status_rule_ == StatusRule::ReturnMapping) {
+    st.status = cs.sliding ? SlipStatus::Slip : SlipStatus::Stick;
+    st.unloading = cs.unloading;
+  }
+  if (frictional_ && st.status == SlipStatus::Slip) ++sliding_;
+  return true;
+}
+
+void NetworkModel::add_pair_loads(const Packing& p, std::size_t c, const Vec3& r, Evaluation& ev) {
+  const int i = list_.first()[c], j = list_.second()[c];
+  const ContactState& cs = state_[c];
+  ev.hsum += cs.overlap;
+  const double h_ulp = std::nextafter(cs.overlap, INFINITY) - cs.overlap;
+  double dn = cs.normal_force * (1.5 * h_ulp / cs.overlap + 2.0 * DBL_EPSILON);
+  // mu > 0: the elastic tangential displacement is formed from r and r0 (both ~2R) and
+  // carries eps 2R: dT ~ K_T eps (R_i + R_j), the floor of friction (~1e-11 P a^2 at
+  // 10 kPa, where K_T 2R / N ~ a / h).
+  if (frictional_)
+    dn += law_.tangential_ratio * cs.k_normal * DBL_EPSILON * (p.radius[i] + p.radius[j]);
+  floor_sq_[i] += dn * dn;
+  floor_sq_[j] += dn * dn;
+  // Compensated (TwoSum) so that the minimisers' line searches see changes of W_el
+  // down to ulp(W_el), not the rounding of thousands of terms.
+  double sum, err;
+  fine::two_sum(ev.energy, 0.4 * cs.normal_force * cs.overlap, sum, err);
+  ev.energy = sum;
+  ev.energy_err += err;
+  force_[j] += cs.force;
+  force_[i] -= cs.force;
+  moment_[i] += cs.moment_i;
+  moment_[j] += cs.moment_j;
+  ev.s += stress_share(cs.force, r);
+}
+
+void NetworkModel::add_pair_stiffness(const Packing& p, std::size_t c, const Vec3& r,
+                                      ContactJacobian& J, Evaluation& ev) {
+  const int i = list_.first()[c], j = list_.second()[c];
+  if (!ev.pattern_ok || !pattern_.touching()[c]) {
+    ev.pattern_ok = false;  // the contact set changed: new pattern, second pass
+    return;
+  }
+  const ContactState& cs = state_[c];
+  const double jac_scale = opening_secant_scale(c);
+  if (jac_scale != 1.0) J *= jac_scale;
+  LocalMatrix D;
+  generalise(J, r, D);
+  for (int q = 0; q < 3; ++q) {  // + F_a dr_a / d(y_i, y_j, e_a)
+    D(12 + q, q) -= cs.force[q];
+    D(12 + q, 3 + q) += cs.force[q];
+    D(12 + q, 12 + q) += cs.force[q] * r[q];
+  }
+  write_local_block(c, D, ev, [&ev](int pos, double x) { ev.kval[pos] += x; });
+  if (ev.pc_terms && cs.sliding && cs.trial.squaredNorm() > 0.0) {
+    // w: d[F, M_i, M_j] of a unit tangential force along t^ (moments -a n x t^);
+    // SlipFree: the dropped mu dN t^ is J = -mu K_N w [n^T, 0, 0];
+    // Completed: a spring (mu/2)^2 K_N along t^ at the contact point, J = -k w w^T (the
+    // displacement of j's contact point relative to i's along t^ is w . [dr, dth_i, dth_j]).
+    const Vec3 that = cs.trial.normalized();
+    const Vec3 nxt = cs.normal.cross(that);
+    Eigen::Matrix<double, 9, 1> w;
+    w << that, -contact_arm(p.radius[i], cs.overlap) * nxt, -contact_arm(p.radius[j], cs.overlap) * nxt;
+    const double mk = law_.friction * cs.k_normal * jac_scale;
+    ContactJacobian Jslip;
+    if (pc_kind_ == PreconditionerMatrix::SlipFree) {
+      Jslip.setZero();
+      Jslip.leftCols<3>() = -mk * w * cs.normal.transpose();
+    } else {
+      Jslip = (-0.25 * law_.friction * mk) * w * w.transpose();
+    }
+    generalise(Jslip, r, D);
+    write_local_block(c, D, ev, [this](int pos, double x) { slip_terms_.emplace_back(pos, x); });
+  }
+}
+
+double NetworkModel::opening_secant_scale(std::size_t c) const {
+  // A contact that opens: Newton on N ~ h^(3/2) -> 0 with the tangent K_N = (3/2) N / h
+  // goes to h / 3 per iteration (a root of multiplicity 3/2: linear convergence, ratio
+  // 1/3 in h; A, n = 4000, 10 -> 31.6 MPa: 12 iterations, 9 with the secant, one contact
+  // holding the residual). The secant N / h = (2/3) K_N predicts h -> 0 in one step.
+  // Used where h fell below half its value at the last stiffness evaluation and below
+  // half its increment start (any h, for a contact that was open at the start: h0 = 0,
+  // closed during the increment): a quasi-Newton stiffness for that contact only (a
+  // contact that stays closed then converges linearly, the line search guarding the step).
+  const double h = state_[c].overlap;
+  const double h0 = starts_[pair_start_[c]].h0;
+  const double h_prev = c < opening_h_.size() ? opening_h_[c] : 0.0;
+  const bool below_start = h0 <= 0.0 || h < 0.5 * h0;
+  const bool opening = h_prev > 0.0 && h < 0.5 * h_prev && below_start;
+  return opening ? 2.0 / 3.0 : 1.0;
+}
+
+template <class Add>
+void NetworkModel::write_local_block(std::size_t c, const LocalMatrix& D, const Evaluation& ev,
+                                     Add&& add) const {
+  const int i = list_.first()[c], j = list_.second()[c];
+  int idx[15];  // the unknown of each local one (-1: fixed)
+  for (int q = 0; q < 3; ++q) {
+    idx[q] = ydof_[i] < 0 ? -1 : ydof_[i] + q;
+    idx[3 + q] = ydof_[j] < 0 ? -1 : ydof_[j] + q;
+    idx[6 + q] = tdof_[i] < 0 ? -1 : tdof_[i] + q;
+    idx[9 + q] = tdof_[j] < 0 ? -1 : tdof_[j] + q;
+    idx[12 + q] = edof_ + q;
+  }
+  const int nloc = frictional_ ? 15 : 9;  // mu = 0: [y_i, y_j, e] only
+  auto local = [&](int q) { return frictional_ || q < 6 ? q : q + 6; };
+  // Owner of a local unknown: 0 grain i, 1 grain j (i when i == j: a self-image), 2 cell.
+  const int gj = i == j ? 0 : 1;
+  const int owner[15] = {0, 0, 0, gj, gj, gj, 0, 0, 0, gj, gj, gj, 2, 2, 2};
+  const int grain[2] = {i, j};
+  const auto& off = pattern_.pair_offsets(c);
+  // add(pos, x) for each entry x of -S^-1 D S^-1 (K~ = -df~/dq~), pos its place in K~.
+  for (int lc = 0; lc < nloc; ++lc) {
+    const int col = local(lc);
+    if (idx[col] < 0) continue;
+    const int base = ev.kouter[idx[col]], gc = owner[col];
+    const int cell_rows = gc == 2 ? 0 : base + pattern_.cell_row_offset(grain[gc]) - edof_;
+    for (int lr = 0; lr < nloc; ++lr) {
+      const int row = local(lr);
+      if (idx[row] < 0) continue;
+      const double v = D(row, col);
+      if (v == 0.0) continue;
+      const int gr = owner[row];
+      int pos;
+      if (gc == 2)
+        pos = base + idx[row];  // dense cell column
+      else if (gr == 2)
+        pos = cell_rows + idx[row];
+      else
+        pos = base + off[2 * gc + gr] + idx[row] - first_[grain[gr]];
+      add(pos, -v * ev.scale[row] * ev.scale[col]);
+    }
+  }
+}
+
+void NetworkModel::finish_loads(const Packing& p, const Evaluation& ev) {
+  const int n = p.size();
+  const double vol = p.cell.volume();
+  stress_ = 0.5 * (ev.s + ev.s.transpose()) / vol;
+  mean_overlap_ = touching_ ? ev.hsum / touching_ : 0.0;
+  elastic_energy_ = ev.energy + ev.energy_err;
+  round_off_floor_ = n ? std::sqrt(*std::max_element(floor_sq_.begin(), floor_sq_.end())) /
+                             (pressure_ * diameter_ * diameter_)
+                       : 0.0;
+  residual_.setZero(n_dofs_);
+  for (int k = 0; k < n; ++k) {
+    if (ydof_[k] >= 0) residual_.segment<3>(ydof_[k]) = force_[k];
+    if (tdof_[k] >= 0) residual_.segment<3>(tdof_[k]) = moment_[k] / diameter_;
+  }
+  for (int q = 0; q < 3; ++q)  // Omega (sigma_aa - P) / L_a, N
+    residual_[edof_ + q] = vol * (stress_(q, q) - pressure_) * ev.scale[12 + q];
+}
+
+void NetworkModel::finish_stiffness(const Packing& p, const Evaluation& ev) {
+  opening_h_.resize(list_.size());
+  for (std::size_t c = 0; c < list_.size(); ++c) opening_h_[c] = state_[c].touching ? state_[c].overlap : 0.0;
+  // d[(1 + e) o F_k]/de at e = 0, and d[Omega (sigma_aa - P) / (1 + e_a)]/de beyond the
+  // contact terms: -P Omega (every b) - Omega (sigma_aa - P) (b = a).
+  const double vol = p.cell.volume();
+  const double* inv_len = ev.scale + 12;
+  double* kval = ev.kval;
+  const int* kouter = ev.kouter;
+  for (int k = 0; k < p.size(); ++k) {
+    if (ydof_[k] < 0) continue;
+    for (int q = 0; q < 3; ++q) kval[kouter[edof_ + q] + ydof_[k] + q] -= force_[k][q] * inv_len[q];
+  }
+  for (int q = 0; q < 3; ++q) {
+    const double fe = vol * (stress_(q, q) - pressure_);  // Omega (sigma_aa - P), N m
+    for (int b = 0; b < 3; ++b)
+      kval[kouter[edof_ + b] + edof_ + q] +=
+          (pressure_ * vol + (q == b ? fe : 0.0)) * inv_len[q] * inv_len[b];
+  }
+  if (ev.pc_terms) {
+    // Same structure as K: assigned once per pattern, then only the values are copied.
+    if (preconditioner_pattern_stale_) preconditioner_stiffness_ = stiffness_;
+    preconditioner_pattern_stale_ = false;
+    double* pv = preconditioner_stiffness_.valuePtr();
+    const double sign = pc_kind_ == PreconditionerMatrix::SlipFree ? -1.0 : 1.0;
+    std::copy(kval, kval + stiffness_.nonZeros(), pv);
+    for (const auto& [pos, x] : slip_terms_) pv[pos] += sign * x;
+  }
 }
 
 ContactForces NetworkModel::contact_forces() const {
@@ -484,7 +536,7 @@ bool NetworkModel::free_grain(Packing& p, int k, double margin) {
 }
 
 int NetworkModel::update_statuses() {
-  if (!frictional_ || law_.return_mapping) return 0;
+  if (!frictional_ || status_rule_ == StatusRule::ReturnMapping) return 0;
   constexpr double eta = 1e-9;  // dead band: a contact exactly on the cone keeps its status
   int changed = 0;
   for (std::size_t c = 0; c < list_.size(); ++c) {

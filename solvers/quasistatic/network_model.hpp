@@ -48,9 +48,9 @@ class NetworkModel {
   NetworkModel(const Packing& packing, double pressure, double skin);
 
   void set_pressure(double pressure) { pressure_ = pressure; }
-  // Return mapping at every evaluation (ContactLaw::return_mapping) instead of fixed
+  // Return mapping at every evaluation (StatusRule::ReturnMapping) instead of fixed
   // statuses; the statuses found are stored, so update_statuses() then reports 0.
-  void set_return_mapping(bool on) { law_.return_mapping = on; }
+  void set_return_mapping(bool on) { status_rule_ = on ? StatusRule::ReturnMapping : StatusRule::Fixed; }
   double pressure() const { return pressure_; }
   // Contact geometry from the double-double positions (Packing::overlap; default) or from
   // the rounded ones (h to ~ulp(2R), a third cheaper): the minimisers, which stop far
@@ -154,13 +154,32 @@ class NetworkModel {
   void rebuild_if_needed(const Packing& packing);
   IncrementStart& start_of(int i, int j, const Vec3& r, const Vec3& n);
 
+  // The steps of evaluate(): sums and assembly target, then per candidate pair c its
+  // contact (false: not touching; r its branch vector), its loads and its stiffness block,
+  // then residual and the cell's stiffness terms.
+  struct Evaluation;
+  using LocalMatrix = Eigen::Matrix<double, 15, 15>;  // d(generalised forces)/d(local unknowns)
+  Evaluation begin_evaluation(const Packing& packing, bool with_stiffness);
+  bool evaluate_pair(const Packing& packing, std::size_t c, ContactJacobian* jac, Vec3& r);
+  void add_pair_loads(const Packing& packing, std::size_t c, const Vec3& r, Evaluation& ev);
+  void add_pair_stiffness(const Packing& packing, std::size_t c, const Vec3& r,
+                          ContactJacobian& jac, Evaluation& ev);
+  // 2/3 (the secant N/h) for a contact that opens, else 1.
+  double opening_secant_scale(std::size_t c) const;
+  template <class Add>
+  void write_local_block(std::size_t c, const LocalMatrix& D, const Evaluation& ev,
+                         Add&& add) const;
+  void finish_loads(const Packing& packing, const Evaluation& ev);
+  void finish_stiffness(const Packing& packing, const Evaluation& ev);
+
   double pressure_;
   double skin_;           // m
   double diameter_;       // mean diameter a, m
   double max_radius_;
   bool frictional_;
   bool precise_ = true;
-  ContactLaw law_;
+  PairParams law_;  // the material's constants; eff_radius set per contact
+  StatusRule status_rule_ = StatusRule::Fixed;
 
   NeighborList list_;
   std::vector<Vec3> build_position_;
