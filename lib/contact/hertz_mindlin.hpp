@@ -136,7 +136,9 @@ inline void small_angle_cos_sin(double phi, double& c, double& s) {
 // formed from the stored T, in parallel with the rotation): with the rescaling
 // r |T|/|r|, two square roots and a division in series, and the library's sincos, this
 // function was 30 % of a frictional DEM step (perf, 2026-12-18). A T far from the new
-// plane (|eps| > 1e-6, e.g. a history read from a file) is rescaled exactly.
+// plane (|eps| > 1e-6, e.g. a history read from a file) is rescaled exactly. The twist and
+// the projection are the formulas of twist_tangential and tangential_part written in place:
+// through the two calls GCC 12 scheduled this function 1.25x slower (perf, n = 4000).
 inline Vec3 rotate_tangential(const Vec3& t, const Vec3& n_old, const Vec3& n_new,
                               double twist_angle) {
   const double tt = t.squaredNorm();
@@ -150,9 +152,9 @@ inline Vec3 rotate_tangential(const Vec3& t, const Vec3& n_old, const Vec3& n_ne
   if (twist_angle != 0.0) {
     double ct, st;
     small_angle_cos_sin(twist_angle, ct, st);
-    r = twist_tangential(r, n_new, ct, st);  // r is (nearly) orthogonal to n_new
+    r = r * ct + n_new.cross(r) * st;  // twist_tangential, r (nearly) orthogonal to n_new
   }
-  r = tangential_part(r, n_new);
+  r -= n_new * n_new.dot(r);  // tangential_part, in place
   const double rr = r.squaredNorm();
   const double eps = rr * inv_tt - 1.0;
   if (std::abs(eps) <= 1e-6) return r * (1.0 - eps * (0.5 - 0.375 * eps));

@@ -135,10 +135,13 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   const int threads = std::min<int>(opt_.threads, std::max<std::size_t>(1, np / 256));
   LoadSums sums;
   if (threads <= 1) {
-    sums = LoadSums{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
+    // Summed in a local whose address does not escape (its fields stay in registers
+    // across the stores of the loop), copied out after it.
+    LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
     PairLoad l;
     for (std::size_t k = 0; k < np; ++k)
-      if (pair_load(p, f, k, l)) add_load(sums, f, k, l);
+      if (pair_load(p, f, k, l)) add_load(t, f, k, l);
+    sums = t;
   } else {
     sums = sum_loads_threaded(p, f, threads);
   }
