@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/errors.hpp"
 
@@ -40,8 +41,15 @@ EquilibriumReport check_equilibrium(const Packing& p, const std::vector<Vec3>& f
   for (int d = 0; d < 3; ++d)
     r.stress_error = std::max(r.stress_error, std::abs(stress(d, d) - pressure) / pressure);
   r.kinetic_energy = kinetic_energy(p) / p.size() / m_unit;
-  r.equilibrium = r.max_force_residual < c.tol_force && r.max_moment_residual < c.tol_force &&
-                  r.stress_error < c.tol_force && r.kinetic_energy < c.tol_energy;
+  // A non-finite load, stress or pressure is never an equilibrium: NaN is carried into
+  // the residual (std::max drops it) and the comparisons below then fail.
+  bool finite = std::isfinite(pressure) && pressure > 0.0 && stress.allFinite();
+  for (int k = 0; k < p.size() && finite; ++k)
+    finite = force[k].allFinite() && moment[k].allFinite();
+  if (!finite) r.max_force_residual = std::numeric_limits<double>::quiet_NaN();
+  r.equilibrium = finite && r.max_force_residual < c.tol_force &&
+                  r.max_moment_residual < c.tol_force && r.stress_error < c.tol_force &&
+                  r.kinetic_energy < c.tol_energy;
   return r;
 }
 

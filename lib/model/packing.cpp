@@ -65,11 +65,27 @@ void Packing::require_equal_sizes(const std::string& context) const {
                    std::to_string(n) + " radii)");
 }
 
+namespace {
+std::string grain_text(std::size_t k) { return "grain " + std::to_string(k); }
+}  // namespace
+
+// The cell and the recorded pressure: finite lengths, strain rates and pressure (a
+// non-finite one would make every criterion at P pass or fail by accident).
+void Packing::validate_cell() const {
+  for (int a = 0; a < 3; ++a) {
+    const std::string axis = std::to_string(a + 1);
+    require_range("cell length L" + axis, cell.length[a], 0.0, INFINITY, false);
+    require_range("cell strain rate " + axis, cell.strain_rate[a], -INFINITY, INFINITY, false);
+  }
+  require_range("pressure", pressure, 0.0, INFINITY, true);
+}
+
 void Packing::validate() const {
   material.validate();
   const std::size_t n = radius.size();
   if (n == 0) throw InputError("packing has no grains");
   require_equal_sizes();
+  validate_cell();
   // The sub-ulp parts must be sub-ulp: a few ulp(L) at most (Newton writes |.| <= ulp/2;
   // a fold can leave up to ulp(L)). Anything larger is a corrupt or hand-made file whose
   // rounded and precise geometries would disagree.
@@ -77,7 +93,7 @@ void Packing::validate() const {
   for (int a = 0; a < 3; ++a)
     if (!(std::fabs(cell.length_fine[a]) <= 4.0 * ulp_of(cell.length[a])))
       throw InputError("fine cell length " + std::to_string(a + 1) + " = " +
-                       std::to_string(cell.length_fine[a]) +
+                       format_number(cell.length_fine[a]) +
                        " m is not below a few ulp of the length (at most 4 ulp(L))");
   if (!position_fine.empty() && position_fine.size() != n)
     throw InputError("packing has " + std::to_string(position_fine.size()) +
@@ -85,25 +101,31 @@ void Packing::validate() const {
   double rmax = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!(radius[k] > 0.0) || !std::isfinite(radius[k]))
-      throw InputError("grain " + std::to_string(k) + ": radius " +
-                       std::to_string(radius[k]) + " must be positive");
+      throw InputError(grain_text(k) + ": radius " + format_number(radius[k]) +
+                       " must be positive and finite");
     if (!position_fine.empty())
       for (int a = 0; a < 3; ++a)
         if (!(std::fabs(position_fine[k][a]) <= 4.0 * ulp_of(cell.length[a])))
-          throw InputError("grain " + std::to_string(k) + ": fine position " +
-                           std::to_string(position_fine[k][a]) +
+          throw InputError(grain_text(k) + ": fine position " + format_number(position_fine[k][a]) +
                            " m is not below a few ulp of the cell length (at most 4 ulp(L))");
     if (!position[k].allFinite() || !velocity[k].allFinite() ||
         !angular_velocity[k].allFinite())
-      throw InputError("grain " + std::to_string(k) + ": non-finite position or velocity");
+      throw InputError(grain_text(k) + ": non-finite position or velocity");
+    // Folding x into [0, L) loses every digit of x when |x| >> L: a grain that far out is
+    // a corrupt file, not a position (kMaxCellsAway cell lengths).
+    if ((position[k].cwiseAbs().array() > kMaxCellsAway * cell.length.array()).any())
+      throw InputError(grain_text(k) + ": position (" + format_number(position[k][0]) + ", " +
+                       format_number(position[k][1]) + ", " + format_number(position[k][2]) +
+                       ") m is more than " + format_number(kMaxCellsAway) +
+                       " cell lengths from the cell");
     rmax = std::max(rmax, radius[k]);
   }
   for (int a = 0; a < 3; ++a)
     if (!(cell.length[a] > 4.0 * rmax))
       throw InputError("cell length L" + std::to_string(a + 1) + " = " +
-                       std::to_string(cell.length[a]) +
+                       format_number(cell.length[a]) +
                        " m must exceed two largest diameters (" +
-                       std::to_string(4.0 * rmax) + " m) for minimum-image contacts");
+                       format_number(4.0 * rmax) + " m) for minimum-image contacts");
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     const int a = contacts.i[c], b = contacts.j[c];
     if (a < 0 || b < 0 || a >= static_cast<int>(n) || b >= static_cast<int>(n) || a >= b)

@@ -57,8 +57,13 @@ struct Packing {
   // (the writers' check; validate() makes it too).
   void require_equal_sizes(const std::string& context = "") const;
   // Throws InputError on sizes that disagree, non-positive radii, a cell shorter than
-  // two largest diameters, or contact rows out of range.
+  // two largest diameters, a non-finite (or negative) pressure, cell length or strain rate,
+  // non-finite material constants, positions farther than kMaxCellsAway cell lengths
+  // from the cell, or contact rows out of range.
   void validate() const;
+  // The cell and pressure part of validate().
+  void validate_cell() const;
+  static constexpr double kMaxCellsAway = 1e6;
 };
 
 }  // namespace granpack

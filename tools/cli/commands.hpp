@@ -3,6 +3,9 @@
 // the function that runs it; errors are exceptions, caught once in main().
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace granpack::cli {
 
@@ -11,6 +14,16 @@ namespace granpack::cli {
 constexpr int kExitOk = 0, kExitError = 1, kExitNotConverged = 3, kExitInterrupted = 130;
 
 using Command = std::function<int()>;
+
+// A run that ended without a result to write (a numerical failure: the output keeps its
+// last good state). main() prints "granpack: error: MESSAGE", with --json also
+// {"error": MESSAGE, "termination": TERMINATION}, and exits 1.
+class RunFailure : public std::runtime_error {
+ public:
+  RunFailure(std::string termination_name, const std::string& message)
+      : std::runtime_error(message), termination(std::move(termination_name)) {}
+  const std::string termination;
+};
 Command add_relax(CLI::App& app);
 Command add_analyze(CLI::App& app);
 Command add_prepare(CLI::App& app);
