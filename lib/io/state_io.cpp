@@ -1,6 +1,7 @@
 #include "io/state_io.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,28 +23,58 @@ namespace {
 
 std::string errno_text(int err) { return std::strerror(err); }
 
+// Writes all of `text` to `fd`; 0 or the errno of the failure.
+int write_all(int fd, const std::string& text) {
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t done = ::write(fd, data, left);
+    if (done < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    data += done;
+    left -= static_cast<std::size_t>(done);
+  }
+  return 0;
+}
+
 // Writes all of `text` to a new file at `tmp` and syncs it; returns 0 or the errno of the
 // first failure (the file may then exist and must be removed by the caller).
 int write_synced(const std::string& tmp, const std::string& text, bool* created) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) return errno;
   *created = true;
-  const char* data = text.data();
-  std::size_t left = text.size();
-  int err = 0;
-  while (left > 0) {
-    const ssize_t done = ::write(fd, data, left);
-    if (done < 0) {
-      if (errno == EINTR) continue;
-      err = errno;
-      break;
-    }
-    data += done;
-    left -= static_cast<std::size_t>(done);
-  }
+  int err = write_all(fd, text);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   return err;
+}
+
+// The streams written in place (never renamed over: they are not files).
+bool is_standard_stream(const std::string& path) {
+  return path == "/dev/null" || path == "/dev/stdout" || path == "/dev/stderr";
+}
+
+// Writes `text` to a standard stream: the process's own stdout or stderr, or /dev/null
+// opened without creating; 0 or the errno.
+int write_in_place(const std::string& path, const std::string& text) {
+  if (path == "/dev/stdout") return write_all(STDOUT_FILENO, text);
+  if (path == "/dev/stderr") return write_all(STDERR_FILENO, text);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return errno;
+  const int err = write_all(fd, text);
+  if (::close(fd) != 0 && err == 0) return errno;
+  return err;
+}
+
+std::string node_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  return "a special file";
 }
 
 }  // namespace
@@ -74,6 +105,7 @@ Packing read_state(const std::string& path) {
 void write_state(const Packing& packing, const std::string& path) {
   std::ostringstream text;
   try {
+    packing.validate();  // a state granpack could not read back is never written
     switch (state_format_for_path(path)) {
       case StateFormat::kExtendedXyz: write_xyz_state(packing, text); break;
       case StateFormat::kLammpsData: write_lammps_data(packing, text); break;
@@ -89,6 +121,17 @@ void write_state(const Packing& packing, const std::string& path) {
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
+  if (is_standard_stream(path)) {
+    const int err = write_in_place(path, text);
+    if (err != 0) throw InputError("cannot write " + path + ": " + errno_text(err));
+    return;
+  }
+  // A FIFO, a socket, a device or a directory at PATH would be replaced by the rename.
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw InputError("cannot write " + path + ": " + node_kind(st.st_mode) +
+                     ", not a regular file (granpack writes files by replacing them whole; "
+                     "only /dev/null, /dev/stdout and /dev/stderr are written in place)");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   bool created = false;
   int err = write_synced(tmp, text, &created);

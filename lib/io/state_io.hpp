@@ -22,7 +22,9 @@ StateFormat state_format_for_path(const std::string& path);
 // the packing fails Packing::validate().
 Packing read_state(const std::string& path);
 
-// Writes a packing atomically: the text goes to PATH.tmp.<pid> in the same directory,
+// Writes a packing atomically, after Packing::validate() (a state that fails it, e.g.
+// non-finite after a numerical failure, throws InputError "cannot write PATH: ..." and
+// PATH keeps what it held): the text goes to PATH.tmp.<pid> in the same directory,
 // is flushed and synced, and is renamed over PATH only when every write succeeded. On
 // failure the temporary is removed, any previous PATH is left untouched, and InputError
 // "cannot write PATH: reason" is thrown.
@@ -30,6 +32,9 @@ void write_state(const Packing& packing, const std::string& path);
 
 // Writes `text` to `path` the same way (temporary in the same directory, synced, renamed):
 // a reader sees the old file or the whole new one, also after a crash or a power cut.
+// /dev/null, /dev/stdout and /dev/stderr are written in place; any other PATH that exists
+// and is not a regular file (FIFO, socket, device, directory) is refused with InputError
+// naming what it is: the rename would replace the node.
 void write_text_atomic(const std::string& path, const std::string& text);
 
 }  // namespace granpack

@@ -1,5 +1,7 @@
 #include "dem/dem_solver.hpp"
 
+#include "common/runaway_guard.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -244,6 +246,7 @@ DemSummary DemSolver::run(Packing& p) {
   const double P = opt_.pressure;
   const bool frictional = p.material.friction > 0.0;
   const bool stress_control = opt_.cell_control == CellControl::Stress;
+  if (stress_control) require_enough_grains(p);
   if (!stress_control) p.cell.strain_rate.setZero();
   if (!frictional)
     for (auto& w : p.angular_velocity) w.setZero();  // mu = 0: rotations play no part
@@ -379,9 +382,9 @@ DemSummary DemSolver::run(Packing& p) {
       track_stress();
       if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
         sum.quenched += quench_free_grains(p);
-      if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
+      if (std::string runaway = runaway_check(p, sum.residual, k_normal_max_, step); !runaway.empty()) {
         sum.termination = Termination::NumericalFailure;
-        sum.message = "non-finite forces or cell at step " + std::to_string(step);
+        sum.message = "numerical failure at " + runaway;
         break;
       }
       const auto now = clock::now();

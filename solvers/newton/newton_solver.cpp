@@ -1,5 +1,7 @@
 #include "newton/newton_solver.hpp"
 
+#include "common/runaway_guard.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -202,8 +204,8 @@ NewtonSummary NewtonSolver::run(Packing& p) {
         ++sum.residual_evaluations;
       }
       const EquilibriumReport rep = model.report();
-      if (!std::isfinite(rep.max_force_residual) || !std::isfinite(rep.stress_error)) {
-        finish(Termination::NumericalFailure, "non-finite residual");
+      if (const std::string runaway = runaway_check(p, rep, 0.0, sum.iterations); !runaway.empty()) {
+        finish(Termination::NumericalFailure, "numerical failure at Newton " + runaway);
         failed = true;
         break;
       }
