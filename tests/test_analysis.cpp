@@ -335,7 +335,10 @@ TEST_CASE("analysis: JSON report has exactly the listed keys") {
                                           "max_moment_residual",
                                           "stress_error",
                                           "kinetic_energy",
-                                          "equilibrium"};
+                                          "equilibrium",
+                                          "p_max",
+                                          "tau_max",
+                                          "max_overlap"};
   std::set<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
   CHECK(keys == expected);

@@ -23,7 +23,7 @@ void validate_input(const Packing& packing, double pressure_for_criteria,
   packing.validate();
   if (!std::isfinite(pressure_for_criteria))
     throw InputError("analyze_state: pressure_for_criteria = " +
-                     std::to_string(pressure_for_criteria) + ": must be finite");
+                     format_number(pressure_for_criteria) + ": must be finite");
 }
 
 StateReport analyze_valid(const Packing& packing, const ContactForces& forces,
@@ -52,6 +52,7 @@ StateReport analyze_valid(const Packing& packing, const ContactForces& forces,
   r.z_star = backbone.backbone_coordination();
   r.x0 = backbone.rattler_fraction();
   r.forces = force_statistics(forces, backbone);
+  r.contact_stress = contact_stress_peak(packing, forces);  // eqs. (8)-(9)
 
   double p_ref = pressure_for_criteria;
   if (!(p_ref > 0.0)) p_ref = packing.pressure;
@@ -61,6 +62,8 @@ StateReport analyze_valid(const Packing& packing, const ContactForces& forces,
   if (solver_residuals) {
     r.equilibrium = *solver_residuals;
     r.residuals_from_solver = true;
+    // A stress that is not finite is never an equilibrium, whoever computed the residuals.
+    if (!r.stress.allFinite()) r.equilibrium.equilibrium = false;
   } else if (p_ref > 0.0) {
     std::vector<Vec3> force, moment;
     accumulate_grain_loads(packing, forces, force, moment);
@@ -122,6 +125,9 @@ nlohmann::json to_json(const StateReport& r) {
   j["stress_error"] = number_or_null(r.equilibrium.stress_error);
   j["kinetic_energy"] = number_or_null(r.equilibrium.kinetic_energy);
   j["equilibrium"] = r.equilibrium.equilibrium;
+  j["p_max"] = number_or_null(r.contact_stress.p_max);
+  j["tau_max"] = number_or_null(r.contact_stress.tau_max);
+  j["max_overlap"] = number_or_null(r.contact_stress.overlap_ratio);
   return j;
 }
 
@@ -143,6 +149,12 @@ std::string format_report(const StateReport& r) {
   add(std::snprintf(line, sizeof line,
                     "forces            <N> = %.6g N, Z(2) = %.4f, M1 = %.4f, M2 = %.4f\n",
                     r.forces.mean_normal, r.forces.Z2, r.forces.M1, r.forces.M2));
+  add(std::snprintf(line, sizeof line,
+                    "contact stress    p_max = %.4g Pa, tau_max = %.4g Pa (largest, eqs. 8-9); "
+                    "largest overlap h/a = %.3g\n",
+                    r.contact_stress.p_max, r.contact_stress.tau_max, r.contact_stress.overlap_ratio));
+  const std::string overlap = overlap_warning(r.contact_stress);
+  if (!overlap.empty()) out += "WARNING           " + overlap + "\n";
   const EquilibriumReport& e = r.equilibrium;
   add(std::snprintf(line, sizeof line, "equilibrium       %s  (criteria at P = %.6g Pa%s)\n",
                     e.equilibrium ? "yes" : "NO", r.reference_pressure,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "analysis/backbone.hpp"
+#include "analysis/contact_stress.hpp"
 #include "analysis/equilibrium.hpp"
 #include "analysis/force_statistics.hpp"
 #include "contact/static_forces.hpp"
@@ -36,6 +37,7 @@ struct StateReport {
   int rattlers = 0;
   int min_contacts = 0;                // k_min used by the rattler rule
   ForceStatistics forces;              // <N>, Z(2) eq. (11), M1, M2 over the backbone
+  ContactStressPeak contact_stress;    // largest Hertz p_max and tau_max, eqs. (8)-(9)
   double reference_pressure = 0;       // P of the equilibrium criteria, Pa (NaN if none)
   EquilibriumReport equilibrium;       // residuals in P a^2, P a^3, relative stress, P a^3
   bool residuals_from_solver = false;  // equilibrium was handed in, not recomputed here
@@ -59,7 +61,8 @@ StateReport analyze_state(const Packing& packing, const ContactForces& forces,
 
 // Keys, exactly: n, pressure, stress ([s11, s22, s33]), kappa, phi, z, z_star, x0,
 // contacts, Z2, M1, M2, max_force_residual, max_moment_residual, stress_error,
-// kinetic_energy, equilibrium. Units as in StateReport.
+// kinetic_energy, equilibrium, p_max, tau_max (Pa), max_overlap (h / (R_i + R_j)). Units
+// as in StateReport.
 nlohmann::json to_json(const StateReport& report);
 
 // A readable multi-line summary for the terminal (ends with a newline).

@@ -13,6 +13,7 @@ void Material::validate() const {
   require_range("material.friction", friction, 0.0, INFINITY, true);
   require_range("material.density", density, 0.0, INFINITY, false);
   require_range("material.damping", damping, 0.0, INFINITY, true);
+  require_range("material.max_shear_stress", max_shear_stress, 0.0, INFINITY, false);
 }
 
 double reduced_stiffness(const Material& material, double pressure) {

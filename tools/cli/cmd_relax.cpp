@@ -21,6 +21,7 @@ struct RelaxArgs {
   std::string input, output;
   double pressure = 0.0;
   double mu = -1.0;  // < 0: keep the state's
+  double elastic_limit = 0.0;  // > 0: Material::max_shear_stress for the warning
   double dilate = 0.0, agitate = 0.0;  // applied to the input first (0: not)
   std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false;
@@ -45,6 +46,10 @@ Command add_relax(CLI::App& app) {
       ->required()->check(CLI::PositiveNumber);
   sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--elastic-limit", args->elastic_limit,
+                  "The grains' elastic limit, the largest shear stress tau_max (paper eq. 9) "
+                  "they carry, Pa (default: glass, 1e9); past it relax warns")
+      ->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
   add_solver_option(sub, args->solver,
                   "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
@@ -84,6 +89,7 @@ Command add_relax(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     Packing p = read_state(args->input);
     if (args->mu >= 0.0) p.material.friction = args->mu;
+    if (args->elastic_limit > 0.0) p.material.max_shear_stress = args->elastic_limit;
     if (args->agitate > 0.0 && args->dilate <= 0.0)
       throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
     if (args->dilate > 0.0) dilate_and_agitate(p, args->dilate, args->agitate, args->pressure, args->seed);
@@ -105,8 +111,13 @@ Command add_relax(CLI::App& app) {
     if (args->newton_log)
       o.newton.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const RelaxSummary s = relax(p, o);
+    if (s.termination == Termination::NumericalFailure)  // OUT keeps its last good state
+      throw RunFailure(to_string(s.termination), "relax: " + s.message + "; " + args->output +
+                                                     " not written (it keeps what it held)");
     write_state(p, args->output);
     const StateReport r = analyze_state(p, o.dem.pressure, {}, &s.residual);
+    const std::string overload = elastic_limit_warning(p, r.contact_stress);
+    if (!overload.empty()) std::fprintf(stderr, "granpack: warning: %s\n", overload.c_str());
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
       nlohmann::json j = to_json(r);
