@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "io/directory_lock.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -66,6 +67,7 @@ nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
 int run_sample(const EnsembleArgs& a, int k) {
   const fs::path dir = fs::path(a.out) / sample_dir_name(k);
   fs::create_directories(dir);
+  const DirectoryLock lock(DirectoryLock::file_in(dir.string()), "ensemble " + sample_dir_name(k));
   const std::uint64_t seed = a.prep.gas.seed + static_cast<std::uint64_t>(k);
   const nlohmann::json params = prepare_parameters(a, seed);
   const PreparationFiles files{dir / "initial.gps", dir / "initial-unfinished.gps",
@@ -313,6 +315,7 @@ Command add_ensemble(CLI::App& app) {
     solver_kind_from_string(a.solver);  // fail early on a bad name
     fs::create_directories(a.out);
     if (a.sample >= 0) return run_sample(a, a.sample);
+    const DirectoryLock lock(DirectoryLock::file_in(a.out), "ensemble");  // the workers lock their samples
     const int rc = run_workers(a);
     print_aggregate(a.out);
     return rc;

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "io/directory_lock.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "preparation_record.hpp"
@@ -120,6 +121,7 @@ Command add_prepare(CLI::App& app) {
     prep.protocol = protocol_from_string(args->protocol);
     prep.inertia_max = prep.dem.inertia_max;
     const PreparationFiles files{args->output, args->output, args->output + ".resume.json"};
+    const DirectoryLock lock(args->output + ".lock", "prepare", true);  // held to the end
     const nlohmann::json params = parameters(*args, prep);
     const std::string label = "prepare " + args->protocol;
     const RecordCheck rc = check_record(files, params, prep, false, label, args->quiet);
