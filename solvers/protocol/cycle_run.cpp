@@ -9,7 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/contact_stress.hpp"
 #include "analysis/cycle_irreversibility.hpp"
+#include "contact/static_forces.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -223,6 +225,45 @@ std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_pa
   return rows;
 }
 
+std::vector<double> resume_summary(const std::string& summary_path, const nlohmann::json& params,
+                                   const CycleOptions& o) {
+  const std::string dir = fs::path(summary_path).parent_path().string();
+  const nlohmann::json old = read_json_file(summary_path);
+  const nlohmann::json was =
+      old.is_object() && old.contains("parameters") ? old["parameters"] : nlohmann::json();
+  std::string diff;
+  // Parameters added since a directory was started take their default there.
+  nlohmann::json added = quasistatic_parameters({}, {}, {});
+  added["carry_switch_tol"] = true;
+  added["imax_down_contraction"] = 0.0;  // before 2026-12-21: inertia_down both ways
+  // (such a directory resumes with --imax-down-contraction 0, and the message says so)
+  // Before it was a parameter, Newton bounded rotations as translations (1x): a
+  // frictional auto or newton directory from then resumes only with
+  // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for
+  // mu = 0 there are no rotation unknowns).
+  if (o.solver != SolverKind::Dem && o.friction > 0.0) added["newton_rotation_bound"] = 1.0;
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    const bool recorded = was.is_object() && was.contains(it.key());
+    const bool same = recorded ? was[it.key()] == it.value()
+                               : added.contains(it.key()) && added[it.key()] == it.value();
+    if (!same)
+      diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
+              (recorded                   ? excerpt(was[it.key()].dump(), 80)
+               : added.contains(it.key()) ? "not recorded (" + added[it.key()].dump() + " then)"
+                                          : std::string("(none)")) +
+              " in " + dir + ", " + it.value().dump() + " now";
+  }
+  if (!diff.empty())
+    throw InputError(dir + " holds a cycle run with other parameters (" + diff +
+                     "): run with the same input and options to resume, or use another "
+                     "--out");
+  std::vector<double> carried;
+  if (old.is_object() && old.contains("switch_tol") && old["switch_tol"].is_array())
+    for (const auto& v : old["switch_tol"])
+      if (v.is_number()) carried.push_back(v.get<double>());
+  return carried;
+}
+
 CycleRunResult run_cycle(const CycleRunOptions& ro) {
   const CycleOptions& o = ro.cycle;
   o.validate();
@@ -248,49 +289,15 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   if (fs::exists(csv) && !fs::exists(summary_path))
     throw InputError(dir.string() + " has a cycle.csv but no summary.json: its parameters "
                      "cannot be checked; use another --out");
-  if (fs::exists(summary_path)) {
-    const nlohmann::json old = read_json_file(summary_path.string());
-    const nlohmann::json& was = old.contains("parameters") ? old["parameters"] : nlohmann::json();
-    std::string diff;
-    // Parameters added since a directory was started take their default there.
-    nlohmann::json added = quasistatic_parameters({}, {}, {});
-    added["carry_switch_tol"] = true;
-    added["imax_down_contraction"] = 0.0;  // before 2026-12-21: inertia_down both ways
-    // (such a directory resumes with --imax-down-contraction 0, and the message says so)
-    // Before it was a parameter, Newton bounded rotations as translations (1x): a
-    // frictional auto or newton directory from then resumes only with
-    // --newton-rotation-bound 1 (DEM directories record the defaults, as above; for
-    // mu = 0 there are no rotation unknowns).
-    if (o.solver != SolverKind::Dem && o.friction > 0.0) added["newton_rotation_bound"] = 1.0;
-    for (auto it = params.begin(); it != params.end(); ++it) {
-      const bool same = was.contains(it.key()) ? was[it.key()] == it.value()
-                                               : added.contains(it.key()) && added[it.key()] == it.value();
-      if (!same)
-        diff += (diff.empty() ? "" : "; ") + it.key() + " = " +
-                (was.contains(it.key())     ? was[it.key()].dump()
-                 : added.contains(it.key()) ? "not recorded (" + added[it.key()].dump() + " then)"
-                                            : std::string("(none)")) +
-                " in " + dir.string() + ", " + it.value().dump() + " now";
-    }
-    if (!diff.empty())
-      throw InputError(dir.string() + " holds a cycle run with other parameters (" + diff +
-                       "): run with the same input and options to resume, or use another "
-                       "--out");
-  }
-
-  // Finished levels: consecutive rows from level 0 whose state file exists.
-  std::vector<std::string> lines;
-  std::vector<nlohmann::json> row_objects;
   // auto: per finished level, the switch tolerance the next level on its branch starts
   // with (next_switch_tolerance), kept in summary.json so that a resumed run makes the
   // same choices. Written before the level's table row, so never behind the table.
   std::vector<double> carried;
-  if (fs::exists(summary_path)) {
-    const nlohmann::json old = read_json_file(summary_path.string());
-    if (old.contains("switch_tol") && old["switch_tol"].is_array())
-      for (const auto& v : old["switch_tol"])
-        if (v.is_number()) carried.push_back(v.get<double>());
-  }
+  if (fs::exists(summary_path)) carried = resume_summary(summary_path.string(), params, o);
+
+  // Finished levels: consecutive rows from level 0 whose state file exists.
+  std::vector<std::string> lines;
+  std::vector<nlohmann::json> row_objects;
   if (fs::exists(csv)) {
     const auto rows = read_cycle_table(csv.string());
     for (const auto& f : rows) {
@@ -392,47 +399,63 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   write_table();  // drops rows of levels no longer finished (state file deleted)
   write_summary(lines.size() == levels.size() ? "complete" : "running", "");
 
-  Packing packing =
-      lines.empty() ? std::move(input) : read_state((states / state_name(lines.size() - 1)).string());
-  for (int k = static_cast<int>(lines.size()); k < n_levels; ++k) {
-    const CycleLevel& level = levels[k];
-    if (o.dem.interrupted && o.dem.interrupted()) {
-      result.termination = Termination::Interrupted;
-      result.message = "interrupted before level " + std::to_string(k);
-      write_summary(to_string(result.termination), result.message);
-      result.collapses = collapsed_levels();
-      return result;
+  // An error on the way (a level's state that cannot be read back or written, a full
+  // disk) leaves summary.json saying so: status "failed" and the message.
+  try {
+    Packing packing =
+        lines.empty() ? std::move(input) : read_state((states / state_name(lines.size() - 1)).string());
+    bool warned = false;  // the elastic limit: once a run
+    for (int k = static_cast<int>(lines.size()); k < n_levels; ++k) {
+      const CycleLevel& level = levels[k];
+      if (o.dem.interrupted && o.dem.interrupted()) {
+        result.termination = Termination::Interrupted;
+        result.message = "interrupted before level " + std::to_string(k);
+        write_summary(to_string(result.termination), result.message);
+        result.collapses = collapsed_levels();
+        return result;
+      }
+      if (ro.on_level_start) ro.on_level_start(level, n_levels);
+      const bool carry = o.solver == SolverKind::Auto && o.carry_switch_tolerance && k > 0 &&
+                         levels[k - 1].branch == level.branch &&
+                         static_cast<int>(carried.size()) >= k;
+      LevelOutcome out = run_level(packing, level, o, carry ? carried[k - 1] : 0.0);
+      if (!out.summary.equilibrium()) {
+        result.termination = out.summary.termination;
+        result.message = "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
+                         " Pa): " + out.summary.message;
+        if (out.summary.termination != Termination::NumericalFailure)  // a state to look at
+          write_state(packing, (states / state_name(k, "-unfinished")).string());
+        write_summary(to_string(out.summary.termination), result.message);
+        result.collapses = collapsed_levels();
+        return result;
+      }
+      if (!warned && ro.on_warning) {
+        if (ro.elastic_limit > 0.0) packing.material.max_shear_stress = ro.elastic_limit;
+        const std::string w = elastic_limit_warning(
+            packing, contact_stress_peak(packing, compute_static_forces(packing)));
+        if (!w.empty()) ro.on_warning("level " + std::to_string(k) + ": " + w);
+        warned = !w.empty();
+      }
+      const fs::path state = states / state_name(k);
+      write_state(packing, state.string());
+      fs::remove(states / state_name(k, "-unfinished"), ec);
+      carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
+      carried.push_back(next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
+                                              o.dem.criteria.tol_force, o.automatic.retry_factor));
+      write_summary("running", "");
+      lines.push_back(format_cycle_row(out.row));
+      row_objects.push_back(fields_json(split_csv(lines.back())));
+      write_table();
+      write_summary(k + 1 == n_levels ? "complete" : "running", "");
+      result.rows_run.push_back(out.row);
+      result.levels_done = k + 1;
+      if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
+      // The next level starts from the file, as a resumed run would.
+      packing = read_state(state.string());
     }
-    if (ro.on_level_start) ro.on_level_start(level, n_levels);
-    const bool carry = o.solver == SolverKind::Auto && o.carry_switch_tolerance && k > 0 &&
-                       levels[k - 1].branch == level.branch &&
-                       static_cast<int>(carried.size()) >= k;
-    LevelOutcome out = run_level(packing, level, o, carry ? carried[k - 1] : 0.0);
-    if (!out.summary.equilibrium()) {
-      write_state(packing, (states / state_name(k, "-unfinished")).string());
-      result.termination = out.summary.termination;
-      result.message = "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
-                       " Pa): " + out.summary.message;
-      write_summary(to_string(out.summary.termination), result.message);
-      result.collapses = collapsed_levels();
-      return result;
-    }
-    const fs::path state = states / state_name(k);
-    write_state(packing, state.string());
-    fs::remove(states / state_name(k, "-unfinished"), ec);
-    carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
-    carried.push_back(next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
-                                            o.dem.criteria.tol_force, o.automatic.retry_factor));
-    write_summary("running", "");
-    lines.push_back(format_cycle_row(out.row));
-    row_objects.push_back(fields_json(split_csv(lines.back())));
-    write_table();
-    write_summary(k + 1 == n_levels ? "complete" : "running", "");
-    result.rows_run.push_back(out.row);
-    result.levels_done = k + 1;
-    if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
-    // The next level starts from the file, as a resumed run would.
-    packing = read_state(state.string());
+  } catch (const std::exception& e) {
+    write_summary("failed", e.what());
+    throw;
   }
   result.termination = Termination::Converged;
   result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";

@@ -16,7 +16,9 @@
 //
 // A level that does not reach equilibrium (step budget, numerical failure) or is
 // interrupted ends the run without a row; its last state goes to
-// DIR/states/level-NNN-unfinished.gps for inspection.
+// DIR/states/level-NNN-unfinished.gps for inspection (not after a numerical failure: that
+// state is not one to write). An exception on the way (an unwritable directory, a state
+// that fails validation) leaves summary.json with status "failed" and its message.
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -51,6 +53,11 @@ struct CycleRunOptions {
   // The collapse threshold (kCollapseStressRatio) of summary.json's "collapses" and of
   // the progress lines. Reporting only: not a parameter of the run.
   double collapse_stress_ratio = kCollapseStressRatio;
+  // The grains' elastic limit tau, Pa (Material::max_shear_stress; 0: the material's
+  // default): the first finished level whose largest tau_max (eqs. 8-9) passes it is
+  // reported once through on_warning. Reporting only: not a parameter of the run.
+  double elastic_limit = 0.0;
+  std::function<void(const std::string& warning)> on_warning;
   // Called before each level is relaxed (progress output); may be empty.
   std::function<void(const CycleLevel&, int n_levels)> on_level_start;
   // Called after each finished level with its row and what its relaxation did
@@ -77,6 +84,12 @@ CycleRunResult run_cycle(const CycleRunOptions& options);
 // file's bytes; p0: the resolved P0.
 nlohmann::json cycle_parameters(const CycleOptions& options, double p0,
                                 const std::string& input_digest);
+
+// DIR/summary.json of a directory a run resumes: InputError naming the parameters that
+// differ from `params` (cycle_parameters of the options `options`), or the switch
+// tolerances carried from its finished levels (summary.json "switch_tol"; empty if none).
+std::vector<double> resume_summary(const std::string& summary_path, const nlohmann::json& params,
+                                   const CycleOptions& options);
 
 // Rows of DIR/cycle.csv as text fields, header checked (InputError otherwise); a table
 // without the cost columns (older runs) gives them as empty fields.

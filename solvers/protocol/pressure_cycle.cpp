@@ -21,8 +21,14 @@ std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor) {
   // 1e4 10^1.5 = 316227.766..., not two levels 7e-7 apart.
   constexpr double kGridSnap = 1e-3;
   if (pmax < p0 * (1.0 - kSnap))
-    throw InputError("pmax = " + std::to_string(pmax) + " Pa: must be >= P0 = " +
-                     std::to_string(p0) + " Pa");
+    throw InputError("pmax = " + format_number(pmax) + " Pa: must be >= P0 = " +
+                     format_number(p0) + " Pa");
+  const double up_steps = std::ceil(std::log(pmax / p0) / std::log(factor) - kGridSnap);
+  if (!(2.0 * up_steps + 1.0 <= kMaxCycleLevels))
+    throw InputError("factor = " + format_number(factor) + " from P0 = " + format_number(p0) +
+                     " Pa to pmax = " + format_number(pmax) + " Pa makes " +
+                     format_number(2.0 * up_steps + 1.0) + " levels: at most " +
+                     std::to_string(kMaxCycleLevels) + " (a larger factor, or a smaller range)");
   std::vector<double> up{p0};
   if (std::fabs(pmax - p0) > kSnap * pmax) {
     for (int k = 1;; ++k) {

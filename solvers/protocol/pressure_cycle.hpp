@@ -34,7 +34,13 @@ struct CycleLevel {
   double pressure = 0.0;  // Pa
 };
 
-// Throws InputError unless 0 < p0 <= pmax and factor > 1.
+// At most this many levels (up and down): 500 steps each way, 50 times the paper's
+// 1 kPa -> 100 MPa in sqrt(10) steps. Each level is a whole relaxation: a finer grid is a
+// typo, not a protocol.
+constexpr int kMaxCycleLevels = 1001;
+
+// Throws InputError unless 0 < p0 <= pmax, factor > 1 and the cycle has at most
+// kMaxCycleLevels levels.
 std::vector<CycleLevel> cycle_levels(double p0, double pmax, double factor);
 
 struct CycleOptions {

@@ -1,10 +1,12 @@
 // granpack cycle: the pressure cycle P0 -> Pmax -> P0 of paper section III, resumable.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "io/directory_lock.hpp"
 #include "progress.hpp"
 #include "protocol/cycle_run.hpp"
 #include "shared_options.hpp"
@@ -70,6 +72,11 @@ Command add_cycle(CLI::App& app) {
                   "said on stderr, listed in summary.json \"collapses\" (column "
                   "min_stress_ratio); reporting only")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--elastic-limit", args->run.elastic_limit,
+                  "The grains' elastic limit, the largest shear stress tau_max (paper eq. 9) "
+                  "they carry, Pa (default: glass, 1e9): the first level past it is warned about "
+                  "on stderr; reporting only")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
@@ -109,9 +116,14 @@ Command add_cycle(CLI::App& app) {
                    r.phi, r.z_star, 100.0 * r.x0, r.max_force_residual, r.steps, r.wall_seconds,
                    message.c_str());
     };
+    run.on_warning = [](const std::string& w) { std::fprintf(stderr, "granpack: warning: %s\n", w.c_str()); };
     attach_progress(run.cycle.dem, printer);
+    std::filesystem::create_directories(run.out_dir);
+    const DirectoryLock lock(DirectoryLock::file_in(run.out_dir), "cycle");  // held to the end
     const CycleRunResult r = run_cycle(run);
     printer->reset();
+    if (r.termination == Termination::NumericalFailure)  // summary.json records it too
+      throw RunFailure(to_string(r.termination), "cycle: " + r.message);
     if (args->json) {
       std::ifstream in(run.out_dir + "/summary.json");
       std::cout << in.rdbuf();
