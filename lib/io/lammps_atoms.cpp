@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "io/text_fields.hpp"
 #include "model/errors.hpp"
@@ -88,6 +90,7 @@ bool read_granpack_lammps_title(const std::string& title, const std::string& nam
   const std::size_t start = t.find(kTitlePrefix);
   if (start == std::string_view::npos) return false;
   std::string_view rest = t.substr(start + std::string_view(kTitlePrefix).size());
+  std::vector<std::string> seen;
   while (!rest.empty()) {
     const std::size_t comma = rest.find(',');
     const std::string_view item = rest.substr(0, comma);
@@ -95,6 +98,9 @@ bool read_granpack_lammps_title(const std::string& title, const std::string& nam
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos) continue;
     const std::string key = to_lower(trim(item.substr(0, eq)));
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw FileError(name, line, "title: '" + key + "' is given twice");
+    seen.push_back(key);
     const std::string value = trim(item.substr(eq + 1));
     const auto tokens = split_tokens(value);
     auto number = [&](std::string_view token) { return number_field(token, "title: " + key, name, line); };

@@ -124,7 +124,7 @@ class DataParser : detail::TextParser {
   // Header lines up to the first section keyword (returned; "" at the end of the file).
   std::string read_header(Packing* p) {
     bool box[3] = {false, false, false};
-    bool have_atoms = false;
+    bool have_atoms = false, have_types = false, have_tilt = false;
     static const char* const axis_words[3][2] = {{"xlo", "xhi"}, {"ylo", "yhi"}, {"zlo", "zhi"}};
     while (next_line()) {
       if (tokens_.empty()) continue;
@@ -136,17 +136,22 @@ class DataParser : detail::TextParser {
             fail(std::string("the header lacks the '") + axis_words[a][0] + " " +
                  axis_words[a][1] + "' line (a periodic box is required)");
         section_comment_ = comment_;
+        // Atoms, Velocities and the per-type sections: the size bound follows from the counts.
+        reader_.allow_rows(2 * atom_count_ + atom_types_);
         return s;
       }
       const std::size_t n = tokens_.size();
       if (n == 2 && tokens_[1] == "atoms") {
         const long v = integer(tokens_[0], "atoms");
         if (v < 0 || v > INT_MAX) fail("number of atoms " + std::to_string(v) + " is out of range");
+        if (have_atoms) fail("the 'atoms' line is given twice");
         atom_count_ = v;
         have_atoms = true;
         continue;
       }
       if (n == 3 && tokens_[1] == "atom" && tokens_[2] == "types") {
+        if (have_types) fail("the 'atom types' line is given twice");
+        have_types = true;
         atom_types_ = integer(tokens_[0], "atom types");
         if (atom_types_ < 1 || atom_types_ > 1000000)
           fail("number of atom types " + std::to_string(atom_types_) + " is out of range");
@@ -156,6 +161,7 @@ class DataParser : detail::TextParser {
       for (int a = 0; a < 3 && !axis; ++a) {
         if (n == 4 && tokens_[2] == axis_words[a][0] && tokens_[3] == axis_words[a][1]) {
           const std::string field = std::string(axis_words[a][0]) + " " + axis_words[a][1];
+          if (box[a]) fail("the '" + field + "' line is given twice");
           const double lo = number(tokens_[0], field), hi = number(tokens_[1], field);
           if (!(hi > lo)) fail(field + ": " + format_double(lo) + " " + format_double(hi) + ": must have hi > lo");
           origin_[a] = lo;
@@ -166,6 +172,8 @@ class DataParser : detail::TextParser {
       }
       if (axis) continue;
       if (n == 6 && tokens_[3] == "xy" && tokens_[4] == "xz" && tokens_[5] == "yz") {
+        if (have_tilt) fail("the 'xy xz yz' line is given twice");
+        have_tilt = true;
         for (int k = 0; k < 3; ++k)
           if (number(tokens_[k], "xy xz yz") != 0.0)
             fail("tilted box (xy xz yz = " + std::string(tokens_[0]) + " " + std::string(tokens_[1]) +

@@ -95,11 +95,14 @@ class DumpParser : detail::TextParser {
     while (next_item()) {
       if (read_units_or_time()) {
       } else if (item_ == "NUMBER OF ATOMS") {
+        if (count >= 0) fail("'ITEM: NUMBER OF ATOMS' is given twice in the frame");
         expect_line("the number of atoms");
         if (tokens_.size() != 1) fail("expected the number of atoms, found '" + line_ + "'");
         count = integer(tokens_[0], "number of atoms");
         if (count < 0 || count > INT_MAX) fail("number of atoms " + std::to_string(count) + " is out of range");
+        reader_.allow_rows(count);  // this frame's size bound follows from its count
       } else if (item_.rfind("BOX BOUNDS", 0) == 0) {
+        if (box) fail("'ITEM: BOX BOUNDS' is given twice in the frame");
         read_box();
         box = true;
       } else if (item_.rfind("ATOMS", 0) == 0) {
@@ -144,6 +147,8 @@ class DumpParser : detail::TextParser {
     int found[4][3] = {{-1, -1, -1}, {-1, -1, -1}, {-1, -1, -1}, {-1, -1, -1}};
     for (int k = 0; k < c.count; ++k) {
       const std::string_view n = rest_[k + 1];
+      for (int m = 0; m < k; ++m)
+        if (rest_[m + 1] == n) fail("'ITEM: ATOMS': column '" + std::string(n) + "' is given twice");
       if (n == "id") c.id = k;
       if (n == "radius") c.radius = k;
       if (n == "diameter") c.diameter = k;

@@ -49,7 +49,7 @@ void check_sizes(const Packing& p) {
 // One record-oriented pass over the file. Every error names the line being read.
 class NativeParser {
  public:
-  NativeParser(std::istream& in, const std::string& name) : reader_(in), name_(name) {}
+  NativeParser(std::istream& in, const std::string& name) : reader_(in, name), name_(name) {}
 
   Packing parse() {
     Packing p;
@@ -168,6 +168,7 @@ class NativeParser {
     const long count = integer(1, word);
     if (count < 0 || count > INT_MAX)
       fail(std::string(word) + " count " + std::to_string(count) + " is out of range");
+    reader_.allow_rows(count);  // the file's size bound follows from its counts
     return count;
   }
 

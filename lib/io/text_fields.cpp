@@ -2,8 +2,11 @@
 
 #include "model/errors.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <climits>
+#include <cstdio>
 #include <system_error>
 
 namespace granpack::detail {
@@ -89,11 +92,43 @@ std::string to_lower(std::string_view text) {
 }
 
 bool LineReader::next(std::string* line) {
-  if (!std::getline(in_, *line)) return false;
-  ++line_number_;
+  line->clear();
+  const long start_line = line_number_ + 1;
+  std::streambuf* buf = in_.rdbuf();
+  for (;;) {
+    const int c = buf->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      if (line->empty()) {
+        in_.setstate(std::ios::eofbit);
+        return false;
+      }
+      break;
+    }
+    if (++bytes_read_ > byte_limit_)
+      throw FileError(name_, start_line,
+                      "the file goes on past " + std::to_string(byte_limit_) +
+                          " bytes, more than its declared counts allow (" +
+                          std::to_string(kMaxRowBytes) + " bytes a row)");
+    if (c == '\n') break;
+    if (static_cast<long>(line->size()) >= kMaxLineBytes)
+      throw FileError(name_, start_line,
+                      "line longer than " + std::to_string(kMaxLineBytes) + " bytes (" +
+                          excerpt(*line, 40) + "): not a state file");
+    line->push_back(static_cast<char>(c));
+  }
+  line_number_ = start_line;
+  if (line_number_ == 1 && line->compare(0, 3, "\xEF\xBB\xBF") == 0) line->erase(0, 3);
   if (!line->empty() && line->back() == '\r') line->pop_back();
   return true;
 }
+
+void LineReader::allow_rows(long rows) {
+  const long room = std::max(0L, rows) < (LONG_MAX - 2 * kMaxHeaderBytes) / kMaxRowBytes
+                        ? rows * kMaxRowBytes + kMaxHeaderBytes
+                        : LONG_MAX / 2;
+  byte_limit_ = bytes_read_ + room;
+}
+
 
 void validate_read_packing(const Packing& packing, const std::string& name) {
   try {

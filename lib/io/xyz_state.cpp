@@ -62,6 +62,7 @@ class XyzParser : detail::TextParser {
     if (tokens.size() != 1 || !detail::parse_long(tokens[0], &n))
       fail("the first line must hold the number of grains, found '" + line_ + "'");
     if (n < 0 || n > INT_MAX) fail("number of grains " + std::to_string(n) + " is out of range");
+    reader_.allow_rows(n + 1);  // the file's size bound follows from its count
     return n;
   }
 
