@@ -11,6 +11,7 @@ endif()
 option(GRANPACK_OPENMP "DEM pair loop in OpenMP threads (--threads), if OpenMP is found" ON)
 option(GRANPACK_BENCHMARKS "Build the Google Benchmark kernels in tools/bench" OFF)
 option(GRANPACK_TESTS "Build the doctest suite" ON)
+option(GRANPACK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
@@ -83,6 +84,10 @@ target_link_libraries(granpack_cli PRIVATE granpack_solvers CLI11::CLI11)
 if(GRANPACK_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(GRANPACK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(GRANPACK_BENCHMARKS)
