@@ -120,7 +120,9 @@ EnsembleAggregate aggregate_ensemble(const std::string& dir_name) {
     const fs::path summary = sd / "summary.json";
     if (fs::exists(summary)) {
       try {  // a summary being rewritten by a running sample: not complete yet
-        if (read_json_file(summary.string()).value("complete", false)) agg.complete.push_back(s);
+        // Not an object, or "complete" not true (a hand-edited or foreign file): not complete.
+        const nlohmann::json j = read_json_file(summary.string());
+        if (j.is_object() && j.value("complete", nlohmann::json(false)) == true) agg.complete.push_back(s);
       } catch (const InputError&) {
       }
     }
