@@ -1,5 +1,7 @@
 #include "dem/dem_solver.hpp"
 
+#include "common/runaway_guard.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -300,6 +302,7 @@ DemSolver::RunScales DemSolver::begin_run(Packing& p) {
   sc.pressure = opt_.pressure;
   sc.frictional = p.material.friction > 0.0;
   sc.stress_control = opt_.cell_control == CellControl::Stress;
+  if (sc.stress_control) require_enough_grains(p);
   if (!sc.stress_control) p.cell.strain_rate.setZero();
   if (!sc.frictional)
     for (auto& w : p.angular_velocity) w.setZero();  // mu = 0: rotations play no part
@@ -429,9 +432,9 @@ bool DemSolver::check_step(Packing& p, RunState& rs, const RunScales& sc) {
   track_stress(sum);
   if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
     sum.quenched += quench_free_grains(p);
-  if (!std::isfinite(sum.residual.max_force_residual) || !std::isfinite(p.cell.length.sum())) {
+  if (std::string runaway = runaway_check(p, sum.residual, k_normal_max_, rs.step); !runaway.empty()) {
     sum.termination = Termination::NumericalFailure;
-    sum.message = "non-finite forces or cell at step " + std::to_string(rs.step);
+    sum.message = "numerical failure at " + runaway;
     return false;
   }
   const auto now = std::chrono::steady_clock::now();

@@ -2,6 +2,8 @@
 // iteration is in newton_step.cpp.
 #include "newton/newton_solver.hpp"
 
+#include "common/runaway_guard.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -243,8 +245,9 @@ bool NewtonRun::interrupted() {
 }
 
 bool NewtonRun::non_finite() {
-  if (std::isfinite(rep_.max_force_residual) && std::isfinite(rep_.stress_error)) return false;
-  return stop(Termination::NumericalFailure, "non-finite residual");
+  const std::string runaway = runaway_check(p_, rep_, 0.0, sum_.iterations);
+  if (runaway.empty()) return false;
+  return stop(Termination::NumericalFailure, "numerical failure at Newton " + runaway);
 }
 
 bool NewtonRun::statuses_unsettled() {

@@ -9,7 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/contact_stress.hpp"
 #include "analysis/cycle_irreversibility.hpp"
+#include "contact/static_forces.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -281,6 +283,15 @@ void require_same_parameters(const CycleFiles& files, const nlohmann::json& para
                      "): run with the same input and options to resume, or use another --out");
 }
 
+// The switch tolerances a summary.json carries from its finished levels ("switch_tol").
+std::vector<double> carried_switch_tolerances(const nlohmann::json& summary) {
+  std::vector<double> carried;
+  if (summary.is_object() && summary.contains("switch_tol") && summary["switch_tol"].is_array())
+    for (const auto& v : summary["switch_tol"])
+      if (v.is_number()) carried.push_back(v.get<double>());
+  return carried;
+}
+
 // Delta Phi_irr(P) and Delta w~_ext (eq. 14) of a complete cycle into the summary: the up
 // branch, and the down branch with the Pmax level it starts from.
 void add_irreversibility(nlohmann::json& s, const std::vector<nlohmann::json>& rows,
@@ -316,10 +327,7 @@ class CycleRecord {
   // Consecutive rows from level 0 of the pressures of this cycle whose state file exists.
   void read_finished() {
     if (fs::exists(files_.summary)) {
-      const nlohmann::json old = read_json_file(files_.summary.string());
-      if (old.contains("switch_tol") && old["switch_tol"].is_array())
-        for (const auto& v : old["switch_tol"])
-          if (v.is_number()) carried_.push_back(v.get<double>());
+      carried_ = carried_switch_tolerances(read_json_file(files_.summary.string()));
     }
     if (!fs::exists(files_.csv)) return;
     for (const auto& f : read_cycle_table(files_.csv.string())) {
@@ -443,6 +451,54 @@ CycleRunResult stop_run(CycleRunResult result, Termination termination, std::str
   return result;
 }
 
+
+// The levels from `first` on, each relaxed from the state of the one before; the first
+// level past the grains' elastic limit is warned about once (eqs. 8-9).
+CycleRunResult run_levels(const CycleRunOptions& ro, const CycleFiles& files,
+                          const std::vector<CycleLevel>& levels, CycleRecord& record,
+                          Packing packing, CycleRunResult result) {
+  const CycleOptions& o = ro.cycle;
+  const int n_levels = static_cast<int>(levels.size());
+  std::error_code ec;
+  bool warned = false;
+  for (int k = record.done(); k < n_levels; ++k) {
+    const CycleLevel& level = levels[k];
+    if (o.dem.interrupted && o.dem.interrupted())
+      return stop_run(result, Termination::Interrupted,
+                      "interrupted before level " + std::to_string(k), record);
+    if (ro.on_level_start) ro.on_level_start(level, n_levels);
+    LevelOutcome out = run_level(packing, level, o, record.carried_to(k));
+    if (!out.summary.equilibrium()) {
+      if (out.summary.termination != Termination::NumericalFailure)  // a state to look at
+        write_state(packing, files.state(k, "-unfinished").string());
+      return stop_run(result, out.summary.termination,
+                      "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
+                          " Pa): " + out.summary.message,
+                      record);
+    }
+    if (!warned && ro.on_warning) {
+      if (ro.elastic_limit > 0.0) packing.material.max_shear_stress = ro.elastic_limit;
+      const std::string w = elastic_limit_warning(
+          packing, contact_stress_peak(packing, compute_static_forces(packing)));
+      if (!w.empty()) ro.on_warning("level " + std::to_string(k) + ": " + w);
+      warned = !w.empty();
+    }
+    write_state(packing, files.state(k).string());
+    fs::remove(files.state(k, "-unfinished"), ec);
+    record.add(k, out.row,
+               next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
+                                     o.dem.criteria.tol_force, o.automatic.retry_factor));
+    result.rows_run.push_back(out.row);
+    result.levels_done = k + 1;
+    if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
+    packing = read_state(files.state(k).string());  // from the file, as a resumed run would
+  }
+  result.termination = Termination::Converged;
+  result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";
+  result.collapses = record.collapses();
+  return result;
+}
+
 }  // namespace
 
 CycleRunResult run_cycle(const CycleRunOptions& ro) {
@@ -471,36 +527,23 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
   record.write_table();  // drops rows of levels no longer finished (state file deleted)
   record.write_summary(record.complete() ? "complete" : "running", "");
 
-  Packing packing = record.done() == 0 ? std::move(input)
-                                       : read_state(files.state(record.done() - 1).string());
-  for (int k = record.done(); k < n_levels; ++k) {
-    const CycleLevel& level = levels[k];
-    if (o.dem.interrupted && o.dem.interrupted())
-      return stop_run(result, Termination::Interrupted,
-                      "interrupted before level " + std::to_string(k), record);
-    if (ro.on_level_start) ro.on_level_start(level, n_levels);
-    LevelOutcome out = run_level(packing, level, o, record.carried_to(k));
-    if (!out.summary.equilibrium()) {
-      write_state(packing, files.state(k, "-unfinished").string());
-      return stop_run(result, out.summary.termination,
-                      "level " + std::to_string(k) + " (P = " + fmt(level.pressure) +
-                          " Pa): " + out.summary.message,
-                      record);
-    }
-    write_state(packing, files.state(k).string());
-    fs::remove(files.state(k, "-unfinished"), ec);
-    record.add(k, out.row,
-               next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
-                                     o.dem.criteria.tol_force, o.automatic.retry_factor));
-    result.rows_run.push_back(out.row);
-    result.levels_done = k + 1;
-    if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
-    packing = read_state(files.state(k).string());  // from the file, as a resumed run would
+  // An error on the way (a state that cannot be read back or written, a full disk)
+  // leaves summary.json saying so: status "failed" and the message.
+  try {
+    Packing packing = record.done() == 0 ? std::move(input)
+                                         : read_state(files.state(record.done() - 1).string());
+    return run_levels(ro, files, levels, record, std::move(packing), result);
+  } catch (const std::exception& e) {
+    record.write_summary("failed", e.what());
+    throw;
   }
-  result.termination = Termination::Converged;
-  result.message = result.levels_resumed == n_levels ? "cycle already complete" : "cycle complete";
-  result.collapses = record.collapses();
-  return result;
+}
+
+std::vector<double> resume_summary(const std::string& summary_path, const nlohmann::json& params,
+                                   const CycleOptions& options) {
+  const CycleFiles files(fs::path(summary_path).parent_path().string());
+  require_same_parameters(files, params);
+  return carried_switch_tolerances(read_json_file(summary_path));
 }
 
 }  // namespace granpack

@@ -106,7 +106,9 @@ bool cycle_complete(const fs::path& sample) {
   const fs::path summary = sample / "summary.json";
   if (!fs::exists(summary)) return false;
   try {  // a summary being rewritten by a running sample: not complete yet
-    return read_json_file(summary.string()).value("complete", false);
+    // Not an object, or "complete" not true (a hand-edited or foreign file): not complete.
+    const nlohmann::json j = read_json_file(summary.string());
+    return j.is_object() && j.value("complete", nlohmann::json(false)) == true;
   } catch (const InputError&) {
     return false;
   }

@@ -1,10 +1,12 @@
 // granpack cycle: the pressure cycle P0 -> Pmax -> P0 of paper section III, resumable.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "io/directory_lock.hpp"
 #include "field_options.hpp"
 #include "progress.hpp"
 #include "protocol/cycle_run.hpp"
@@ -107,8 +109,13 @@ Command add_cycle(CLI::App& app) {
     share_newton_target(run.cycle.newton, run.cycle.minimize);
     if (args->newton_log) run.cycle.on_iteration = trace_newton;
     const auto printer = attach_level_printers(run, args->quiet);
+    run.on_warning = [](const std::string& w) { std::fprintf(stderr, "granpack: warning: %s\n", w.c_str()); };
+    std::filesystem::create_directories(run.out_dir);
+    const DirectoryLock lock(DirectoryLock::file_in(run.out_dir), "cycle");  // held to the end
     const CycleRunResult r = run_cycle(run);
     printer->reset();
+    if (r.termination == Termination::NumericalFailure)  // summary.json records it too
+      throw RunFailure(to_string(r.termination), "cycle: " + r.message);
     return report_cycle(r, run, args->json);
   };
 }

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "io/directory_lock.hpp"
 #include "field_options.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
@@ -97,6 +98,7 @@ Command add_prepare(CLI::App& app) {
     prep.protocol = protocol_from_string(args->protocol);
     prep.inertia_max = prep.dem.inertia_max;
     const PreparationFiles files{args->output, args->output, args->output + ".resume.json"};
+    const DirectoryLock lock(args->output + ".lock", "prepare", true);  // held to the end
     const std::string label = "prepare " + args->protocol;
     if (phi0->count() == 0) adopt_recorded_phi0(files.record, prep, label, args->quiet);
     const nlohmann::json params = parameters(*args, prep);

@@ -25,6 +25,7 @@ struct RelaxArgs {
   std::string input, output;
   double pressure = 0.0;
   double mu = -1.0;  // < 0: keep the state's
+  double elastic_limit = 0.0;  // > 0: Material::max_shear_stress for the warning
   double dilate = 0.0, agitate = 0.0;  // applied to the input first (0: not)
   std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false, check_stiffness = false;
@@ -87,6 +88,10 @@ void add_relax_options(CLI::App* sub, RelaxArgs& a) {
   sub->add_flag("--quiet,-q", a.quiet, "No progress lines on stderr");
   sub->add_option("--mu", a.mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--elastic-limit", a.elastic_limit,
+                  "The grains' elastic limit, the largest shear stress tau_max (paper eq. 9) "
+                  "they carry, Pa (default: glass, 1e9); past it relax warns")
+      ->check(CLI::PositiveNumber)->group(kDiagnostics);
   sub->add_option("--checkpoint-seconds", a.relax.dem.checkpoint_seconds,
                   "Wall time between checkpoints: OUT is rewritten with the current state "
                   "of the DEM stage (.gps keeps velocities and contact history; relax OUT "
@@ -118,6 +123,7 @@ void add_relax_options(CLI::App* sub, RelaxArgs& a) {
 Packing read_input(const RelaxArgs& a) {
   Packing p = read_state(a.input);
   if (a.mu >= 0.0) p.material.friction = a.mu;
+  if (a.elastic_limit > 0.0) p.material.max_shear_stress = a.elastic_limit;
   if (a.agitate > 0.0 && a.dilate <= 0.0)
     throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
   if (a.dilate > 0.0) dilate_and_agitate(p, a.dilate, a.agitate, a.pressure, a.seed);
@@ -195,8 +201,13 @@ Command add_relax(CLI::App& app) {
     const std::string out = args->output;
     o.dem.checkpoint = [out](const Packing& state, long) { write_state(state, out); };
     const RelaxSummary s = relax(p, o);
+    if (s.termination == Termination::NumericalFailure)  // OUT keeps its last good state
+      throw RunFailure(to_string(s.termination), "relax: " + s.message + "; " + args->output +
+                                                     " not written (it keeps what it held)");
     write_state(p, args->output);
     const StateReport r = analyze_state(p, o.target.pressure, {}, &s.residual);
+    const std::string overload = elastic_limit_warning(p, r.contact_stress);
+    if (!overload.empty()) std::fprintf(stderr, "granpack: warning: %s\n", overload.c_str());
     StiffnessCheckReport stiffness;
     if (args->check_stiffness) stiffness = check_stiffness(p, o.target.pressure);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
