@@ -41,8 +41,7 @@ void tangential_force(const PairParams& law, const Vec3& theta_i, const Vec3& th
   f.ds = 0.0;
   if (rule == StatusRule::ReturnMapping) f.unloading = f.h < st.h0;
   if (st.h0 > 0.0 && f.unloading) {
-    const double kt0 = law.tangential_ratio * hertz_normal_stiffness(law.modulus, law.eff_radius, st.h0);
-    f.s = unloading_scale(f.KT, kt0);
+    f.s = hertz_unloading_scale(f.h, st.h0);
     f.ds = f.s / (2.0 * f.h);  // s ~ h^1/2
   }
   f.phi = f.arm_i * theta_i + f.arm_j * theta_j;

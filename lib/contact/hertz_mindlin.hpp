@@ -75,6 +75,14 @@ inline double unloading_scale(double kt_new, double kt_old) {
   return kt_old > 0.0 ? kt_new / kt_old : 0.0;
 }
 
+// The same scale for the Hertz law in terms of the overlaps: K_T(h)/K_T(h0) = sqrt(h/h0)
+// (K_T ~ h^(1/2), eq. (2)). Newton's linearisation uses this form, whose derivative
+// ds/dh = s/(2h) it needs; it equals unloading_scale of the two stiffnesses to an ulp or
+// two, and each caller keeps its own form so that neither's results change by that ulp.
+inline double hertz_unloading_scale(double overlap, double overlap_old) {
+  return std::sqrt(overlap / overlap_old);
+}
+
 // Elastic trial of eq. (2): T_tr = s T - K_T du_T, N, with s the unloading scale (1 when
 // loading) and du_T the tangential displacement of j's contact point relative to i's, m.
 inline Vec3 elastic_trial(const Vec3& t, double scale, double kt, const Vec3& du_t) {
