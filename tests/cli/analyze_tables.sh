@@ -118,5 +118,5 @@ PY
 if out=$("$gp" analyze "$tmp/d.gps" --bond-order --bond-rcut 5 2>&1); then
   echo "a cutoff beyond 3 a must be refused"; exit 1
 fi
-grep -q "^granpack: error: --bond-rcut: Value 5 not in range 0 to 3" <<< "$out" || { echo "the refusal must name the option: $out"; exit 1; }
+grep -qF "granpack: error: --bond-rcut: Value 5 not in range (0 < x <= 3)" <<< "$out" || { echo "the refusal must name the option: $out"; exit 1; }
 echo "analyze_tables: ok"

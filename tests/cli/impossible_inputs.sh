@@ -38,7 +38,7 @@ expect_refusal "--pressure: abc is not a number" relax "$in" --pressure abc -o "
 expect_refusal "--tol-force: nan is not a finite number" relax "$in" --pressure 1e4 --tol-force nan -o "$tmp/x.gps"
 expect_refusal "--pmax: 1e400 is not a finite number" cycle "$in" --pmax 1e400 --out "$tmp/c"
 expect_refusal "--pressure: -5 must be > 0" relax "$in" --pressure -5 -o "$tmp/x.gps"
-expect_refusal "--dt-fraction: Value 0.9 not in range 1e-06 to 0.5" relax "$in" --pressure 1e4 --dt-fraction 0.9 -o "$tmp/x.gps"
+expect_refusal "--dt-fraction: Value 0.9 not in range (0 < x < 0.5)" relax "$in" --pressure 1e4 --dt-fraction 0.9 -o "$tmp/x.gps"
 # Usage errors: exit 1 with the prefix too.
 expect_refusal "--bogus" relax "$in" --pressure 1e4 --bogus -o "$tmp/x.gps"
 expect_refusal "required" relax "$in" -o "$tmp/x.gps"
