@@ -17,6 +17,7 @@
 #include "network/force_bounds.hpp"
 #include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
+#include "protocol/result_json.hpp"
 #include "progress.hpp"
 #include "shared_options.hpp"
 
@@ -255,9 +256,7 @@ Command add_analyze(CLI::App& app) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (args->json) {
-      nlohmann::json j = to_json(r);
-      j["steps"] = 0;
-      j["wall_seconds"] = wall;
+      nlohmann::json j = dem_result_json(r, nullptr, wall);
       j["w_tilde"] = energy.w_tilde;
       j["Z53_tilde"] = energy.Z53_tilde;
       if (push) {
@@ -276,19 +275,7 @@ Command add_analyze(CLI::App& app) {
                            {"crystal_like", bo.crystal_like},
                            {"crystal_fraction", bo.crystal_fraction}};
       if (args->rigidity) {
-        j["rigidity"] = {{"grains", rig.grains},
-                         {"contacts", rig.contacts},
-                         {"sliding", rig.sliding},
-                         {"unknowns", rig.unknowns},
-                         {"dofs", rig.dofs},
-                         {"rank", rig.rank},
-                         {"force_indeterminacy", rig.force_indeterminacy},
-                         {"mechanisms", rig.mechanisms},
-                         {"unknowns_sliding", rig.unknowns_sliding},
-                         {"rank_sliding", rig.rank_sliding},
-                         {"force_indeterminacy_sliding", rig.force_indeterminacy_sliding},
-                         {"mechanisms_sliding", rig.mechanisms_sliding},
-                         {"seconds", rig.seconds}};
+        j["rigidity"] = rigidity_json(rig);
       }
       if (args->force_bounds > 0) {
         nlohmann::json list = nlohmann::json::array();
