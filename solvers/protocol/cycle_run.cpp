@@ -12,6 +12,7 @@
 #include "analysis/cycle_irreversibility.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
+#include "io/vtu_writer.hpp"
 #include "model/errors.hpp"
 
 namespace granpack {
@@ -79,6 +80,22 @@ std::string state_name(int level, const char* suffix = "") {
   char buf[64];
   std::snprintf(buf, sizeof buf, "level-%03d%s.gps", level, suffix);
   return buf;
+}
+
+// --vtu: DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu for `level`, and DIR/vtu/cycle.pvd
+// listing every level found there, the level index as its time (ParaView's time slider).
+void write_level_vtu(const Packing& packing, const fs::path& dir, int level, int n_levels) {
+  fs::create_directories(dir);
+  const std::string name = state_name(level).substr(0, 9) + ".vtu";
+  write_vtu(packing, (dir / name).string());
+  std::vector<PvdEntry> entries;
+  for (int k = 0; k < n_levels; ++k) {
+    const std::string grains = state_name(k).substr(0, 9) + ".vtu";
+    if (!fs::exists(dir / grains)) continue;
+    entries.push_back({double(k), 0, grains});
+    entries.push_back({double(k), 1, fs::path(contacts_vtu_path(grains)).string()});
+  }
+  write_pvd(entries, (dir / "cycle.pvd").string());
 }
 
 // Row text fields -> JSON object keyed by column (numbers where they parse).
@@ -419,6 +436,7 @@ CycleRunResult run_cycle(const CycleRunOptions& ro) {
     }
     const fs::path state = states / state_name(k);
     write_state(packing, state.string());
+    if (ro.vtu) write_level_vtu(packing, fs::path(ro.out_dir) / "vtu", k, n_levels);
     fs::remove(states / state_name(k, "-unfinished"), ec);
     carried.resize(k, 0.0);  // 0: the default (an older directory kept none)
     carried.push_back(next_switch_tolerance(out.summary, o.automatic.switch_tol_force,

@@ -51,6 +51,9 @@ struct CycleRunOptions {
   // The collapse threshold (kCollapseStressRatio) of summary.json's "collapses" and of
   // the progress lines. Reporting only: not a parameter of the run.
   double collapse_stress_ratio = kCollapseStressRatio;
+  // Also DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu per finished level and
+  // DIR/vtu/cycle.pvd (io/vtu_writer.hpp), for ParaView. Output only: not a parameter.
+  bool vtu = false;
   // Called before each level is relaxed (progress output); may be empty.
   std::function<void(const CycleLevel&, int n_levels)> on_level_start;
   // Called after each finished level with its row and what its relaxation did

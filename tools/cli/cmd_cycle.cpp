@@ -71,6 +71,9 @@ Command add_cycle(CLI::App& app) {
                   "min_stress_ratio); reporting only")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
+  sub->add_flag("--vtu", args->run.vtu,
+                "Also write DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu per level and "
+                "DIR/vtu/cycle.pvd for ParaView (docs/state-format.md)");
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
   sub->add_flag("--newton-log", args->newton_log,

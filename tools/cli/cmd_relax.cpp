@@ -46,7 +46,7 @@ Command add_relax(CLI::App& app) {
       ->required()->check(CLI::PositiveNumber);
   sub->add_option("--mu", args->mu, "Friction coefficient for this run (default: the state's)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history)")->required();
+  sub->add_option("-o,--output", args->output, "Output state file (.gps, .xyz, .data or .dump; only .gps keeps the contact history; .vtu: ParaView, STEM.vtu and STEM-contacts.vtu)")->required();
   add_solver_option(sub, args->solver,
                   "Back-end: dem, newton, auto (DEM to --switch-tol, for mu = 0 then L-BFGS/FIRE to "
                   "--auto-minimizer-tol, then Newton; back to DEM if Newton fails), lbfgs or fire "
