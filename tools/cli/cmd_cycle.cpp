@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "cycle_moduli.hpp"
 #include "progress.hpp"
 #include "protocol/cycle_run.hpp"
 #include "shared_options.hpp"
@@ -14,7 +15,7 @@ namespace granpack::cli {
 namespace {
 struct CycleArgs {
   std::string solver = "dem";
-  bool json = false, quiet = false, newton_log = false;
+  bool json = false, quiet = false, newton_log = false, moduli = false;
   QuasistaticArgs quasistatic;
   CycleRunOptions run;
 };
@@ -72,6 +73,10 @@ Command add_cycle(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   sub->add_option("--out,-o", args->run.out_dir, "Output directory DIR")->required();
   sub->add_flag("--json", args->json, "Print DIR/summary.json on stdout at the end");
+  sub->add_flag("--moduli", args->moduli,
+                "At the end, the elastic moduli of every finished level (granpack moduli, stick "
+                "contacts): K, G, K_V, G_V in DIR/moduli.csv, one row per level (joins cycle.csv "
+                "on level)");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
   sub->add_flag("--newton-log", args->newton_log,
                 "Trace every Newton iteration of every level on stderr (--solver newton or auto)");
@@ -112,6 +117,7 @@ Command add_cycle(CLI::App& app) {
     attach_progress(run.cycle.dem, printer);
     const CycleRunResult r = run_cycle(run);
     printer->reset();
+    if (args->moduli) write_cycle_moduli(run.out_dir, r.levels_done, {});
     if (args->json) {
       std::ifstream in(run.out_dir + "/summary.json");
       std::cout << in.rdbuf();

@@ -11,6 +11,7 @@
 #include "model/errors.hpp"
 #include "progress.hpp"
 #include "protocol/preparation.hpp"
+#include "moduli/fixed_strain.hpp"
 #include "relax/relaxer.hpp"
 #include "shared_options.hpp"
 
@@ -25,9 +26,37 @@ struct RelaxArgs {
   std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false;
   std::string solver = "dem";
+  std::vector<double> strain;  // --strain exx,eyy,ezz (empty: the stress-controlled cell)
   QuasistaticArgs quasistatic;
   RelaxOptions relax;
 };
+// relax --strain: the grains' equilibrium in the strained, fixed cell (moduli/fixed_strain.hpp).
+int run_fixed_strain(const RelaxArgs& args, Packing& p) {
+  if (args.solver != "newton")
+    throw InputError("relax --strain: needs --solver newton (got '" + args.solver +
+                     "'): the strained cell is held fixed and only Newton stops at the grains' equilibrium");
+  FixedStrainOptions o;
+  o.strain = Vec3(args.strain[0], args.strain[1], args.strain[2]);
+  o.tol_force = args.relax.newton.tol_force;
+  p.pressure = args.pressure;
+  const FixedStrainSummary s = relax_fixed_strain(p, o);
+  write_state(p, args.output);
+  const StateReport r = analyze_state(p, args.pressure, {}, nullptr);
+  if (args.json) {
+    nlohmann::json j = to_json(r);
+    j["strain"] = args.strain;
+    j["iterations"] = s.iterations;
+    j["force_residual"] = s.residual;
+    j["converged"] = s.converged;
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    std::cout << format_report(r);
+    std::printf("fixed strained cell: %s after %d Newton iterations, force residual %.3g P a^2\n",
+                s.converged ? "converged" : "NOT converged", s.iterations, s.residual);
+  }
+  return s.converged ? kExitOk : kExitNotConverged;
+}
+
 }  // namespace
 
 Command add_relax(CLI::App& app) {
@@ -72,6 +101,12 @@ Command add_relax(CLI::App& app) {
   sub->add_flag("--newton-log", args->newton_log, "Trace every Newton iteration on stderr");
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr");
+  sub->add_option("--strain", args->strain,
+                  "exx,eyy,ezz: strain the cell (L_a -> (1 + e_a) L_a, grains affinely) and hold it "
+                  "fixed while the grains relax (Newton on the grains, the history frozen at the "
+                  "input; --solver newton only): the finite-difference check of `moduli`, and a "
+                  "pure shear e,-e,0 at a fixed cell")
+      ->delimiter(',')->expected(3);
   add_dem_options(sub, args->relax.dem, 1e-3);
   sub->add_option("--imax-contraction", args->relax.dem.inertia_max_contraction,
                   "Bound on I while the cell contracts, if > 0 (0: --imax both ways). An "
@@ -84,6 +119,7 @@ Command add_relax(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     Packing p = read_state(args->input);
     if (args->mu >= 0.0) p.material.friction = args->mu;
+    if (!args->strain.empty()) return run_fixed_strain(*args, p);
     if (args->agitate > 0.0 && args->dilate <= 0.0)
       throw InputError("relax: --agitate needs --dilate (the grains are shaken in a dilated cell)");
     if (args->dilate > 0.0) dilate_and_agitate(p, args->dilate, args->agitate, args->pressure, args->seed);

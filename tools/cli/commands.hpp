@@ -19,5 +19,6 @@ Command add_ensemble(CLI::App& app);
 Command add_aggregate(CLI::App& app);
 Command add_convert(CLI::App& app);
 Command add_predict(CLI::App& app);
+Command add_moduli(CLI::App& app);
 
 }  // namespace granpack::cli
