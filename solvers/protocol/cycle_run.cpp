@@ -194,6 +194,8 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
              {"quench_free_grains", d.quench_free_grains},
              // Only auto reads it: DEM directories resume whatever the flag.
              {"carry_switch_tol", o.solver != SolverKind::Auto || o.carry_switch_tolerance}});
+  // Recorded only when not the default, so that records made before the option resume.
+  if (d.criteria.mode != CriteriaMode::Strict) p["criteria"] = to_string(d.criteria.mode);
   return p;
 }
 

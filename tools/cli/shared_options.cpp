@@ -15,6 +15,14 @@ void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax) {
   sub->add_option("--tol-energy", dem.criteria.tol_energy,
                   "eps_E: equilibrium needs a kinetic energy per grain < eps_E P a^3")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option_function<std::string>(
+         "--criteria",
+         [&dem](const std::string& s) { dem.criteria.mode = criteria_mode_from_string(s); },
+         "Which loads the equilibrium test judges (docs/model.md): strict = the elastic "
+         "forces and stress, the cell's affine motion counted as kinetic energy; paper = "
+         "section III.A as written: the total forces (elastic + viscous), no affine term")
+      ->default_str(to_string(dem.criteria.mode))
+      ->check(CLI::IsMember({"strict", "paper"}));
   sub->add_option("--imax", dem.inertia_max,
                   "Bound on the inertia number I = eps_dot sqrt(m/(aP)) of the cell motion")
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
