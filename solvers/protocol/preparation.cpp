@@ -34,6 +34,8 @@ void VibrationOptions::validate() const {
   require_range("agitation", agitation, 0.0, 1e4, true);
   require_range("agitation_time", agitation_time, 0.0, 1e6, true);
   require_range("vibration friction", friction, 0.0, 10.0, true);
+  if (agitation_friction >= 0.0)
+    require_range("vibration agitation_friction", agitation_friction, 0.0, 10.0, true);
 }
 
 void PreparationOptions::validate() const {
@@ -193,7 +195,9 @@ int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary,
       DemOptions free = stage_options(o, stage, summary);
       free.cell_control = CellControl::Fixed;
       free.max_steps = std::max(0L, agitation_steps - stage.agitation_steps);
+      if (v.agitation_friction >= 0.0) p.material.friction = v.agitation_friction;
       const DemSummary s = DemSolver(free).run(p);
+      p.material.friction = v.friction;
       stage.agitation_steps += s.steps;
       accumulate(summary, s);
       if (summary.termination == Termination::Interrupted ||

@@ -50,7 +50,7 @@ struct EnsembleArgs {
 nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
   const PreparationOptions& p = a.prep;
   const DemOptions& d = a.cycle.dem;
-  return {{"protocol", a.protocol},        {"n", p.gas.n},
+  nlohmann::json j = {{"protocol", a.protocol},        {"n", p.gas.n},
           {"seed", seed},                  {"pressure", p.pressure},
           {"phi0", p.gas.solid_fraction},  {"diameter", p.gas.diameter},
           {"mu_d", p.gas.material.friction}, {"mu0", p.friction_b},
@@ -60,6 +60,10 @@ nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
           {"tap_mu", p.vibration.friction}, {"imax", a.prep_imax},
           {"tol_force", d.criteria.tol_force}, {"tol_energy", d.criteria.tol_energy},
           {"dt_fraction", d.time_step_fraction}};
+  // Recorded only when not the default, so that records made before the option resume.
+  if (d.criteria.mode != CriteriaMode::Strict) j["criteria"] = to_string(d.criteria.mode);
+  if (p.vibration.agitation_friction >= 0.0) j["agitation_mu"] = p.vibration.agitation_friction;
+  return j;
 }
 
 // Prepare (unless done) and cycle sample K in this process.
@@ -151,12 +155,14 @@ std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
       "--taps", std::to_string(p.vibration.taps), "--dilation", x(p.vibration.dilation),
       "--agitation", x(p.vibration.agitation),
       "--agitation-time", x(p.vibration.agitation_time),
-      "--tap-mu", x(p.vibration.friction), "--prep-imax", x(a.prep_imax),
+      "--tap-mu", x(p.vibration.friction),
+      "--agitation-mu", x(p.vibration.agitation_friction), "--prep-imax", x(a.prep_imax),
       "--pmax", x(c.max_pressure), "--factor", x(c.factor),
       "--imax-up", x(c.inertia_up), "--imax-down", x(c.inertia_down),
       "--imax-down-contraction", x(c.inertia_down_contraction),
       "--mu", x(c.friction), "--solver", a.solver,
       "--tol-force", x(d.criteria.tol_force), "--tol-energy", x(d.criteria.tol_energy),
+      "--criteria", to_string(d.criteria.mode),
       "--max-steps", std::to_string(d.max_steps), "--dt-fraction", x(d.time_step_fraction),
       "--skin", x(d.skin), "--cell-mass", x(d.cell_mass_factor),
       "--cell-damping", x(d.cell_damping), "--checkpoint-seconds", x(d.checkpoint_seconds),
@@ -292,6 +298,10 @@ Command add_ensemble(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   sub->add_option("--tap-mu", v.friction, "Protocol C: friction during agitation and recompression")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--agitation-mu", v.agitation_friction,
+                  "Protocol C: friction coefficient during the free agitation "
+                  "(--agitation-time) alone; default (negative): --tap-mu")
+      ->check(CLI::Range(-1.0, 10.0));
   sub->add_option("--prep-imax", a.prep_imax, "Bound on I during the preparation")
       ->capture_default_str()->check(CLI::Range(1e-12, 1.0));
   CycleOptions& c = a.cycle;

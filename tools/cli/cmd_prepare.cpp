@@ -26,7 +26,7 @@ struct PrepareArgs {
 nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
   const Material& m = p.gas.material;
   const DemOptions& d = p.dem;
-  return {{"protocol", a.protocol}, {"n", p.gas.n}, {"seed", p.gas.seed},
+  nlohmann::json j = {{"protocol", a.protocol}, {"n", p.gas.n}, {"seed", p.gas.seed},
           {"pressure", p.pressure}, {"phi0", p.gas.solid_fraction},
           {"gas_agitation", p.gas_agitation}, {"diameter", p.gas.diameter},
           {"polydispersity", p.gas.polydispersity}, {"young", m.young},
@@ -38,6 +38,10 @@ nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
           {"tol_energy", d.criteria.tol_energy}, {"dt_fraction", d.time_step_fraction},
           {"skin", d.skin}, {"cell_mass", d.cell_mass_factor},
           {"cell_damping", d.cell_damping}};
+  // Recorded only when not the default, so that records made before the option resume.
+  if (d.criteria.mode != CriteriaMode::Strict) j["criteria"] = to_string(d.criteria.mode);
+  if (p.vibration.agitation_friction >= 0.0) j["agitation_mu"] = p.vibration.agitation_friction;
+  return j;
 }
 
 }  // namespace
@@ -98,6 +102,10 @@ Command add_prepare(CLI::App& app) {
                   "Protocol C: friction coefficient during agitation and recompression "
                   "(the state's mu)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--agitation-mu", v.agitation_friction,
+                  "Protocol C: friction coefficient during the free agitation "
+                  "(--agitation-time) alone; default (negative): --tap-mu")
+      ->check(CLI::Range(-1.0, 10.0));
   sub->add_option("--density", m.density, "Grain density, kg/m^3")->capture_default_str();
   sub->add_option("--damping", m.damping, "zeta, fraction of critical normal damping")
       ->capture_default_str();
