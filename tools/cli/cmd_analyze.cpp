@@ -72,6 +72,14 @@ Command add_analyze(CLI::App& app) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--tol-energy", args->analysis.criteria.tol_energy, "eps_E of the test")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--force-threshold", args->analysis.backbone.relative_threshold,
+                  "A contact carries force when N > this * <N> (backbone, z, z*, x0, Z(2), "
+                  "M1, M2; 0 keeps every touching pair)")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.999999));
+  sub->add_option("--min-contacts", args->analysis.backbone.min_contacts,
+                  "k_min of the rattler rule: a backbone grain keeps at least this many "
+                  "force-carrying contacts (0: 2 with friction, 4 without)")
+      ->capture_default_str()->check(CLI::Range(0, 64));
   sub->add_flag("--json", args->json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines on stderr (--force-bounds: one a contact)");
   sub->add_flag("--bounds-log", args->bounds_log,
