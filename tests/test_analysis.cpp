@@ -418,3 +418,77 @@ TEST_CASE("analysis: text summary names every quantity") {
   CHECK(text.back() == '\n');
   CHECK(std::count(text.begin(), text.end(), '\n') >= 10);
 }
+
+TEST_CASE("equilibrium: strict is the default; the mode's names round-trip") {
+  CHECK(EquilibriumCriteria{}.mode == CriteriaMode::Strict);
+  for (CriteriaMode m : {CriteriaMode::Strict, CriteriaMode::Paper})
+    CHECK(criteria_mode_from_string(to_string(m)) == m);
+  CHECK(to_string(CriteriaMode::Paper) == "paper");
+  CHECK_THROWS_WITH_AS(criteria_mode_from_string("literal"),
+                       doctest::Contains("strict, paper"), InputError);
+}
+
+// Two grains at rest in a cubic cell; the loads are set by hand (a dynamic state's, as the
+// DEM hands them to the test), the stress exactly P on every axis.
+TEST_CASE("equilibrium: strict and paper give different verdicts on the same state") {
+  Packing p;
+  add_grain(p, Vec3::Constant(0.25 * kDiameter), 0.5 * kDiameter);
+  add_grain(p, Vec3::Constant(0.75 * kDiameter), 0.5 * kDiameter);
+  p.cell.length = Vec3::Constant(2.0 * kDiameter);
+  const double P = 1e4, unit = P * kDiameter * kDiameter;  // P a^2, N
+  const Mat3 stress = P * Mat3::Identity();
+  const std::vector<Vec3> none(2, Vec3::Zero());
+  EquilibriumCriteria strict, paper;
+  paper.mode = CriteriaMode::Paper;
+
+  SUBCASE("viscous forces balancing an elastic imbalance: only the paper's passes") {
+    // Elastic force 1e-2 P a^2 on grain 0 (100 eps_F), cancelled by its viscous force
+    // N^v = zeta sqrt(2 m K_N) hdot of a contact still closing: the total is 0.
+    const std::vector<Vec3> elastic = {Vec3(1e-2 * unit, 0, 0), Vec3(-1e-2 * unit, 0, 0)};
+    const DynamicLoads loads{elastic, none, none, stress, stress};
+    const EquilibriumReport s = check_equilibrium(p, loads, P, strict);
+    const EquilibriumReport q = check_equilibrium(p, loads, P, paper);
+    CHECK(s.max_force_residual == granpack::test::approx(1e-2));
+    CHECK_FALSE(s.equilibrium);
+    CHECK(q.max_force_residual == 0.0);
+    CHECK(q.equilibrium);
+  }
+  SUBCASE("the viscous share of the stress: judged by the paper's only") {
+    // The cell still contracts: the contacts' viscous forces carry 1e-3 P of the stress.
+    const Mat3 elastic_stress = (1.0 - 1e-3) * stress;
+    const DynamicLoads loads{none, none, none, elastic_stress, stress};
+    CHECK(check_equilibrium(p, loads, P, strict).stress_error == granpack::test::approx(1e-3));
+    CHECK_FALSE(check_equilibrium(p, loads, P, strict).equilibrium);
+    CHECK(check_equilibrium(p, loads, P, paper).equilibrium);
+  }
+  SUBCASE("a uniform affine velocity: kinetic energy for strict only") {
+    // Grains at rest in the cell frame, the cell straining at eps_dot: the affine kinetic
+    // energy per grain is m eps_dot^2 L^2 / 8 (three axes of 1/12 each, halved).
+    const double eps_dot = 1e-2 * std::sqrt(P / (p.mean_mass() / kDiameter));
+    p.cell.strain_rate = Vec3::Constant(eps_dot);
+    const DynamicLoads loads{none, none, none, stress, stress};
+    const EquilibriumReport s = check_equilibrium(p, loads, P, strict);
+    const double L = p.cell.length[0];
+    CHECK(s.kinetic_energy ==
+          granpack::test::approx(p.mean_mass() * eps_dot * eps_dot * L * L / 8.0 /
+                                 (unit * kDiameter)).epsilon(1e-12));
+    CHECK_FALSE(s.equilibrium);
+    const EquilibriumReport q = check_equilibrium(p, loads, P, paper);
+    CHECK(q.kinetic_energy == 0.0);
+    CHECK(q.equilibrium);
+  }
+  SUBCASE("strict on the dynamic loads is the static test on the elastic ones, bit for bit") {
+    const std::vector<Vec3> elastic = {Vec3(3e-5 * unit, -2e-5 * unit, 0), Vec3(0, 1e-5 * unit, 0)};
+    const std::vector<Vec3> total = {Vec3(9e-5 * unit, 0, 0), Vec3::Zero()};
+    const std::vector<Vec3> moment = {Vec3(0, 0, 2e-5 * unit * kDiameter), Vec3::Zero()};
+    const Mat3 total_stress = 1.01 * stress;
+    const DynamicLoads loads{elastic, total, moment, stress, total_stress};
+    const EquilibriumReport d = check_equilibrium(p, loads, P, strict);
+    const EquilibriumReport e = check_equilibrium(p, elastic, moment, stress, P, strict);
+    CHECK(d.max_force_residual == e.max_force_residual);
+    CHECK(d.max_moment_residual == e.max_moment_residual);
+    CHECK(d.stress_error == e.stress_error);
+    CHECK(d.kinetic_energy == e.kinetic_energy);
+    CHECK(d.equilibrium == e.equilibrium);
+  }
+}

@@ -267,14 +267,10 @@ long DemSolver::quench_free_grains(Packing& p) {
 }
 
 EquilibriumReport DemSolver::check(const Packing& p) const {
-  // The stress criterion is judged on the stress without the viscous forces: a cell still
-  // moving loads the contacts viscously, which can make sigma = P before the elastic
-  // network carries P.
-  // Likewise the force criterion is judged on the elastic forces alone: near rest the
-  // viscous forces (zeta sqrt(2 m K_N) hdot, large for stiff contacts) can balance an
-  // elastic imbalance that the static network, as written to a file, would still carry.
-  return check_equilibrium(p, elastic_force_, moment_, static_stress_, opt_.pressure,
-                           opt_.criteria);
+  // criteria.mode chooses the loads judged (analysis/equilibrium.hpp): the elastic ones
+  // (strict, the default) or the total ones, viscous forces included (paper).
+  return check_equilibrium(p, {elastic_force_, force_, moment_, static_stress_, stress_},
+                           opt_.pressure, opt_.criteria);
 }
 
 DemSummary DemSolver::run(Packing& p) {

@@ -178,15 +178,14 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
   return p;
 }
 
-nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
-  if (schema != 1)
-    throw InputError("summary.json schema " + std::to_string(schema) + " is not one this "
-                     "granpack reads (1 to " + std::to_string(kCycleSchema) + ")");
-  // Schema 1 -> 2. The parameters schema 1 did not record, at their values then: the
-  // ones no option could set (their defaults, as today), and
-  //   imax_down_contraction  0 (before it existed: inertia_down both ways);
-  //   newton_rotation_bound  1 for a frictional newton or auto cycle (before it was a
-  //                          parameter Newton bounded rotations as translations).
+namespace {
+
+// Schema 1 -> 2. The parameters schema 1 did not record, at their values then: the
+// ones no option could set (their defaults, as today), and
+//   imax_down_contraction  0 (before it existed: inertia_down both ways);
+//   newton_rotation_bound  1 for a frictional newton or auto cycle (before it was a
+//                          parameter Newton bounded rotations as translations).
+nlohmann::json upgrade_from_schema1(const nlohmann::json& was) {
   CycleOptions then;
   then.solver = solver_kind_from_string(was.value("solver", std::string("dem")));
   then.friction = was.value("mu", then.friction);
@@ -215,6 +214,26 @@ nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
     now[key] = value;
   }
   return now;
+}
+
+// Schema 2 -> 3: the equilibrium criteria's reading (--criteria) became a parameter;
+// before, every run judged by the strict one.
+nlohmann::json upgrade_from_schema2(const nlohmann::json& was) {
+  nlohmann::json now = was;
+  if (!now.contains("criteria")) now["criteria"] = to_string(CriteriaMode::Strict);
+  return now;
+}
+
+}  // namespace
+
+nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
+  switch (schema) {
+    case 1: return upgrade_from_schema1(was);
+    case 2: return upgrade_from_schema2(was);
+    default:
+      throw InputError("summary.json schema " + std::to_string(schema) + " is not one this "
+                       "granpack reads (1 to " + std::to_string(kCycleSchema) + ")");
+  }
 }
 
 nlohmann::json current_cycle_parameters(const nlohmann::json& summary) {

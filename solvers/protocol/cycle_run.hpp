@@ -106,8 +106,9 @@ nlohmann::json cycle_parameters(const CycleOptions& options, double p0,
 
 // summary.json's "schema": 2 keys the parameters by the fields' keywords. A summary
 // without the number is schema 1 (granpack before the field lists: some keys named after
-// the struct members, each parameter recorded from the day it became one).
-constexpr int kCycleSchema = 2;
+// the struct members, each parameter recorded from the day it became one). Schema 3
+// records the criteria's reading (--criteria).
+constexpr int kCycleSchema = 3;
 
 // The "parameters" of schema `schema` as schema `schema` + 1 records them: renamed keys,
 // and the parameters added since at the values they had then. Throws InputError for an
