@@ -345,3 +345,41 @@ TEST_CASE("protocol: C interrupted in its free agitation resumes the agitation w
   CHECK(r.stage.agitation_steps == agitation_steps);  // the rest of the agitation, no more
   CHECK(r.stages == 1);
 }
+
+TEST_CASE("protocol: C's free agitation runs at its own mu, the recompression at the tap's") {
+  PreparationOptions o = small(Protocol::C, 1e4, 100, 5);
+  o.vibration.agitation_time = 3.0;  // in sqrt(m/(aP)): a few hundred free steps
+  o.vibration.agitation_friction = 0.0;
+  o.dem.checkpoint_seconds = 1e-9;  // a checkpoint at every check interval
+  std::vector<double> agitation_mu, recompression_mu;
+  o.checkpoint = [&](const PreparationResume& c) {
+    if (c.stage.phase == PreparationStage::Phase::Agitation)
+      agitation_mu.push_back(c.packing.material.friction);
+    if (c.stage.phase == PreparationStage::Phase::Recompression)
+      recompression_mu.push_back(c.packing.material.friction);
+  };
+  PreparationResult a = prepare(small(Protocol::A, 1e4, 100, 5));
+  REQUIRE(a.summary.equilibrium());
+  Packing lubricated = a.packing;
+  DemSummary s1;
+  REQUIRE(vibrate(lubricated, o, s1) == 1);
+  REQUIRE(s1.equilibrium());
+  REQUIRE_FALSE(agitation_mu.empty());
+  REQUIRE_FALSE(recompression_mu.empty());
+  for (double mu : agitation_mu) CHECK(mu == 0.0);
+  for (double mu : recompression_mu) CHECK(mu == 0.3);
+  CHECK(lubricated.material.friction == 0.3);
+
+  // The same tap with the agitation at the tap's mu (the default) is another trajectory.
+  PreparationOptions same = o;
+  same.vibration.agitation_friction = -1.0;
+  same.checkpoint = nullptr;
+  Packing rough = a.packing;
+  DemSummary s2;
+  REQUIRE(vibrate(rough, same, s2) == 1);
+  CHECK(rough.position[0] != lubricated.position[0]);
+
+  PreparationOptions bad = o;
+  bad.vibration.agitation_friction = 20.0;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("agitation_friction"), InputError);
+}

@@ -189,7 +189,9 @@ int vibrate(Packing& p, const PreparationOptions& o, DemSummary& summary,
       DemOptions free = stage_options(o, stage, summary);
       free.cell_control = CellControl::Fixed;
       free.max_steps = std::max(0L, agitation_steps - stage.agitation_steps);
+      if (v.agitation_friction >= 0.0) p.material.friction = v.agitation_friction;
       const DemSummary s = DemSolver(free).run(p);
+      p.material.friction = v.friction;
       stage.agitation_steps += s.steps;
       accumulate(summary, s);
       if (summary.termination == Termination::Interrupted ||

@@ -33,7 +33,7 @@ std::string to_string(Protocol p);
 //      agitation * sqrt(a^3 P / m), no spin; a grain then travels ~ agitation a in the
 //      time sqrt(m/(aP));
 //   3. free agitation for agitation_time * sqrt(m/(aP)) in the fixed cell, with mu =
-//      friction (the collisions are strongly damped, zeta = 0.98);
+//      agitation_friction (the collisions are strongly damped, zeta = 0.98);
 //   4. recompression at P by the stress-controlled cell, mu = friction, I <= inertia_max,
 //      to equilibrium by the paper's criteria.
 // The first tap starts from the mu = 0 state of protocol A at P. Grains jostled within
@@ -49,6 +49,9 @@ struct VibrationOptions {
   double agitation = 10.0;
   double agitation_time = 0;   // free agitation before recompression, in sqrt(m/(aP)), >= 0
   double friction = 0.3;       // mu during agitation and recompression (the state's mu)
+  // mu during the free agitation (step 3) alone, e.g. 0 for a lubricated shake before the
+  // recompression at `friction`; < 0: `friction`.
+  double agitation_friction = -1.0;
 
   template <class Self, class Visit>
   static void for_each_field(Self& o, Visit&& visit) {
@@ -72,6 +75,11 @@ struct VibrationOptions {
                               "recompression (the state's mu)")
               .in(closed_open_range(0.0, 10.0)).grouped(g),
           o.friction);
+    visit(FieldInfo("agitation_mu", "Protocol C: friction coefficient during the free agitation "
+                                    "alone (e.g. 0 for a lubricated shake before the "
+                                    "recompression at --tap-mu); negative: --tap-mu")
+              .in(closed_open_range(-1.0, 10.0)).grouped(g),
+          o.agitation_friction);
   }
   void validate() const;
 };

@@ -51,7 +51,7 @@ struct EnsembleArgs {
 nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
   const PreparationOptions& p = a.prep;
   const DemOptions& d = a.cycle.dem;
-  return {{"protocol", a.protocol},        {"n", p.gas.n},
+  nlohmann::json j = {{"protocol", a.protocol},        {"n", p.gas.n},
           {"seed", seed},                  {"pressure", p.pressure},
           {"phi0", p.gas.solid_fraction},  {"diameter", p.gas.diameter},
           {"mu_d", p.gas.material.friction}, {"mu0", p.friction_b},
@@ -61,6 +61,10 @@ nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
           {"tap_mu", p.vibration.friction}, {"imax", a.prep_imax},
           {"tol_force", d.criteria.tol_force}, {"tol_energy", d.criteria.tol_energy},
           {"dt_fraction", d.time_step_fraction}};
+  // Recorded only when not the default, so that records made before the option resume.
+  if (d.criteria.mode != CriteriaMode::Strict) j["criteria"] = to_string(d.criteria.mode);
+  if (p.vibration.agitation_friction >= 0.0) j["agitation_mu"] = p.vibration.agitation_friction;
+  return j;
 }
 
 // Prepare (unless done) and cycle sample K in this process.

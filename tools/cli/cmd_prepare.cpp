@@ -28,7 +28,7 @@ struct PrepareArgs {
 nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
   const Material& m = p.gas.material;
   const DemOptions& d = p.dem;
-  return {{"protocol", a.protocol}, {"n", p.gas.n}, {"seed", p.gas.seed},
+  nlohmann::json j = {{"protocol", a.protocol}, {"n", p.gas.n}, {"seed", p.gas.seed},
           {"pressure", p.pressure}, {"phi0", p.gas.solid_fraction},
           {"gas_agitation", p.gas_agitation}, {"diameter", p.gas.diameter},
           {"polydispersity", p.gas.polydispersity}, {"young", m.young},
@@ -40,6 +40,10 @@ nlohmann::json parameters(const PrepareArgs& a, const PreparationOptions& p) {
           {"tol_energy", d.criteria.tol_energy}, {"dt_fraction", d.time_step_fraction},
           {"skin", d.skin}, {"cell_mass", d.cell_mass_factor},
           {"cell_damping", d.cell_damping}};
+  // Recorded only when not the default, so that records made before the option resume.
+  if (d.criteria.mode != CriteriaMode::Strict) j["criteria"] = to_string(d.criteria.mode);
+  if (p.vibration.agitation_friction >= 0.0) j["agitation_mu"] = p.vibration.agitation_friction;
+  return j;
 }
 
 constexpr const char* kPrepareHelp =
