@@ -6,12 +6,7 @@
 
 namespace granpack {
 
-void BackboneOptions::validate() const {
-  require_range("backbone.relative_threshold", relative_threshold, 0.0, 1.0, true);
-  if (min_contacts < 0 || min_contacts > 64)
-    throw InputError("backbone.min_contacts = " + std::to_string(min_contacts) +
-                     ": must be in [0, 64] (0: 2 with friction, 4 without)");
-}
+void BackboneOptions::validate() const { check_fields(*this, "BackboneOptions"); }
 
 double Backbone::rattler_fraction() const {
   return is_rattler.empty() ? 0.0 : static_cast<double>(n_rattlers) / size();

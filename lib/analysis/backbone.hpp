@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "contact/static_forces.hpp"
+#include "model/option_fields.hpp"
 #include "model/packing.hpp"
 
 namespace granpack {
@@ -32,6 +33,18 @@ struct BackboneOptions {
   // the friction coefficient: 2 when mu > 0, 4 when mu = 0. Range [0, 64].
   int min_contacts = 0;
 
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("force_threshold", "A contact carries force when N > this * <N> (backbone, z, "
+                                       "z*, x0, Z(2), M1, M2; 0 keeps every touching pair)")
+              .in(closed_open_range(0.0, 1.0)),
+          o.relative_threshold);
+    visit(FieldInfo("min_contacts", "k_min of the rattler rule: a backbone grain keeps at least "
+                                    "this many force-carrying contacts (0: 2 with friction, 4 "
+                                    "without)")
+              .in(closed_range(0.0, 64.0)),
+          o.min_contacts);
+  }
   // Throws InputError naming the field, its value and the allowed range.
   void validate() const;
 };

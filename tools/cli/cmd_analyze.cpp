@@ -75,6 +75,7 @@ void add_measure_options(CLI::App* sub, AnalyzeArgs& a) {
                   "pressure, else its mean stress)")
       ->check(CLI::PositiveNumber);
   add_fields(sub, a.analysis.criteria);
+  add_fields(sub, a.analysis.backbone);  // --force-threshold, --min-contacts
   sub->add_flag("--json", a.json, "Print the result as JSON");
   sub->add_flag("--quiet,-q", a.quiet, "No progress lines on stderr (--force-bounds: one a contact)");
 }
