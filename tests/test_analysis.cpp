@@ -301,7 +301,7 @@ TEST_CASE("analysis: force statistics by hand") {
 TEST_CASE("analysis: options are validated") {
   BackboneOptions o;
   o.relative_threshold = -1e-3;
-  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("relative_threshold"), InputError);
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("force_threshold"), InputError);
   o = BackboneOptions{};
   o.min_contacts = -1;
   CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("min_contacts"), InputError);

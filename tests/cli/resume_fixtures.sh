@@ -25,7 +25,7 @@ diff <(table "$tmp/cycle/cycle.csv") "$fixtures/cycle-auto.expected.csv" > /dev/
 "$gp" cycle "$in" --pmax 1e5 --solver auto --out "$tmp/fresh" -q > /dev/null
 diff <(table "$tmp/fresh/cycle.csv") "$fixtures/cycle-auto.expected.csv" > /dev/null \
   || fail "uninterrupted cycle: rows differ from the fixture's"
-grep -q '"schema": 2' "$tmp/cycle/summary.json" || fail "resumed summary.json has no schema 2"
+grep -q '"schema": 3' "$tmp/cycle/summary.json" || fail "resumed summary.json has no schema 3"
 grep -q '"switch_tol": 0.01' "$tmp/cycle/summary.json" || fail "resumed summary.json: switch_tol_force not renamed"
 # The old directory resumed with another Newton target is refused, the parameter named.
 rc=0
