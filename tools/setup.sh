@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libnlopt-dev
+packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libspectra-dev libnlopt-dev
           libnlopt-cxx-dev coinor-libipopt-dev libgsl-dev doctest-dev libcli11-dev
           nlohmann-json3-dev libopenblas0-serial liblapack-dev python3 python3-matplotlib python3-numpy)
 missing=()

@@ -16,12 +16,9 @@ int prepare_backbone(NetworkModel& model, const Packing& packing, double backbon
   return u.rattlers;
 }
 
-BackboneStiffness assemble_backbone_stiffness(const Packing& packing, double pressure, double skin,
-                                              double backbone_threshold) {
-  Packing p = packing;  // the model moves nothing, but evaluate reads fine positions
-  NetworkModel model(p, pressure, skin);
+BackboneStiffness backbone_stiffness(const NetworkModel& model, const Packing& p, int rattlers) {
   BackboneStiffness s;
-  s.rattlers = prepare_backbone(model, p, backbone_threshold);
+  s.rattlers = rattlers;
   s.stiffness = model.stiffness();
   s.cell_dof = model.cell_dof();
   s.active = model.active();
@@ -37,6 +34,14 @@ BackboneStiffness assemble_backbone_stiffness(const Packing& packing, double pre
   s.cell_length = p.cell.length;
   s.diameter = p.mean_diameter();
   return s;
+}
+
+BackboneStiffness assemble_backbone_stiffness(const Packing& packing, double pressure, double skin,
+                                              double backbone_threshold) {
+  Packing p = packing;  // the model moves nothing, but evaluate reads fine positions
+  NetworkModel model(p, pressure, skin);
+  const int rattlers = prepare_backbone(model, p, backbone_threshold);
+  return backbone_stiffness(model, p, rattlers);
 }
 
 }  // namespace granpack

@@ -49,6 +49,11 @@ struct BackboneStiffness {
 BackboneStiffness assemble_backbone_stiffness(const Packing& packing, double pressure,
                                               double skin = 0.1, double backbone_threshold = 0.0);
 
+// The same from a model evaluated with its stiffness at `packing` (its unknowns set, e.g.
+// by prepare_backbone; the elastic moduli set statuses and free rattlers first).
+BackboneStiffness backbone_stiffness(const NetworkModel& model, const Packing& packing,
+                                     int rattlers);
+
 // Sets the model's unknowns to the backbone of its current contacts (no grain moved) and
 // evaluates with the stiffness: what assemble_backbone_stiffness and the stiffness check
 // (stiffness_checker.hpp) start from. Returns the rattler count.

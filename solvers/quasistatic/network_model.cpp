@@ -620,4 +620,30 @@ void NetworkModel::commit(Packing& p) {
   p.pressure = pressure_;
 }
 
+std::vector<NetworkModel::ContactBlock> NetworkModel::contact_blocks(const Packing& p) const {
+  std::vector<ContactBlock> blocks;
+  PairParams law = law_;
+  for (std::size_t c = 0; c < list_.size(); ++c) {
+    if (!state_[c].touching || pair_start_[c] < 0) continue;
+    ContactBlock b;
+    b.i = list_.first()[c];
+    b.j = list_.second()[c];
+    const double h = p.overlap(b.i, b.j, b.branch);
+    law.eff_radius = effective_radius(p.radius[b.i], p.radius[b.j]);
+    b.state = evaluate_contact(law, p.radius[b.i], p.radius[b.j], b.branch, h, rotation_[b.i],
+                               rotation_[b.j], starts_[pair_start_[c]], StatusRule::Fixed,
+                               &b.jacobian);
+    if (b.state.touching) blocks.push_back(b);
+  }
+  return blocks;
+}
+
+void NetworkModel::set_statuses(SlipStatus status) {
+  if (!frictional_) return;
+  for (IncrementStart& s : starts_) {
+    s.status = status;
+    s.unloading = false;
+  }
+}
+
 }  // namespace granpack

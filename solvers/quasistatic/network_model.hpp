@@ -146,6 +146,21 @@ class NetworkModel {
   // (i, j)), zeroes velocities and the strain rate, folds positions into the cell.
   void commit(Packing& packing);
 
+  // One touching contact of the last evaluate(): grains, branch r = x_j - x_i (m), its
+  // state and the 9x9 Jacobian of contact_linearization.hpp (for the strain columns of
+  // the elastic moduli, moduli/strain_columns.hpp).
+  struct ContactBlock {
+    int i = -1, j = -1;
+    Vec3 branch = Vec3::Zero();
+    ContactState state;
+    ContactJacobian jacobian = ContactJacobian::Zero();
+  };
+  std::vector<ContactBlock> contact_blocks(const Packing& packing) const;
+  // Every contact of the current increment on one status (Stick: the elastic response
+  // of paper III; Slip: at the Coulomb limit), loading branch; takes effect at the next
+  // evaluate(). No effect for mu = 0.
+  void set_statuses(SlipStatus status);
+
  private:
   void rebuild_if_needed(const Packing& packing);
   IncrementStart& start_of(int i, int j, const Vec3& r, const Vec3& n);

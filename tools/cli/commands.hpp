@@ -33,5 +33,6 @@ Command add_aggregate(CLI::App& app);
 Command add_convert(CLI::App& app);
 Command add_predict(CLI::App& app);
 Command add_export_lammps(CLI::App& app);
+Command add_moduli(CLI::App& app);
 
 }  // namespace granpack::cli

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<CLI::App*, Command> commands;
   for (auto add : {add_prepare, add_relax, add_analyze, add_cycle, add_ensemble, add_aggregate,
-                    add_convert, add_predict, add_export_lammps}) {
+                    add_convert, add_predict, add_export_lammps, add_moduli}) {
     const std::size_t before = app.get_subcommands({}).size();
     Command run = add(app);
     commands[app.get_subcommands({})[before]] = run;
