@@ -8,11 +8,13 @@
 GP=${GRANPACK:-build/granpack}
 CORE=${BENCH_CORE:-0}
 CONTACTS=${CONTACTS:-stick}
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
 for f in "$@"; do
   start=$(date +%s.%N)
-  taskset -c "$CORE" "$GP" moduli "$f" --contacts "$CONTACTS" --json > /tmp/moduli_cost.$$.json || [ $? -eq 3 ]
+  taskset -c "$CORE" "$GP" moduli "$f" --contacts "$CONTACTS" --json > "$out" || [ $? -eq 3 ]
   end=$(date +%s.%N)
-  /usr/bin/python3 - "$f" "$CONTACTS" "$start" "$end" /tmp/moduli_cost.$$.json <<'PY'
+  /usr/bin/python3 - "$f" "$CONTACTS" "$start" "$end" "$out" <<'PY'
 import json, sys
 name, contacts, t0, t1, path = sys.argv[1:6]
 j = json.load(open(path)); s = j["seconds"]
@@ -23,4 +25,3 @@ print("| %s | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s | %s | %s | %
     mpa(j["bulk_modulus_voigt"]), mpa(j["shear_modulus_voigt"]), "rigid" if j["rigid"] else j["message"]))
 PY
 done
-rm -f /tmp/moduli_cost.$$.json
