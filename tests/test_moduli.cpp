@@ -15,6 +15,7 @@
 #include "moduli/fixed_strain.hpp"
 #include "newton/newton_solver.hpp"
 #include "protocol/preparation.hpp"
+#include "quasistatic/backbone_stiffness.hpp"
 #include "quasistatic/network_model.hpp"
 #include "quasistatic/sparse_solver.hpp"
 #include "moduli/strain_columns.hpp"
@@ -100,19 +101,20 @@ Matrix6 lattice_tensor(const std::vector<Vec3>& normals, double d, double N, dou
 
 double max_abs(const Matrix6& C) { return C.cwiseAbs().maxCoeff(); }
 
-// Omega sigma (Voigt, N m) of the tight equilibrium of the grains at the fixed cell
-// strained by diag(strain) from p (relax --strain: Newton on the grain block to 1e-12 P a^2
-// or 10x the round-off floor; stick: every contact elastic, as the moduli's default).
+// sigma (Voigt, Pa) of the tight equilibrium of the grains at the fixed cell strained by
+// diag(strain) from p (relax --strain: Newton on the grain block to 1e-12 P a^2 or 10x the
+// round-off floor; stick: every contact elastic, as the moduli's default). The stress is
+// the relaxing model's (FixedStrainSummary::stress): a state read back from the written
+// history would have the stick contacts pushed beyond the cone projected back onto it,
+// a one-sided change of first order in the strain (it was the 0.3-1.2 % gap of the stick
+// check against these differences).
 Eigen::Matrix<double, 6, 1> strained_equilibrium(Packing p, const Vec3& strain, bool stick) {
   FixedStrainOptions o;
   o.strain = strain;
   o.stick = stick;
   const FixedStrainSummary s = relax_fixed_strain(p, o);
   CHECK(s.converged);
-  NetworkModel model(p, p.pressure, 0.1);
-  model.begin_increment(p);
-  model.evaluate(p, false);
-  return strain_columns(model, p).stress_volume;
+  return s.stress;
 }
 
 // Newton to 1e-12 at the state's pressure (the FD check needs a tight equilibrium).
@@ -135,9 +137,9 @@ void check_finite_differences(const Packing& p, ContactTreatment contacts, doubl
     const Vec3 e = delta * Vec3::Unit(a);
     const auto sp = strained_equilibrium(p, e, contacts == ContactTreatment::Stick);
     const auto sm = strained_equilibrium(p, -e, contacts == ContactTreatment::Stick);
-    // s = -sigma (tensile), Omega' = Omega (1 +- delta): C_aa = -d sigma_aa / d eps_a.
-    const double vp = p.cell.volume() * (1.0 + delta), vm = p.cell.volume() * (1.0 - delta);
-    const double fd = -(sp[a] / vp - sm[a] / vm) / (2.0 * delta);
+    // s = -sigma (tensile, Cauchy at the strained volume): C_aa = -d sigma_aa / d eps_a.
+    // Central differences: truncation O(delta^2 / (h/a)^2) ~ 1e-7 at delta = 1e-7, 10 kPa.
+    const double fd = -(sp[a] - sm[a]) / (2.0 * delta);
     CHECK(m.stiffness(a, a) == rel(fd, tolerance));
   }
 }
@@ -279,4 +281,25 @@ TEST_CASE("moduli: options are checked, naming the field") {
   CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("ModuliOptions::eigenvalues = -1"), InputError);
   CHECK_THROWS_WITH_AS(contact_treatment_from_string("glue"), doctest::Contains("--contacts = 'glue'"),
                        InputError);
+}
+
+TEST_CASE("moduli: the diagonal strain columns are the quasistatic layer's Xi") {
+  // strain_columns forms all six columns from the per-contact Jacobians (the shear ones are
+  // not unknowns of the model); on the three diagonal strains they must be the cell columns
+  // of the assembled K~ (BackboneStiffness::strain_columns, -df~/d(L_a e_a)) times -L_a.
+  Packing q = frictional_state();
+  NetworkModel model(q, q.pressure, 0.1);
+  model.begin_increment(q);
+  model.set_statuses(SlipStatus::Stick);
+  REQUIRE(set_backbone_unknowns(model, q, 1e-4) >= 0);
+  model.evaluate(q, true);
+  const StrainColumns sc = strain_columns(model, q);
+  const Eigen::MatrixXd layer = backbone_stiffness(model, q, 0).strain_columns();
+  REQUIRE(layer.rows() == sc.force.rows());
+  for (int a = 0; a < 3; ++a) {
+    CAPTURE(a);
+    const double scale = sc.force.col(a).norm();
+    CHECK(scale > 0.0);
+    CHECK((sc.force.col(a) + q.cell.length[a] * layer.col(a)).norm() <= 1e-12 * scale);
+  }
 }

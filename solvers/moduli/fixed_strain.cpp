@@ -4,6 +4,7 @@
 
 #include "model/errors.hpp"
 #include "moduli/elastic_moduli.hpp"
+#include "moduli/strain_columns.hpp"
 #include "quasistatic/network_model.hpp"
 #include "quasistatic/sparse_solver.hpp"
 
@@ -69,6 +70,7 @@ FixedStrainSummary relax_fixed_strain(Packing& p, const FixedStrainOptions& o) {
   }
   model.evaluate(p, false);
   s.residual = residual();
+  s.stress = stress_volume(model, p) / p.cell.volume();
   model.commit(p);
   return s;
 }

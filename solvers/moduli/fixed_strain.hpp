@@ -5,6 +5,8 @@
 // network stiffness K~ (NetworkModel) with the cell strains left out of the unknowns.
 // The history is frozen at the input state (one increment); the unknowns are those of the
 // moduli (elastic_moduli.hpp: backbone, rattlers freed, one grain pinned).
+#include <Eigen/Core>
+
 #include "model/packing.hpp"
 #include "model/vec.hpp"
 
@@ -27,6 +29,11 @@ struct FixedStrainSummary {
   bool converged = false;
   int iterations = 0;
   double residual = 0.0;  // largest force component over the grain unknowns, P a^2
+  // Cauchy stress sigma of the final state (Voigt xx yy zz yz xz xy, compressive positive,
+  // eq. (5) static), Pa, from the relaxing model itself: with `stick` a contact may end
+  // beyond the Coulomb cone (|T| > mu N, the elastic response the moduli's `stick`
+  // linearises), and the written state, read back, would have it projected onto the cone.
+  Eigen::Matrix<double, 6, 1> stress = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 // Moves `packing` (history written, velocities zero) to the equilibrium at the strained

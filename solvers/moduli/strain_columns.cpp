@@ -80,4 +80,10 @@ StrainColumns strain_columns(const NetworkModel& model, const Packing& p) {
   return out;
 }
 
+Eigen::Matrix<double, 6, 1> stress_volume(const NetworkModel& model, const Packing& p) {
+  Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const NetworkModel::ContactBlock& b : model.contact_blocks(p)) s += sym_dyad(b.state.force, b.branch);
+  return s;
+}
+
 }  // namespace granpack

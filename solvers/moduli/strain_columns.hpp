@@ -37,4 +37,9 @@ void voigt_pair(int m, int& p, int& q);
 // there). The scaling of q~ and f~ is the model's: (y, a theta) and (F, M / a).
 StrainColumns strain_columns(const NetworkModel& model, const Packing& packing);
 
+// Omega sigma (Voigt, N m) of the contacts at the last evaluate() of `model`, with its
+// statuses: under Stick a contact may carry |T| > mu N (the elastic response), which a
+// model started afresh from the written history would project back onto the cone.
+Eigen::Matrix<double, 6, 1> stress_volume(const NetworkModel& model, const Packing& packing);
+
 }  // namespace granpack
