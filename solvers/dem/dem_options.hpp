@@ -22,10 +22,16 @@ struct DemProgress {
 
 // Stress: the cell follows sigma_aa -> P (the paper's scheme). Fixed: the cell does not
 // move and the run ends only at max_steps (collisions, tests, constant-volume runs).
-enum class CellControl { Stress, Fixed };
+// Strain: the cell moves to strain_target (L_a -> (1 + e_a) L_a from the lengths at the
+// start, |eps_dot_a| within the inertia bound) and is held there; the run ends when the
+// force, moment and energy criteria hold (the stress is what the strain gives: relax
+// --strain).
+enum class CellControl { Stress, Fixed, Strain };
 
 struct DemOptions {
   CellControl cell_control = CellControl::Stress;
+  // CellControl::Strain: e_a, relative to the cell at the start of run(). |e_a| < 0.1.
+  Vec3 strain_target = Vec3::Zero();
   // Target pressure P, Pa; sigma_aa -> P on every axis. Required (> 0).
   double pressure = 0.0;
   // The paper's four equilibrium criteria (eps_F = 1e-4, eps_E = 1e-7).

@@ -27,6 +27,8 @@ struct DemSolver::RunScales {
   double k_floor;          // K_N at the typical deflection h = a / kappa of P, N/m
   double min_mass;         // kg
   bool stress_control, frictional;
+  bool strain_control;     // CellControl::Strain: the cell driven to target_length, then held
+  Vec3 target_length;      // m
 };
 
 // What a run carries from step to step besides the packing.
@@ -37,6 +39,7 @@ struct DemSolver::RunState {
   double sim_time = 0.0;   // s
   Vec3 build_length;       // cell lengths at the last pair-list build
   double travel = 0.0;     // upper bound of any grain's displacement since the last build
+  bool cell_at_target = false;  // CellControl::Strain: L = target_length (to 1e-12)
   std::chrono::steady_clock::time_point start, last_progress, last_checkpoint;
 };
 
@@ -251,7 +254,17 @@ void DemSolver::export_state(Packing& p) const {
 
 bool DemSolver::static_criteria_met(const EquilibriumReport& r) const {
   const double tol = opt_.criteria.tol_force;
-  return r.max_force_residual < tol && r.max_moment_residual < tol && r.stress_error < tol;
+  const bool stress = opt_.cell_control == CellControl::Strain || r.stress_error < tol;
+  return r.max_force_residual < tol && r.max_moment_residual < tol && stress;
+}
+
+bool DemSolver::at_target_length(const Packing& p, const RunScales& sc) const {
+  return (p.cell.length - sc.target_length).cwiseAbs().maxCoeff() <=
+         1e-12 * p.cell.length.maxCoeff();
+}
+
+bool DemSolver::grains_at_rest(const EquilibriumReport& r) const {
+  return static_criteria_met(r) && r.kinetic_energy < opt_.criteria.tol_energy;
 }
 
 long DemSolver::quench_free_grains(Packing& p) {
@@ -288,6 +301,7 @@ DemSummary DemSolver::run(Packing& p) {
   compute_forces(p, 0.0, true);
   rs.dt = time_step(sc);
   rs.summary.residual = check(p);
+  rs.cell_at_target = at_target_length(p, sc);
   track_stress(rs.summary);
   while (!should_stop_before_step(rs, sc)) {
     advance(p, sc, rs);
@@ -302,6 +316,8 @@ DemSolver::RunScales DemSolver::begin_run(Packing& p) {
   sc.pressure = opt_.pressure;
   sc.frictional = p.material.friction > 0.0;
   sc.stress_control = opt_.cell_control == CellControl::Stress;
+  sc.strain_control = opt_.cell_control == CellControl::Strain;
+  sc.target_length = p.cell.length.cwiseProduct(Vec3::Ones() + opt_.strain_target);
   if (sc.stress_control) require_enough_grains(p);
   if (!sc.stress_control) p.cell.strain_rate.setZero();
   if (!sc.frictional)
@@ -363,6 +379,10 @@ void DemSolver::half_kick(Packing& p, const RunScales& sc, double dt) const {
       double& e = p.cell.strain_rate[ax];
       e = std::clamp(e + 0.5 * dt * cell_acceleration(p, sc, ax), -sc.contraction_max, sc.rate_max);
     }
+  if (sc.strain_control)  // the rate that reaches L_target in the next drift, within the bound
+    for (int ax = 0; ax < 3; ++ax)
+      p.cell.strain_rate[ax] = std::clamp((sc.target_length[ax] / p.cell.length[ax] - 1.0) / dt,
+                                          -sc.contraction_max, sc.rate_max);
 }
 
 // Drift: fluctuating motion, then the affine map of positions and cell; the pair list
@@ -405,6 +425,11 @@ void DemSolver::advance(Packing& p, const RunScales& sc, RunState& rs) {
 
 bool DemSolver::should_stop_before_step(RunState& rs, const RunScales& sc) const {
   DemSummary& sum = rs.summary;
+  if (sc.strain_control && rs.cell_at_target && grains_at_rest(sum.residual)) {
+    sum.termination = Termination::Converged;
+    sum.message = "grains at rest in the strained cell";
+    return true;
+  }
   if (sum.residual.equilibrium && sc.stress_control) {
     sum.termination = Termination::Converged;
     sum.message = "equilibrium reached";
@@ -429,6 +454,7 @@ void DemSolver::track_stress(DemSummary& sum) const {
 bool DemSolver::check_step(Packing& p, RunState& rs, const RunScales& sc) {
   DemSummary& sum = rs.summary;
   sum.residual = check(p);
+  rs.cell_at_target = at_target_length(p, sc);
   track_stress(sum);
   if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
     sum.quenched += quench_free_grains(p);
@@ -477,7 +503,8 @@ DemSummary DemSolver::end_run(Packing& p, RunState& rs, const RunScales& sc) {
   compute_forces(p, 0.0, true);
   export_state(p);
   sum.residual = check(p);
-  if (sum.termination == Termination::Converged && !sum.residual.equilibrium)
+  const bool done = sc.strain_control ? grains_at_rest(sum.residual) : sum.residual.equilibrium;
+  if (sum.termination == Termination::Converged && !done)
     sum.termination = Termination::NoConvergence;
   report_progress(p, rs, sc);
   sum.steps = rs.step;

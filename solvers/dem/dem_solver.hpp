@@ -95,7 +95,9 @@ class DemSolver {
   // Stress (kinetic part added), static stress, cell stiffness, K_N max, contact count.
   void finish_loads(const Packing& p, const LoadSums& sums, bool elastic_loads);
   EquilibriumReport check(const Packing& p) const;
-  bool static_criteria_met(const EquilibriumReport& r) const;
+  bool static_criteria_met(const EquilibriumReport& r) const;  // CellControl::Strain: no stress one
+  bool grains_at_rest(const EquilibriumReport& r) const;       // static and energy criteria
+  bool at_target_length(const Packing& p, const RunScales& sc) const;
   long quench_free_grains(Packing& p);
   // What run() leaves in a packing: positions wrapped, contact history stored, the
   // target pressure set (the final state and every checkpoint copy).

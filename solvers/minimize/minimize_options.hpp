@@ -37,6 +37,9 @@ struct MinimizeOptions {
   double skin = 0.1;
   // Wall time between progress reports (SolveTarget::on_iteration) and interrupt checks, s.
   double progress_seconds = 2.0;
+  // Hold the cell where it is (relax --strain): the grains minimise W_el alone and the
+  // stress criterion is left out.
+  bool fixed_cell = false;
 
   // The fields (model/option_fields.hpp); pressure and the hooks come from the caller.
   template <class Self, class Visit>
@@ -71,6 +74,9 @@ struct MinimizeOptions {
           o.fire_max_uphill);
     visit(FieldInfo("minimizer_skin", "Neighbour-search skin, in mean diameters")
               .in(open_closed_range(0.0, 1.0)).programmatic(), o.skin);
+    visit(FieldInfo("minimizer_fixed_cell", "Hold the cell (relax --strain sets it)")
+              .programmatic().not_recorded(),
+          o.fixed_cell);
   }
   void validate() const;  // throws InputError
 };

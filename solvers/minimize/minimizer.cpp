@@ -89,15 +89,18 @@ class Enthalpy {
       const Eigen::VectorXd& f = model_.residual();
       for (int k = 0; k < n; ++k)
         for (int q = 0; q < 3; ++q) grad[3 * k + q] = -g[q] * f[model_.translation_dof(k) + q] / unit_f;
-      for (int q = 0; q < 3; ++q) grad[3 * n + q] = -f[model_.cell_dof() + q] / unit_f / cell_scale_[q];
+      for (int q = 0; q < 3; ++q)  // a fixed cell: no gradient, so neither method moves it
+        grad[3 * n + q] = fixed_cell_ ? 0.0 : -f[model_.cell_dof() + q] / unit_f / cell_scale_[q];
     }
     return H;
   }
 
   const EquilibriumReport& report() const { return model_.report(); }
   bool converged(double tol) const {
-    return report().max_force_residual < tol && report().stress_error < tol;
+    return report().max_force_residual < tol && (fixed_cell_ || report().stress_error < tol);
   }
+  // Hold the cell (relax --strain): H~ = W_el~ + const, the stress is what the cell gives.
+  void set_fixed_cell(bool on) { fixed_cell_ = on; }
   long evaluations() const { return evaluations_; }
   NetworkModel& model() { return model_; }
   double diameter() const { return a_; }
@@ -131,6 +134,7 @@ class Enthalpy {
   Vec3 L0_;
   Vec3 cell_scale_ = Vec3::Ones();
   long evaluations_ = 0;
+  bool fixed_cell_ = false;
 };
 
 std::string fmt(double v) { return format_number(v, 3); }
@@ -375,6 +379,7 @@ MinimizeSummary minimize_enthalpy(Packing& p, const MinimizeOptions& o, Minimize
   p.cell.strain_rate.setZero();
   MinimizeSummary s;
   Enthalpy h(p, target.pressure, o.skin);
+  h.set_fixed_cell(o.fixed_cell);
   if (kind == MinimizerKind::Lbfgs)
     run_lbfgs(h, o, target, s);
   else

@@ -10,13 +10,7 @@
 
 namespace granpack {
 
-void FixedStrainOptions::validate() const {
-  for (int a = 0; a < 3; ++a)
-    require_range("FixedStrainOptions::strain[" + std::to_string(a) + "]", strain[a], -0.1, 0.1, false);
-  require_range("FixedStrainOptions::tol_force", tol_force, 0.0, 1.0, false);
-  require_range("FixedStrainOptions::max_iterations", max_iterations, 1, 1e6 + 1, true);
-  require_range("FixedStrainOptions::skin", skin, 0.0, 1.0, false);
-}
+void FixedStrainOptions::validate() const { check_fields(*this, "FixedStrainOptions"); }
 
 FixedStrainSummary relax_fixed_strain(Packing& p, const FixedStrainOptions& o) {
   o.validate();

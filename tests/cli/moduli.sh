@@ -42,6 +42,6 @@ grep -q "warning: the state is not in equilibrium (force residual" "$tmp/off.err
 status=0
 "$gp" moduli "$in" --contacts glue > /dev/null 2> "$tmp/glue.err" || status=$?
 [ $status -eq 1 ] || fail "--contacts glue must exit 1, got $status"
-grep -q -- "--contacts = 'glue': must be stick, sliding or frictionless" "$tmp/glue.err" \
+grep -q -- "--contacts: glue not in {stick,sliding,frictionless}" "$tmp/glue.err" \
   || fail "unclear error: $(cat "$tmp/glue.err")"
 echo ok

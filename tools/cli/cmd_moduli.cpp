@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "field_options.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "moduli/elastic_moduli.hpp"
@@ -14,7 +15,7 @@ namespace granpack::cli {
 
 namespace {
 struct ModuliArgs {
-  std::string input, contacts = "stick";
+  std::string input;
   bool json = false;
   ModuliOptions options;
 };
@@ -95,21 +96,10 @@ Command add_moduli(CLI::App& app) {
       "(translations removed). Exits 0 when the state is rigid, 3 when it is not.");
   sub->add_option("input", args->input, "State file (.gps keeps the contact history: friction)")
       ->required()->check(CLI::ExistingFile);
-  sub->add_option("--contacts", args->contacts,
-                  "Contact response: stick (every contact elastic, K_N and K_T: paper III), "
-                  "sliding (contacts on the Coulomb cone slide: the loading response) or "
-                  "frictionless (K_T = 0, no rotations)")
-      ->capture_default_str();
-  sub->add_option("--eigenvalues", args->options.eigenvalues,
-                  "Lowest eigenvalues of the stability certificate (0: none)")
-      ->capture_default_str();
-  sub->add_option("--rattler-threshold", args->options.rattler_threshold,
-                  "A contact carries force when N > this <N> (backbone, rattlers excluded)")
-      ->capture_default_str();
+  add_fields(sub, args->options);  // --contacts, --eigenvalues, --rattler-threshold, ...
   sub->add_flag("--json", args->json, "Print the result as JSON");
   return [args]() {
-    ModuliOptions o = args->options;
-    o.contacts = contact_treatment_from_string(args->contacts);
+    const ModuliOptions& o = args->options;
     o.validate();
     const Packing p = read_state(args->input);
     const ElasticModuli m = elastic_moduli(p, o);

@@ -15,6 +15,7 @@
 #include "quasistatic/backbone_stiffness.hpp"
 #include "quasistatic/stiffness_checker.hpp"
 #include "relax/relaxer.hpp"
+#include "relax_strain.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -30,6 +31,7 @@ struct RelaxArgs {
   std::uint64_t seed = 1;
   bool json = false, quiet = false, newton_log = false, check_stiffness = false;
   RelaxOptions relax;
+  StrainArgs strain;  // --strain: the cell held at a strained shape
 };
 
 // Directions of --check-stiffness besides the three cell columns.
@@ -108,6 +110,7 @@ void add_relax_options(CLI::App* sub, RelaxArgs& a) {
                   "(Gaussian, zero total momentum; 0: at rest)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e4))->group(g);
   sub->add_option("--seed", a.seed, "Random seed of --agitate")->capture_default_str()->group(g);
+  add_strain_options(sub, a.strain);
   add_quasistatic_options(sub, a.relax.newton, a.relax.automatic, a.relax.minimize);
   sub->add_flag("--newton-log", a.newton_log, "Trace every Newton iteration on stderr")
       ->group(kDiagnostics);
@@ -131,7 +134,7 @@ Packing read_input(const RelaxArgs& a) {
 }
 
 void print_relax_json(const StateReport& r, const RelaxSummary& s, double wall,
-                      const StiffnessCheckReport* stiffness) {
+                      const StiffnessCheckReport* stiffness, const StrainArgs* strain) {
   nlohmann::json j = to_json(r);
   j["solver"] = to_string(s.solver);
   j["iterations"] = s.iterations;
@@ -155,11 +158,12 @@ void print_relax_json(const StateReport& r, const RelaxSummary& s, double wall,
   j["termination"] = to_string(s.termination);
   j["message"] = s.message;
   if (stiffness) j["stiffness_check"] = to_json(*stiffness);
+  if (strain) add_strain_json(*strain, j);
   std::cout << j.dump(2) << std::endl;
 }
 
 void print_relax_text(const StateReport& r, const RelaxSummary& s, double wall,
-                      const StiffnessCheckReport* stiffness) {
+                      const StiffnessCheckReport* stiffness, const StrainArgs* strain) {
   std::cout << format_report(r);
   std::printf("solver: %s, %s (%s)\n", to_string(s.solver).c_str(),
               to_string(s.termination).c_str(), s.message.c_str());
@@ -175,6 +179,7 @@ void print_relax_text(const StateReport& r, const RelaxSummary& s, double wall,
                 s.min_stress_ratio < 1e-2 ? " (the network collapsed and jammed again)" : "");
   std::printf("wall time: %.3f s\n", wall);
   if (stiffness) print_stiffness_check(*stiffness);
+  if (strain) print_strain_text(*strain);
 }
 
 }  // namespace
@@ -200,7 +205,7 @@ Command add_relax(CLI::App& app) {
     o.minimize.progress_seconds = printer.interval_seconds();
     const std::string out = args->output;
     o.dem.checkpoint = [out](const Packing& state, long) { write_state(state, out); };
-    const RelaxSummary s = relax(p, o);
+    const RelaxSummary s = args->strain.given() ? relax_at_strain(p, o, args->strain) : relax(p, o);
     if (s.termination == Termination::NumericalFailure)  // OUT keeps its last good state
       throw RunFailure(to_string(s.termination), "relax: " + s.message + "; " + args->output +
                                                      " not written (it keeps what it held)");
@@ -212,10 +217,11 @@ Command add_relax(CLI::App& app) {
     if (args->check_stiffness) stiffness = check_stiffness(p, o.target.pressure);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const StiffnessCheckReport* check = args->check_stiffness ? &stiffness : nullptr;
+    const StrainArgs* strain = args->strain.given() ? &args->strain : nullptr;
     if (args->json)
-      print_relax_json(r, s, wall, check);
+      print_relax_json(r, s, wall, check, strain);
     else
-      print_relax_text(r, s, wall, check);
+      print_relax_text(r, s, wall, check, strain);
     if (s.termination == Termination::Interrupted) return kExitInterrupted;
     return s.equilibrium() ? kExitOk : kExitNotConverged;
   };
