@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "cycle_moduli.hpp"
 #include "io/directory_lock.hpp"
 #include "field_options.hpp"
 #include "progress.hpp"
@@ -17,7 +18,8 @@ namespace granpack::cli {
 namespace {
 
 struct CycleArgs {
-  bool json = false, quiet = false, newton_log = false;
+  bool json = false, quiet = false, newton_log = false, moduli = false;
+  ModuliOptions moduli_options;  // cycle --moduli: --contacts (stick by default)
   CycleRunOptions run;
 };
 
@@ -37,6 +39,10 @@ void add_cycle_options(CLI::App* sub, CycleArgs& a) {
   sub->add_option("--out,-o", a.run.out_dir, "Output directory DIR")->required();
   add_fields(sub, a.run.cycle);
   sub->add_flag("--json", a.json, "Print DIR/summary.json on stdout at the end");
+  sub->add_flag("--moduli", a.moduli,
+                "At the end, the elastic moduli of every finished level (granpack moduli): "
+                "K, G, K_V, G_V in DIR/moduli.csv, one row per level (joins cycle.csv on level)");
+  add_fields(sub, a.moduli_options, {"eigenvalues", "eigen_tolerance", "rattler_threshold"});
   sub->add_flag("--quiet,-q", a.quiet, "No progress lines on stderr");
   add_quasistatic_options(sub, a.run.cycle.newton, a.run.cycle.automatic, a.run.cycle.minimize);
   add_dem_options(sub, a.run.cycle.dem, 1e-3, {"imax", "imax_contraction"});
@@ -114,6 +120,7 @@ Command add_cycle(CLI::App& app) {
     const DirectoryLock lock(DirectoryLock::file_in(run.out_dir), "cycle");  // held to the end
     const CycleRunResult r = run_cycle(run);
     printer->reset();
+    if (args->moduli) write_cycle_moduli(run.out_dir, r.levels_done, args->moduli_options);
     if (r.termination == Termination::NumericalFailure)  // summary.json records it too
       throw RunFailure(to_string(r.termination), "cycle: " + r.message);
     return report_cycle(r, run, args->json);
