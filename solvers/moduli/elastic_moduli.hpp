@@ -56,19 +56,23 @@ struct ElasticModuli {
 
 ElasticModuli elastic_moduli(const Packing& packing, const ModuliOptions& options = {});
 
-// The unknowns of the condensation: the backbone of the state q (BackboneOptions with
-// relative_threshold = threshold), its rattlers moved out of contact (they carry no force;
-// one left touching would hold its neighbours like a fixed support), the best-connected
-// backbone grain pinned (translations removed, as in Newton). Evaluates the model.
-// Returns the number of rattlers, -1 when there is no backbone.
+// The unknowns of the condensation, by the quasistatic layer's rule (select_unknowns,
+// quasistatic/unknowns.hpp, as prepare_backbone): the backbone of the state q (contacts
+// above threshold <N>), every rattler of the count left out and moved out of contact
+// (free_rattlers: a rattler left touching would hold its neighbours like a support moving
+// affinely), the best-connected backbone grain pinned (translations removed, as in
+// Newton). Evaluates the model (no stiffness). Returns the number of rattlers, -1 when
+// there is no backbone.
 class NetworkModel;
 int set_backbone_unknowns(NetworkModel& model, Packing& q, double threshold);
 
 // Trivial mechanisms (mu > 0): a backbone grain with exactly two contacts turns freely
-// about the line through its two contact points (its centre moving by theta u x (x - c1)),
-// a mode that no contact resists and no strain loads. Adds <K_N> v v^T to K (the grain
-// block of the model's K~, v that mode in q~ = (y, a theta), normalised), which leaves the
-// moduli unchanged and removes the zero eigenvalue. Returns the number of such grains.
+// about the line through its two contact points (its centre moving by theta u x (0 - c1)):
+// its contact points stay, so no contact force does work along that motion v, whatever
+// the forces: v^T K~ = 0 and v^T Xi = 0 exactly (K~ v is not 0: the geometric terms).
+// Adds <K_N> v v^T to K (the grain block K_gg, v in q~ = (y, a theta), normalised): the
+// solution of (K + <K_N> v v^T) x = Xi has v^T x = 0 and the moduli are those of the
+// pseudo-inverse of the singular K (checked to 1e-10). Returns the number of such grains.
 int stiffen_trivial_mechanisms(const NetworkModel& model, const Packing& q, double stiffness,
                                Eigen::SparseMatrix<double>& K);
 
