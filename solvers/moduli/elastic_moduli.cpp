@@ -34,8 +34,12 @@ int set_backbone_unknowns(NetworkModel& model, Packing& q, double threshold) {
   Unknowns u = select_unknowns(model.contact_forces(), q.size(), q.material.friction, threshold,
                                1e300);
   if (u.pinned < 0) return -1;
+  // Unlike free_rattlers (Newton's), a caged rattler that cannot be pushed free stays out
+  // of the unknowns: made an unknown again, its few weak contacts would be a floppy mode of
+  // K~ (seen on a DEM-made D state at n = 4000); left out, it moves affinely with the cell.
   const double margin = 1e-6 * std::max(model.mean_overlap(), 1e-12 * q.mean_diameter());
-  free_rattlers(model, q, u, margin);
+  for (int k = 0; k < q.size(); ++k)
+    if (!u.active[k] && u.degree[k] > 0) model.free_grain(q, k, margin);
   model.set_active(u.active, u.pinned);
   return u.rattlers;
 }
