@@ -59,8 +59,8 @@ ElasticModuli elastic_moduli(const Packing& packing, const ModuliOptions& option
 // The unknowns of the condensation, by the quasistatic layer's rule (select_unknowns,
 // quasistatic/unknowns.hpp, as prepare_backbone): the backbone of the state q (contacts
 // above threshold <N>), every rattler of the count left out and moved out of contact
-// (free_rattlers: a rattler left touching would hold its neighbours like a support moving
-// affinely), the best-connected backbone grain pinned (translations removed, as in
+// (a rattler left touching would hold its neighbours like a support moving affinely; a
+// caged one that cannot be pushed free stays out, touching), the best-connected backbone grain pinned (translations removed, as in
 // Newton). Evaluates the model (no stiffness). Returns the number of rattlers, -1 when
 // there is no backbone.
 class NetworkModel;
