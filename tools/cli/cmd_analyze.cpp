@@ -19,6 +19,7 @@
 #include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
 #include "progress.hpp"
+#include "protocol/result_json.hpp"
 #include "shared_options.hpp"
 
 namespace granpack::cli {
@@ -292,22 +293,6 @@ nlohmann::json bond_order_json(const BondOrder& bo) {
           {"crystal_fraction", bo.crystal_fraction}};
 }
 
-nlohmann::json rigidity_json(const RigidityReport& rig) {
-  return {{"grains", rig.grains},
-          {"contacts", rig.contacts},
-          {"sliding", rig.sliding},
-          {"unknowns", rig.unknowns},
-          {"dofs", rig.dofs},
-          {"rank", rig.rank},
-          {"force_indeterminacy", rig.force_indeterminacy},
-          {"mechanisms", rig.mechanisms},
-          {"unknowns_sliding", rig.unknowns_sliding},
-          {"rank_sliding", rig.rank_sliding},
-          {"force_indeterminacy_sliding", rig.force_indeterminacy_sliding},
-          {"mechanisms_sliding", rig.mechanisms_sliding},
-          {"seconds", rig.seconds}};
-}
-
 nlohmann::json force_bounds_json(const ForceBounds& fb, const ContactForces& forces) {
   nlohmann::json list = nlohmann::json::array();
   for (const ContactForceBound& b : fb.bounds)
@@ -340,9 +325,7 @@ nlohmann::json min_energy_json(const MinEnergyForces& me) {
 }
 
 void print_json(const AnalyzeArgs& a, const Analysis& s, double wall) {
-  nlohmann::json j = to_json(s.report);
-  j["steps"] = 0;
-  j["wall_seconds"] = wall;
+  nlohmann::json j = dem_result_json(s.report, nullptr, wall);
   j["w_tilde"] = s.energy.w_tilde;
   j["Z53_tilde"] = s.energy.Z53_tilde;
   if (s.push) {

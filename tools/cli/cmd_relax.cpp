@@ -12,6 +12,7 @@
 #include "model/errors.hpp"
 #include "progress.hpp"
 #include "protocol/preparation.hpp"
+#include "protocol/result_json.hpp"
 #include "quasistatic/backbone_stiffness.hpp"
 #include "quasistatic/stiffness_checker.hpp"
 #include "relax/relaxer.hpp"
@@ -132,28 +133,7 @@ Packing read_input(const RelaxArgs& a) {
 
 void print_relax_json(const StateReport& r, const RelaxSummary& s, double wall,
                       const StiffnessCheckReport* stiffness) {
-  nlohmann::json j = to_json(r);
-  j["solver"] = to_string(s.solver);
-  j["iterations"] = s.iterations;
-  j["factorizations"] = s.factorizations;
-  j["krylov_iterations"] = s.krylov_iterations;
-  j["stagnated_solves"] = s.stagnated_solves;
-  j["dem_steps"] = s.dem_steps;
-  j["dem_rebuilds"] = s.dem_rebuilds;
-  j["dem_simulated_time"] = s.dem_simulated_time;
-  j["minimizer_steps"] = s.minimizer_steps;
-  j["steps"] = s.dem_steps;
-  j["newton_attempts"] = s.newton_attempts;
-  j["min_stress_ratio"] = std::isnan(s.min_stress_ratio) ? nlohmann::json() : nlohmann::json(s.min_stress_ratio);
-  j["solver_seconds"] = s.wall_seconds;
-  j["seconds"] = {{"dem", s.dem_seconds},
-                  {"newton", s.newton_seconds},
-                  {"newton_assembly", s.assembly_seconds},
-                  {"newton_linear_solves", s.linear_seconds},
-                  {"newton_factorizations", s.factorization_seconds}};
-  j["wall_seconds"] = wall;
-  j["termination"] = to_string(s.termination);
-  j["message"] = s.message;
+  nlohmann::json j = relax_result_json(r, s, wall);
   if (stiffness) j["stiffness_check"] = to_json(*stiffness);
   std::cout << j.dump(2) << std::endl;
 }

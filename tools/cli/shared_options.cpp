@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "protocol/result_json.hpp"
+
 namespace granpack::cli {
 
 void add_dem_options(CLI::App* sub, DemOptions& dem, double default_imax,
@@ -45,13 +47,7 @@ void add_checkpoint_option(CLI::App* sub, DemOptions& dem) {
 void print_result(const StateReport& report, const DemSummary* s, bool json,
                   double wall_seconds) {
   if (json) {
-    nlohmann::json j = to_json(report);
-    j["steps"] = s ? s->steps : 0;
-    j["wall_seconds"] = wall_seconds;
-    if (s) {
-      j["termination"] = to_string(s->termination);
-      j["message"] = s->message;
-    }
+    const nlohmann::json j = dem_result_json(report, s, wall_seconds);
     std::cout << j.dump(2) << std::endl;
     return;
   }
