@@ -1,4 +1,5 @@
 #include "io/state_io.hpp"
+#include "io/vtu_writer.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -88,6 +89,9 @@ StateFormat state_format_for_path(const std::string& path) {
 }
 
 Packing read_state(const std::string& path) {
+  if (is_vtu_path(path))
+    throw InputError(path + ": .vtu is an output format only (ParaView); read a .gps, .xyz, "
+                     ".data or .dump state");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError("cannot open " + path + ": is a directory");
@@ -103,6 +107,7 @@ Packing read_state(const std::string& path) {
 }
 
 void write_state(const Packing& packing, const std::string& path) {
+  if (is_vtu_path(path)) return write_vtu(packing, path);  // and STEM-contacts.vtu
   std::ostringstream text;
   try {
     packing.validate();  // a state granpack could not read back is never written

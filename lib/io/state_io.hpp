@@ -5,6 +5,8 @@
 //                              (io/lammps_data.hpp): no contact history
 //   .dump, .lammpstrj,         LAMMPS dump, units si (io/lammps_dump.hpp): the last frame
 //   .lammpsdump                is read; no contact history, no material but the density
+//   .vtu (any case)            ParaView, written only: the grains and STEM-contacts.vtu
+//                              (io/vtu_writer.hpp)
 //   anything else              native granpack state (io/native_state.hpp): exact
 #include <string>
 

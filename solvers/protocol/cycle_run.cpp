@@ -14,6 +14,7 @@
 #include "contact/static_forces.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
+#include "io/vtu_writer.hpp"
 #include "model/errors.hpp"
 #include "model/option_fields.hpp"
 
@@ -82,6 +83,22 @@ std::string state_name(int level, const char* suffix = "") {
   char buf[64];
   std::snprintf(buf, sizeof buf, "level-%03d%s.gps", level, suffix);
   return buf;
+}
+
+// --vtu: DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu for `level`, and DIR/vtu/cycle.pvd
+// listing every level found there, the level index as its time (ParaView's time slider).
+void write_level_vtu(const Packing& packing, const fs::path& dir, int level, int n_levels) {
+  fs::create_directories(dir);
+  const std::string name = state_name(level).substr(0, 9) + ".vtu";
+  write_vtu(packing, (dir / name).string());
+  std::vector<PvdEntry> entries;
+  for (int k = 0; k < n_levels; ++k) {
+    const std::string grains = state_name(k).substr(0, 9) + ".vtu";
+    if (!fs::exists(dir / grains)) continue;
+    entries.push_back({double(k), 0, grains});
+    entries.push_back({double(k), 1, fs::path(contacts_vtu_path(grains)).string()});
+  }
+  write_pvd(entries, (dir / "cycle.pvd").string());
 }
 
 // Row text fields -> JSON object keyed by column (numbers where they parse).
@@ -484,6 +501,7 @@ CycleRunResult run_levels(const CycleRunOptions& ro, const CycleFiles& files,
       warned = !w.empty();
     }
     write_state(packing, files.state(k).string());
+    if (ro.vtu) write_level_vtu(packing, files.dir / "vtu", k, n_levels);
     fs::remove(files.state(k, "-unfinished"), ec);
     record.add(k, out.row,
                next_switch_tolerance(out.summary, o.automatic.switch_tol_force,

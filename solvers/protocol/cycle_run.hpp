@@ -58,6 +58,9 @@ struct CycleRunOptions {
   // reported once through on_warning. Reporting only: not a parameter of the run.
   double elastic_limit = 0.0;
   std::function<void(const std::string& warning)> on_warning;
+  // Also DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu per finished level and
+  // DIR/vtu/cycle.pvd (io/vtu_writer.hpp), for ParaView. Output only: not recorded.
+  bool vtu = false;
   // Called before each level is relaxed (progress output); may be empty.
   std::function<void(const CycleLevel&, int n_levels)> on_level_start;
   // Called after each finished level with its row and what its relaxation did
@@ -78,6 +81,10 @@ struct CycleRunOptions {
                                      "stderr; reporting only")
               .in(at_least(0.0)).grouped(kDiagnostics).not_recorded(),
           o.elastic_limit);
+    visit(FieldInfo("vtu", "Also write DIR/vtu/level-NNN.vtu and level-NNN-contacts.vtu per "
+                           "level and DIR/vtu/cycle.pvd for ParaView (docs/state-format.md)")
+              .not_recorded(),
+          o.vtu);
   }
 };
 

@@ -38,7 +38,8 @@ Command add_convert(CLI::App& app) {
       "Convert a state between formats, chosen by extension: .gps (native, exact, with the "
       "contact history), .xyz/.extxyz (extended XYZ: OVITO, ASE), .data/.lmpdata (LAMMPS data "
       "file, units si, atom_style sphere: read_data / write_data), .dump/.lammpstrj/"
-      ".lammpsdump (LAMMPS dump custom, units si; the last frame is read). Only the native "
+      ".lammpsdump (LAMMPS dump custom, units si; the last frame is read), .vtu (ParaView, written "
+      "only: STEM.vtu the grains, STEM-contacts.vtu the contact network). Only the native "
       "format keeps the contact history; a LAMMPS dump keeps no material but the density. "
       "The options set what the input lacks (or override it).");
   sub->add_option("input", args->input, "State file to read")->required()->check(CLI::ExistingFile);

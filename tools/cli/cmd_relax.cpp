@@ -82,7 +82,8 @@ void add_relax_options(CLI::App* sub, RelaxArgs& a) {
   sub->add_option("--pressure,-p", a.pressure, "Target pressure P, Pa")
       ->required()->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", a.output, "Output state file (.gps, .xyz, .data or .dump; "
-                  "only .gps keeps the contact history)")->required();
+                  "only .gps keeps the contact history; .vtu: ParaView, STEM.vtu and "
+                  "STEM-contacts.vtu)")->required();
   add_fields(sub, a.relax);  // --solver
   add_dem_options(sub, a.relax.dem, 1e-3);  // --tol-force, --tol-energy, --imax; DEM tuning
   sub->add_flag("--json", a.json, "Print the result as JSON");
