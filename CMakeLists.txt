@@ -63,6 +63,24 @@ if(NLOPT_FOUND)
   target_compile_definitions(granpack_solvers PUBLIC GRANPACK_HAVE_NLOPT=1)
 endif()
 
+# Python module (tools/python): pybind11 over the library, built into build/python with
+# Debian's interpreter (/usr/bin/python3, not whatever python3 is first on PATH). The
+# static libraries are then position-independent, so that the module can link them.
+set(GRANPACK_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the granpack module")
+if(EXISTS ${GRANPACK_PYTHON_EXECUTABLE})
+  set(PYTHON_EXECUTABLE ${GRANPACK_PYTHON_EXECUTABLE})
+  set(Python_EXECUTABLE ${GRANPACK_PYTHON_EXECUTABLE})
+  find_package(Python COMPONENTS Interpreter Development QUIET)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  set_target_properties(granpack granpack_solvers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(GRANPACK_HAVE_PYTHON ON)
+else()
+  message(STATUS "granpack: pybind11 or ${GRANPACK_PYTHON_EXECUTABLE} not found, no Python module "
+                 "(Debian: pybind11-dev python3-pybind11)")
+endif()
+
 if(GRANPACK_OPENMP)
   find_package(OpenMP)
   if(OpenMP_CXX_FOUND)
@@ -80,6 +98,10 @@ set_target_properties(granpack_cli PROPERTIES OUTPUT_NAME granpack
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(granpack_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
 target_link_libraries(granpack_cli PRIVATE granpack_solvers CLI11::CLI11)
+
+if(GRANPACK_HAVE_PYTHON)
+  add_subdirectory(tools/python)
+endif()
 
 if(GRANPACK_TESTS)
   enable_testing()

@@ -18,3 +18,16 @@ foreach(script ${GRANPACK_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:granpack_cli>)
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+
+# Python tests (tools/python): pytest on build/python, one ctest entry per file. pytest's
+# exit code 5 (no test collected) is non-zero, so ctest counts it as a failure.
+if(GRANPACK_HAVE_PYTHON)
+  file(GLOB GRANPACK_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(script ${GRANPACK_PYTHON_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${GRANPACK_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${script})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRANPACK_CLI=$<TARGET_FILE:granpack_cli>;MPLBACKEND=Agg")
+  endforeach()
+endif()

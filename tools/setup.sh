@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libnlopt-dev
           libnlopt-cxx-dev coinor-libipopt-dev libgsl-dev doctest-dev libcli11-dev
-          nlohmann-json3-dev libopenblas0-serial liblapack-dev python3 python3-matplotlib python3-numpy)
+          nlohmann-json3-dev libopenblas0-serial liblapack-dev python3 python3-matplotlib python3-numpy
+          pybind11-dev python3-pybind11 python3-pytest python3-vtk9 xvfb xauth)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

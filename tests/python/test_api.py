@@ -1,0 +1,140 @@
+"""The Python module against the CLI: the same numbers to the last bit, numpy round trips,
+interruption from a progress callback, and the exceptions of bad arguments."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import granpack
+from conftest import run_json
+
+# Keys that measure wall time: the only ones allowed to differ between two runs.
+TIMINGS = {"wall_seconds", "solver_seconds", "seconds"}
+
+
+def same_values(a, b):
+    """Every key but the timings, with equal values (NaN and None as themselves)."""
+    assert set(a) == set(b), set(a) ^ set(b)
+    for k in a:
+        if k in TIMINGS:
+            continue
+        if isinstance(a[k], dict):
+            same_values(a[k], b[k])
+        else:
+            assert a[k] == b[k], (k, a[k], b[k])
+
+
+def test_analyze_matches_cli_bit_for_bit(cli, d150):
+    same_values(granpack.analyze(granpack.load(d150)), run_json(cli, "analyze", d150))
+    same_values(granpack.analyze(granpack.load(d150), pressure=2e4, rigidity=True),
+                run_json(cli, "analyze", d150, "--pressure", "2e4", "--rigidity"))
+
+
+def test_relax_matches_cli_bit_for_bit(cli, d150, tmp_path):
+    out = str(tmp_path / "cli.gps")
+    options = {"pressure": 31622.776601683792, "solver": "auto", "imax": 1e-3, "newton_tol": 1e-9}
+    words = ["--pressure", repr(options["pressure"]), "--solver", "auto", "--imax", "1e-3",
+             "--newton-tol", "1e-9", "-o", out, "--quiet"]
+    c = run_json(cli, "relax", d150, *words)
+    state = granpack.load(d150)
+    p = granpack.relax(state, **options)
+    same_values(p, c)
+    assert p["equilibrium"] is True
+    # The state relaxed in place is the one the CLI wrote, every bit.
+    written = granpack.load(out)
+    assert np.array_equal(state.positions, written.positions)
+    assert np.array_equal(state.cell_lengths, written.cell_lengths)
+
+
+def test_arrays_round_trip(d150, tmp_path):
+    s = granpack.load(d150)
+    x, r, v, w = s.positions, s.radii, s.velocities, s.angular_velocities
+    assert x.shape == (s.n, 3) and r.shape == (s.n,) and v.shape == (s.n, 3)
+    x[0, 0] = -1.0  # a copy: the state does not change
+    assert s.positions[0, 0] != -1.0
+    moved = s.copy()
+    shifted = (s.positions + 0.25 * s.radii.mean()) % s.cell_lengths
+    moved.set_positions(shifted)
+    moved.set_velocities(2.0 * v + 1.0)
+    moved.set_angular_velocities(w - 3.0)
+    moved.set_radii(r * 1.001)
+    moved.set_cell_lengths(s.cell_lengths * 1.01)
+    moved.set_strain_rate(np.array([1.0, -2.0, 0.5]))
+    path = str(tmp_path / "moved.gps")
+    moved.save(path)
+    back = granpack.load(path)
+    assert np.array_equal(back.positions, shifted)
+    assert np.array_equal(back.velocities, 2.0 * v + 1.0)
+    assert np.array_equal(back.angular_velocities, w - 3.0)
+    assert np.array_equal(back.radii, r * 1.001)
+    assert np.array_equal(back.cell_lengths, s.cell_lengths * 1.01)
+    assert np.array_equal(back.strain_rate, [1.0, -2.0, 0.5])
+    # Every format the CLI writes reads back with the same grain count and radii.
+    for ext in ("xyz", "data", "dump"):
+        other = str(tmp_path / ("moved." + ext))
+        moved.save(other)
+        assert np.allclose(granpack.load(other).radii, back.radii, rtol=1e-12)
+
+
+def test_contacts_are_the_analysis_contacts(d150):
+    s = granpack.load(d150)
+    c = s.contacts
+    a = granpack.analyze(s)
+    assert c["T"].shape == (len(c["i"]), 3)
+    assert np.all(c["N"] >= 0) and np.all(c["overlap"] > 0)
+    # |T| <= mu N (Coulomb), and the sliding ones at the limit.
+    t = np.linalg.norm(c["T"], axis=1)
+    assert np.all(t <= s.mu * c["N"] * (1 + 1e-9))
+    assert np.all(t[c["sliding"]] >= (1 - 1e-6) * s.mu * c["N"][c["sliding"]])
+    assert len(c["i"]) >= a["contacts"]  # touching pairs include the rattlers'
+
+
+def test_progress_callback_interrupts_and_keeps_the_state(d150):
+    s = granpack.load(d150)
+    before = s.positions
+    calls = []
+
+    def stop(progress):
+        calls.append(progress["step"])
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        granpack.relax(s, pressure=1e6, imax=1e-4, progress=stop, progress_seconds=0.0)
+    assert len(calls) == 2 and calls[1] > calls[0] > 0
+    # The state at the interruption: the grains moved toward 1 MPa, not back to the input.
+    assert not np.array_equal(s.positions, before)
+    assert granpack.analyze(s)["pressure"] > 1e4
+
+
+def test_bad_arguments_raise(d150, tmp_path):
+    s = granpack.load(d150)
+    with pytest.raises(TypeError, match="no_such_option"):
+        granpack.relax(s, pressure=1e4, no_such_option=1)
+    with pytest.raises(ValueError, match="--imax"):
+        granpack.relax(s, pressure=1e4, imax=5.0)
+    with pytest.raises(ValueError, match="--pressure"):
+        granpack.relax(s)
+    with pytest.raises(ValueError, match="--solver"):
+        granpack.relax(s, pressure=1e4, solver="magic")
+    with pytest.raises(ValueError, match="--n"):
+        granpack.prepare(n=1)
+    with pytest.raises(FileNotFoundError):
+        granpack.load(str(tmp_path / "missing.gps"))
+    bad = tmp_path / "bad.gps"
+    bad.write_text("not a state\n")
+    with pytest.raises(OSError, match="bad.gps"):
+        granpack.load(str(bad))
+    with pytest.raises(ValueError, match="set_positions"):
+        s.set_positions(np.zeros((3, 3)))
+
+
+def test_prepare_and_predict():
+    state, result = granpack.prepare(protocol="D", n=60, seed=2, pressure=1e4)
+    assert state.n == 60 and result["n"] == 60
+    assert result["equilibrium"] is True, result
+    p = granpack.predict(state, phi=[result["phi"] * 1.001], pressure=[3e4])
+    assert p["target"] == ["phi", "pressure"]
+    assert abs(p["pressure"][1] / 3e4 - 1) < 1e-6
+    assert p["phi"][1] > result["phi"]  # compressed to a higher pressure: denser
