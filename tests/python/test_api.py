@@ -138,3 +138,17 @@ def test_prepare_and_predict():
     assert p["target"] == ["phi", "pressure"]
     assert abs(p["pressure"][1] / 3e4 - 1) < 1e-6
     assert p["phi"][1] > result["phi"]  # compressed to a higher pressure: denser
+
+
+def test_ctrl_c_stops_relax_and_keeps_the_state(d150):
+    import signal
+    import threading
+    s = granpack.load(d150)
+    before = s.positions
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        granpack.relax(s, pressure=1e7, imax=1e-5)  # tens of seconds to equilibrium
+    timer.join()
+    assert not np.array_equal(s.positions, before)
