@@ -96,12 +96,14 @@ def test_progress_callback_interrupts_and_keeps_the_state(d150):
     calls = []
 
     def stop(progress):
-        calls.append(progress["step"])
+        calls.append(progress["iteration"])
+        assert progress["source"] == "dem"
         if len(calls) == 2:
             raise KeyboardInterrupt
 
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt) as stopped:
         granpack.relax(s, pressure=1e6, imax=1e-4, progress=stop, progress_seconds=0.0)
+    assert stopped.value.state is s
     assert len(calls) == 2 and calls[1] > calls[0] > 0
     # The state at the interruption: the grains moved toward 1 MPa, not back to the input.
     assert not np.array_equal(s.positions, before)
@@ -112,22 +114,77 @@ def test_bad_arguments_raise(d150, tmp_path):
     s = granpack.load(d150)
     with pytest.raises(TypeError, match="no_such_option"):
         granpack.relax(s, pressure=1e4, no_such_option=1)
-    with pytest.raises(ValueError, match="--imax"):
+    # Ranges and messages are the field lists': keyword, value, constraint.
+    with pytest.raises(ValueError, match=r"imax = 5\. Violated constraint: 0 < imax < 1"):
         granpack.relax(s, pressure=1e4, imax=5.0)
-    with pytest.raises(ValueError, match="--pressure"):
+    with pytest.raises(ValueError, match="newton_tol"):
+        granpack.relax(s, pressure=1e4, newton_tol=0.0)
+    with pytest.raises(ValueError, match="pressure is required"):
         granpack.relax(s)
-    with pytest.raises(ValueError, match="--solver"):
+    with pytest.raises(ValueError, match="solver = 'magic'.*dem, newton, auto"):
         granpack.relax(s, pressure=1e4, solver="magic")
-    with pytest.raises(ValueError, match="--n"):
+    with pytest.raises(ValueError, match="n = 1"):
         granpack.prepare(n=1)
+    with pytest.raises(ValueError, match="cycle\\(\\): collapse_ratio"):
+        granpack.cycle(s, str(tmp_path / "c"), collapse_ratio=2.0)
+    # Types: a number for a flag, a string for a number, a fraction for a count.
+    with pytest.raises(TypeError, match="flag"):
+        granpack.relax(s, pressure=1e4, auto_dem_first=1)
+    with pytest.raises(TypeError, match="imax takes a number"):
+        granpack.relax(s, pressure=1e4, imax="small")
+    with pytest.raises(TypeError, match="whole number"):
+        granpack.relax(s, pressure=1e4, threads=1.5)
     with pytest.raises(FileNotFoundError):
         granpack.load(str(tmp_path / "missing.gps"))
     bad = tmp_path / "bad.gps"
     bad.write_text("not a state\n")
     with pytest.raises(OSError, match="bad.gps"):
         granpack.load(str(bad))
+    with pytest.raises(OSError, match="cannot write"):
+        s.save(str(tmp_path / "no" / "such" / "dir" / "s.gps"))
     with pytest.raises(ValueError, match="set_positions"):
         s.set_positions(np.zeros((3, 3)))
+    (tmp_path / "x.vtu").write_text("<VTKFile/>\n")
+    with pytest.raises(ValueError, match="output format only"):
+        granpack.load(str(tmp_path / "x.vtu"))
+
+
+def cli_options(cli, command):
+    """The --options of `granpack COMMAND --help`, as keywords (_ for -)."""
+    import re
+    import subprocess
+    text = subprocess.run([cli, command, "--help"], check=True, capture_output=True,
+                          text=True).stdout
+    return {m.replace("-", "_") for m in re.findall(r"^\s+(?:-\w,)?--([a-z0-9-]+)", text, re.M)}
+
+
+# CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
+NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
+                "checkpoint_seconds", "elastic_limit", "out"}
+
+
+@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze"])
+def test_every_cli_field_is_a_keyword(cli, command):
+    """The keywords are the CLI's options (from the same field lists), and the fields the
+    CLI leaves to programs (FieldInfo::programmatic) besides."""
+    keywords = {k["name"] for k in granpack.keywords(command)}
+    cli = cli_options(cli, command) - NOT_KEYWORDS
+    if command == "analyze":  # the CSV tables of --pf, --gr, ... are the CLI's
+        cli = {o for o in cli if o in {"pressure", "rigidity", "tol_force", "tol_energy"}}
+    assert cli - keywords == set()
+    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze")
+    for k in granpack.keywords(command):
+        assert k["meaning"], k
+
+
+def test_keywords_say_default_and_range():
+    relax = {k["name"]: k for k in granpack.keywords("relax")}
+    assert relax["imax"]["default"] == "0.001"  # relax's own default, as the CLI's
+    assert relax["imax"]["range"] == "0 < imax < 1"
+    assert relax["solver"]["default"] == "dem"
+    prepare = {k["name"]: k for k in granpack.keywords("prepare")}
+    assert prepare["imax"]["default"] == "0.01"
+    assert prepare["n"]["range"] == "2 <= n < 1e+09, a whole number"
 
 
 def test_prepare_and_predict():

@@ -3,12 +3,10 @@
 # NO_EXTRAS: no link-time optimisation (the libraries are not built with it either).
 set(GRANPACK_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/granpack)
 file(GLOB GRANPACK_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# The CLI's option helpers (add_dem_options, add_quasistatic_options): the Python keywords
-# are parsed by the same CLI11 options, so names, ranges and messages are the CLI's.
-pybind11_add_module(_granpack NO_EXTRAS ${GRANPACK_PYTHON_SOURCES}
-                    ${PROJECT_SOURCE_DIR}/tools/cli/shared_options.cpp)
-target_include_directories(_granpack PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
-target_link_libraries(_granpack PRIVATE granpack_solvers CLI11::CLI11)
+# The keywords come from the Options structs' field lists (keywords.hpp), as the CLI's
+# options do (tools/cli/field_options.hpp): no CLI code is linked.
+pybind11_add_module(_granpack NO_EXTRAS ${GRANPACK_PYTHON_SOURCES})
+target_link_libraries(_granpack PRIVATE granpack_solvers)
 set_target_properties(_granpack PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRANPACK_PYTHON_DIR})
 
 file(GLOB GRANPACK_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/granpack/*.py)

@@ -8,8 +8,10 @@
 #include "analysis/backbone.hpp"
 #include "analysis/elastic_energy.hpp"
 #include "bindings.hpp"
-#include "kwargs.hpp"
+#include "calls.hpp"
+#include "model/errors.hpp"
 #include "network/rigidity.hpp"
+#include "predict/homogeneous_strain.hpp"
 #include "protocol/result_json.hpp"
 #include "state_arrays.hpp"
 
@@ -21,10 +23,10 @@ namespace {
 // granpack analyze STATE --json (and --rigidity): the same keys and values.
 py::object analyze(const Packing& p, py::kwargs kw) {
   const auto t0 = std::chrono::steady_clock::now();
-  AnalyzeKeywords k;
-  CLI::App table;
-  analyze_table(table, k);
-  apply_keywords(table, kw, "analyze");
+  AnalyzeCall k;
+  Keywords keywords(kw, "analyze");
+  take_analyze(keywords, k);
+  keywords.finish();
   const ContactForces forces = compute_static_forces(p);
   const StateReport r = analyze_state(p, forces, k.pressure, k.analysis);
   const Backbone backbone = find_backbone(p, forces, k.analysis.backbone);
@@ -49,15 +51,31 @@ py::object rigidity_of(const Packing& p) {
   return to_python(rigidity_json(rigidity(p, forces, RigidityOptions{})));
 }
 
+// A list of numbers (or one number) inside `range`; InputError naming `name` otherwise.
+std::vector<double> targets(const py::handle& value, const char* name, const FieldRange& range) {
+  std::vector<double> v;
+  if (!value || value.is_none()) return v;
+  const bool one = PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr());
+  for (const py::handle x : one ? py::iter(py::make_tuple(value)) : py::iter(value)) {
+    v.push_back(x.cast<double>());
+    if (!range.contains(v.back()))
+      throw InputError(std::string("predict(): ") + name + " = " + shortest_number(v.back()) +
+                       ". Violated constraint: " + range.describe(name) + ".");
+  }
+  return v;
+}
+
 // granpack predict STATE --phi ... --pressure ...: the CSV's columns as arrays, one row
 // per target (the phi targets first).
-py::dict predict(const Packing& p, py::kwargs kw) {
-  PredictKeywords k;
-  CLI::App table;
-  predict_table(table, k);
-  apply_keywords(table, kw, "predict");
+py::dict predict(const Packing& p, py::object phi, py::object pressure) {
+  struct {
+    std::vector<double> phi, pressure;
+    HomogeneousStrainOptions options;
+  } k;
+  k.phi = targets(phi, "phi", closed_range(1e-9, 0.999999));  // predict's --phi, --pressure
+  k.pressure = targets(pressure, "pressure", above(0.0));
   if (k.phi.empty() && k.pressure.empty())
-    throw py::value_error("predict(): give the targets, phi and/or pressure");
+    throw InputError("predict(): give the targets, phi and/or pressure");
   HomogeneousStrainPredictor pred(p, k.options);
   std::vector<StrainPrediction> rows;
   py::list target;
@@ -86,11 +104,12 @@ py::dict predict(const Packing& p, py::kwargs kw) {
 
 void bind_analyses(py::module_& m) {
   m.def("analyze", &analyze, py::arg("state"),
-        "The dict of `granpack analyze --json`: keywords pressure, tol_force, tol_energy, "
-        "rigidity (bool).");
+        "The dict of `granpack analyze --json`: keywords pressure, rigidity (bool), tol_force, "
+        "tol_energy (keywords(\"analyze\")).");
   m.def("rigidity", &rigidity_of, py::arg("state"),
         "The backbone's force indeterminacy and mechanisms (analyze --rigidity's \"rigidity\").");
-  m.def("predict", &predict, py::arg("state"),
+  m.def("predict", &predict, py::arg("state"), py::arg("phi") = py::none(),
+        py::arg("pressure") = py::none(),
         "Homogeneous-strain predictions from `state` at phi=[...] and/or pressure=[...] (Pa): a "
         "dict of arrays with the columns of `granpack predict`.");
 }

@@ -1,0 +1,103 @@
+#pragma once
+// What each function of the module takes, as the CLI sub-command of its name does: the
+// Options structs the command registers with add_fields (their field lists give the
+// keywords), and the command's own options that are no Options struct's fields (the
+// few lists below, with the CLI's names and ranges). take_* registers them all with a
+// Keywords; granpack.keywords(function) lists what it saw.
+#include <cstdint>
+
+#include "analysis/state_report.hpp"
+#include "keywords.hpp"
+#include "protocol/cycle_run.hpp"
+#include "protocol/preparation.hpp"
+#include "relax/relaxer.hpp"
+
+namespace granpack::python {
+
+// granpack relax: RelaxOptions (solver, the DEM, Newton, auto and minimiser fields, the
+// criteria) and relax's own --pressure, --mu, --dilate, --agitate, --seed.
+struct RelaxCall {
+  double pressure = 0.0;  // required
+  double mu = -1.0;       // < 0: the state's
+  double dilate = 0.0, agitate = 0.0;
+  std::uint64_t seed = 1;
+  RelaxOptions relax;
+  RelaxCall() { relax.dem.inertia_max = 1e-3; }  // relax's default --imax (add_dem_options)
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("pressure", "Target pressure P, Pa (required)").in(above(0.0)), o.pressure);
+    visit(FieldInfo("mu", "Friction coefficient for this run (default: the state's)")
+              .in(at_least(0.0)),
+          o.mu);
+    visit(FieldInfo("dilate", "Before relaxing, dilate the state homogeneously by (1 + this), "
+                              "every contact opened (protocol C's tap)")
+              .in(closed_range(0.0, 0.2)).grouped(kPreparation),
+          o.dilate);
+    visit(FieldInfo("agitate", "With dilate: random velocities of this rms speed, in "
+                               "sqrt(a^3 P/m)")
+              .in(closed_range(0.0, 1e4)).grouped(kPreparation),
+          o.agitate);
+    visit(FieldInfo("seed", "Random seed of agitate").grouped(kPreparation), o.seed);
+  }
+};
+void take_relax(Keywords& k, RelaxCall& c);
+
+// granpack prepare: the gas, protocol C's taps, DEM and the criteria from their lists,
+// and prepare's own --protocol, --pressure, --mu0, --gas-agitation and material options.
+struct PrepareCall {
+  PreparationOptions prep;
+  PrepareCall() { prep.dem.inertia_max = 1e-2; }  // prepare's default --imax
+
+  template <class Visit>
+  static void for_each_field(PreparationOptions& o, Visit&& visit) {
+    visit(FieldInfo("protocol", "Preparation procedure: A, B, C or D"),
+          choice(o.protocol, {"A", "B", "C", "D"}, to_string, protocol_from_string));
+    visit(FieldInfo("pressure", "Final pressure P, Pa").in(above(0.0)), o.pressure);
+    visit(FieldInfo("mu0", "Assembling friction coefficient of protocol B (paper: 0.02)")
+              .in(at_least(0.0)),
+          o.friction_b);
+    visit(FieldInfo("gas_agitation", "rms speed of the initial gas, in sqrt(a^3 P/m); 0: at rest")
+              .in(closed_range(0.0, 1e4)).grouped(kPreparation),
+          o.gas_agitation);
+    Material& m = o.gas.material;  // ranges of Material::validate
+    const char* g = "Material";
+    visit(FieldInfo("mu", "Friction coefficient of protocol D").in(at_least(0.0)).grouped(g),
+          m.friction);
+    visit(FieldInfo("young", "Young modulus E, Pa").in(above(0.0)).grouped(g), m.young);
+    visit(FieldInfo("poisson", "Poisson ratio nu").in(open_range(-1.0, 0.5)).grouped(g),
+          m.poisson);
+    visit(FieldInfo("density", "Grain density, kg/m^3").in(above(0.0)).grouped(g), m.density);
+    visit(FieldInfo("damping", "zeta, fraction of critical normal damping")
+              .in(at_least(0.0)).grouped(g),
+          m.damping);
+  }
+};
+void take_prepare(Keywords& k, PrepareCall& c);
+
+// granpack cycle: CycleOptions, the back-ends' fields, the criteria, DEM's (but imax and
+// imax_contraction, set per level) and CycleRunOptions' (collapse_ratio, vtu, ...).
+// DIR is the function's `out` argument.
+struct CycleCall {
+  CycleRunOptions run;
+};
+void take_cycle(Keywords& k, CycleCall& c);
+
+// granpack analyze: --pressure, --rigidity and the criteria.
+struct AnalyzeCall {
+  double pressure = 0.0;  // 0: the state's
+  bool rigidity = false;
+  AnalysisOptions analysis;
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("pressure", "Pressure P of the equilibrium criteria, Pa (0: the state's)")
+              .in(at_least(0.0)),
+          o.pressure);
+    visit(FieldInfo("rigidity", "Also the backbone's rigidity (result key \"rigidity\")"),
+          o.rigidity);
+  }
+};
+void take_analyze(Keywords& k, AnalyzeCall& c);
+
+}  // namespace granpack::python
