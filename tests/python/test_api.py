@@ -112,6 +112,8 @@ def test_progress_callback_interrupts_and_keeps_the_state(d150):
 
 def test_bad_arguments_raise(d150, tmp_path):
     s = granpack.load(d150)
+    with pytest.raises(TypeError, match="granpack.State, not str"):
+        granpack.relax("state.gps", pressure=1e4)
     with pytest.raises(TypeError, match="no_such_option"):
         granpack.relax(s, pressure=1e4, no_such_option=1)
     # Ranges and messages are the field lists': keyword, value, constraint.

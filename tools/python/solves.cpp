@@ -50,6 +50,9 @@ void warn(const std::string& text) {
 // CLI does not write OUT) and says so in the result's termination and message.
 py::object relax_state(py::object state_object, py::kwargs kw) {
   const auto t0 = Clock::now();
+  if (!py::isinstance<Packing>(state_object))
+    throw py::type_error("relax(): state is a granpack.State, not " +
+                         py::str(state_object.get_type().attr("__name__")).cast<std::string>());
   py::dict kwargs(kw);
   SolveHooks hooks = take_hooks(kwargs);
   RelaxCall c;
