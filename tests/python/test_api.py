@@ -1,0 +1,213 @@
+"""The Python module against the CLI: the same numbers to the last bit, numpy round trips,
+interruption from a progress callback, and the exceptions of bad arguments."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import granpack
+from conftest import run_json
+
+# Keys that measure wall time: the only ones allowed to differ between two runs.
+TIMINGS = {"wall_seconds", "solver_seconds", "seconds"}
+
+
+def same_values(a, b):
+    """Every key but the timings, with equal values (NaN and None as themselves)."""
+    assert set(a) == set(b), set(a) ^ set(b)
+    for k in a:
+        if k in TIMINGS:
+            continue
+        if isinstance(a[k], dict):
+            same_values(a[k], b[k])
+        else:
+            assert a[k] == b[k], (k, a[k], b[k])
+
+
+def test_analyze_matches_cli_bit_for_bit(cli, d150):
+    same_values(granpack.analyze(granpack.load(d150)), run_json(cli, "analyze", d150))
+    same_values(granpack.analyze(granpack.load(d150), pressure=2e4, rigidity=True),
+                run_json(cli, "analyze", d150, "--pressure", "2e4", "--rigidity"))
+
+
+def test_relax_matches_cli_bit_for_bit(cli, d150, tmp_path):
+    out = str(tmp_path / "cli.gps")
+    options = {"pressure": 31622.776601683792, "solver": "auto", "imax": 1e-3, "newton_tol": 1e-9}
+    words = ["--pressure", repr(options["pressure"]), "--solver", "auto", "--imax", "1e-3",
+             "--newton-tol", "1e-9", "-o", out, "--quiet"]
+    c = run_json(cli, "relax", d150, *words)
+    state = granpack.load(d150)
+    p = granpack.relax(state, **options)
+    same_values(p, c)
+    assert p["equilibrium"] is True
+    # The state relaxed in place is the one the CLI wrote, every bit.
+    written = granpack.load(out)
+    assert np.array_equal(state.positions, written.positions)
+    assert np.array_equal(state.cell_lengths, written.cell_lengths)
+
+
+def test_arrays_round_trip(d150, tmp_path):
+    s = granpack.load(d150)
+    x, r, v, w = s.positions, s.radii, s.velocities, s.angular_velocities
+    assert x.shape == (s.n, 3) and r.shape == (s.n,) and v.shape == (s.n, 3)
+    x[0, 0] = -1.0  # a copy: the state does not change
+    assert s.positions[0, 0] != -1.0
+    moved = s.copy()
+    shifted = (s.positions + 0.25 * s.radii.mean()) % s.cell_lengths
+    moved.set_positions(shifted)
+    moved.set_velocities(2.0 * v + 1.0)
+    moved.set_angular_velocities(w - 3.0)
+    moved.set_radii(r * 1.001)
+    moved.set_cell_lengths(s.cell_lengths * 1.01)
+    moved.set_strain_rate(np.array([1.0, -2.0, 0.5]))
+    path = str(tmp_path / "moved.gps")
+    moved.save(path)
+    back = granpack.load(path)
+    assert np.array_equal(back.positions, shifted)
+    assert np.array_equal(back.velocities, 2.0 * v + 1.0)
+    assert np.array_equal(back.angular_velocities, w - 3.0)
+    assert np.array_equal(back.radii, r * 1.001)
+    assert np.array_equal(back.cell_lengths, s.cell_lengths * 1.01)
+    assert np.array_equal(back.strain_rate, [1.0, -2.0, 0.5])
+    # Every format the CLI writes reads back with the same grain count and radii.
+    for ext in ("xyz", "data", "dump"):
+        other = str(tmp_path / ("moved." + ext))
+        moved.save(other)
+        assert np.allclose(granpack.load(other).radii, back.radii, rtol=1e-12)
+
+
+def test_contacts_are_the_analysis_contacts(d150):
+    s = granpack.load(d150)
+    c = s.contacts
+    a = granpack.analyze(s)
+    assert c["T"].shape == (len(c["i"]), 3)
+    assert np.all(c["N"] >= 0) and np.all(c["overlap"] > 0)
+    # |T| <= mu N (Coulomb), and the sliding ones at the limit.
+    t = np.linalg.norm(c["T"], axis=1)
+    assert np.all(t <= s.mu * c["N"] * (1 + 1e-9))
+    assert np.all(t[c["sliding"]] >= (1 - 1e-6) * s.mu * c["N"][c["sliding"]])
+    assert len(c["i"]) >= a["contacts"]  # touching pairs include the rattlers'
+
+
+def test_progress_callback_interrupts_and_keeps_the_state(d150):
+    s = granpack.load(d150)
+    before = s.positions
+    calls = []
+
+    def stop(progress):
+        calls.append(progress["iteration"])
+        assert progress["source"] == "dem"
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt) as stopped:
+        granpack.relax(s, pressure=1e6, imax=1e-4, progress=stop, progress_seconds=0.0)
+    assert stopped.value.state is s
+    assert len(calls) == 2 and calls[1] > calls[0] > 0
+    # The state at the interruption: the grains moved toward 1 MPa, not back to the input.
+    assert not np.array_equal(s.positions, before)
+    assert granpack.analyze(s)["pressure"] > 1e4
+
+
+def test_bad_arguments_raise(d150, tmp_path):
+    s = granpack.load(d150)
+    with pytest.raises(TypeError, match="granpack.State, not str"):
+        granpack.relax("state.gps", pressure=1e4)
+    with pytest.raises(TypeError, match="no_such_option"):
+        granpack.relax(s, pressure=1e4, no_such_option=1)
+    # Ranges and messages are the field lists': keyword, value, constraint.
+    with pytest.raises(ValueError, match=r"imax = 5\. Violated constraint: 0 < imax < 1"):
+        granpack.relax(s, pressure=1e4, imax=5.0)
+    with pytest.raises(ValueError, match="newton_tol"):
+        granpack.relax(s, pressure=1e4, newton_tol=0.0)
+    with pytest.raises(ValueError, match="pressure is required"):
+        granpack.relax(s)
+    with pytest.raises(ValueError, match="solver = 'magic'.*dem, newton, auto"):
+        granpack.relax(s, pressure=1e4, solver="magic")
+    with pytest.raises(ValueError, match="n = 1"):
+        granpack.prepare(n=1)
+    with pytest.raises(ValueError, match="cycle\\(\\): collapse_ratio"):
+        granpack.cycle(s, str(tmp_path / "c"), collapse_ratio=2.0)
+    # Types: a number for a flag, a string for a number, a fraction for a count.
+    with pytest.raises(TypeError, match="flag"):
+        granpack.relax(s, pressure=1e4, auto_dem_first=1)
+    with pytest.raises(TypeError, match="imax takes a number"):
+        granpack.relax(s, pressure=1e4, imax="small")
+    with pytest.raises(TypeError, match="whole number"):
+        granpack.relax(s, pressure=1e4, threads=1.5)
+    with pytest.raises(FileNotFoundError):
+        granpack.load(str(tmp_path / "missing.gps"))
+    bad = tmp_path / "bad.gps"
+    bad.write_text("not a state\n")
+    with pytest.raises(OSError, match="bad.gps"):
+        granpack.load(str(bad))
+    with pytest.raises(OSError, match="cannot write"):
+        s.save(str(tmp_path / "no" / "such" / "dir" / "s.gps"))
+    with pytest.raises(ValueError, match="set_positions"):
+        s.set_positions(np.zeros((3, 3)))
+    (tmp_path / "x.vtu").write_text("<VTKFile/>\n")
+    with pytest.raises(ValueError, match="output format only"):
+        granpack.load(str(tmp_path / "x.vtu"))
+
+
+def cli_options(cli, command):
+    """The --options of `granpack COMMAND --help`, as keywords (_ for -)."""
+    import re
+    import subprocess
+    text = subprocess.run([cli, command, "--help"], check=True, capture_output=True,
+                          text=True).stdout
+    return {m.replace("-", "_") for m in re.findall(r"^\s+(?:-\w,)?--([a-z0-9-]+)", text, re.M)}
+
+
+# CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
+NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
+                "checkpoint_seconds", "elastic_limit", "out"}
+
+
+@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze"])
+def test_every_cli_field_is_a_keyword(cli, command):
+    """The keywords are the CLI's options (from the same field lists), and the fields the
+    CLI leaves to programs (FieldInfo::programmatic) besides."""
+    keywords = {k["name"] for k in granpack.keywords(command)}
+    cli = cli_options(cli, command) - NOT_KEYWORDS
+    if command == "analyze":  # the CSV tables of --pf, --gr, ... are the CLI's
+        cli = {o for o in cli if o in {"pressure", "rigidity", "tol_force", "tol_energy"}}
+    assert cli - keywords == set()
+    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze")
+    for k in granpack.keywords(command):
+        assert k["meaning"], k
+
+
+def test_keywords_say_default_and_range():
+    relax = {k["name"]: k for k in granpack.keywords("relax")}
+    assert relax["imax"]["default"] == "0.001"  # relax's own default, as the CLI's
+    assert relax["imax"]["range"] == "0 < imax < 1"
+    assert relax["solver"]["default"] == "dem"
+    prepare = {k["name"]: k for k in granpack.keywords("prepare")}
+    assert prepare["imax"]["default"] == "0.01"
+    assert prepare["n"]["range"] == "2 <= n < 1e+09, a whole number"
+
+
+def test_prepare_and_predict():
+    state, result = granpack.prepare(protocol="D", n=60, seed=2, pressure=1e4)
+    assert state.n == 60 and result["n"] == 60
+    assert result["equilibrium"] is True, result
+    p = granpack.predict(state, phi=[result["phi"] * 1.001], pressure=[3e4])
+    assert p["target"] == ["phi", "pressure"]
+    assert abs(p["pressure"][1] / 3e4 - 1) < 1e-6
+    assert p["phi"][1] > result["phi"]  # compressed to a higher pressure: denser
+
+
+def test_ctrl_c_stops_relax_and_keeps_the_state(d150):
+    import signal
+    import threading
+    s = granpack.load(d150)
+    before = s.positions
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        granpack.relax(s, pressure=1e7, imax=1e-5)  # tens of seconds to equilibrium
+    timer.join()
+    assert not np.array_equal(s.positions, before)
