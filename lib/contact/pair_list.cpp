@@ -1,6 +1,8 @@
 #include "contact/pair_list.hpp"
 #include <algorithm>
 
+#include "contact/contact_renumbering.hpp"
+
 namespace granpack {
 
 namespace {
@@ -22,12 +24,13 @@ void merge_history(const From& from, To& to) {
 
 }  // namespace
 
-void PairList::rebuild(const Packing& p, double skin) {
+void PairList::rebuild(const Packing& p, double skin, const std::vector<int>* new_of_old) {
   old_.i.swap(i);
   old_.j.swap(j);
   old_.tangential_force.swap(tangential_force);
   old_.normal.swap(normal);
   old_.overlap.swap(overlap);
+  if (new_of_old) renumber_contacts(old_, *new_of_old);
   search_.build(p.position, p.radius, p.cell, skin);
   i = search_.first();
   j = search_.second();

@@ -14,7 +14,9 @@ class PairList {
  public:
   // New pair list at the packing's current positions; history of pairs kept when they
   // are in the new list (pairs that left the list have separated: history dropped).
-  void rebuild(const Packing& packing, double skin);
+  // new_of_old, when given, is the renumbering the packing has just undergone
+  // (new_of_old[old grain] = new grain): the old history is relabelled before the merge.
+  void rebuild(const Packing& packing, double skin, const std::vector<int>* new_of_old = nullptr);
   // Take the history from packing.contacts (call after rebuild).
   void load_history(const ContactStore& store);
   // Touching pairs (overlap > 0 at the last update) with their history.

@@ -66,6 +66,13 @@ struct DemOptions {
   // round-off. 1 is the serial loop (pair order). Measured on 2 cores, n = 4000: 1.2x
   // (mu = 0.3) to 1.6x (mu = 0) (docs/performance.md). Range [0, 1024].
   int threads = 1;
+  // Grains renumbered along a Morton curve through the cell at every pair-list rebuild
+  // (dem/grain_order.hpp) when n >= this; 0: never. The physics is the same, the round-off
+  // not (the sums run in another order). The user's numbering is restored in every state
+  // the solver hands back. Below the threshold the grains' data fit in the caches and the
+  // order buys nothing (docs/performance.md); the default keeps the small packings (the
+  // regression states among them) on their bits. Range [0, 1e9].
+  int renumber_min_grains = 1000;
   // Progress callback, called at most every progress_seconds of wall time (empty: none).
   std::function<void(const DemProgress&)> progress;
   double progress_seconds = 2.0;
@@ -113,6 +120,11 @@ struct DemOptions {
                                "gives the same bits, another count another round-off")
               .in(closed_range(0.0, 1024.0)).grouped(kDemTuning).not_recorded(),
           o.threads);
+    visit(FieldInfo("renumber_min_grains", "DEM: renumber the grains along a Morton curve at "
+                                           "pair-list rebuilds from this many grains (0: never); "
+                                           "the same physics, another round-off")
+              .in(closed_range(0.0, 1e9)).grouped(kDemTuning).not_recorded(),
+          o.renumber_min_grains);
     visit(FieldInfo("check_interval", "DEM steps between equilibrium checks")
               .in(closed_range(1.0, 1e6)).programmatic(),
           o.check_interval);

@@ -12,6 +12,7 @@
 #endif
 
 #include "contact/hertz_mindlin.hpp"
+#include "dem/grain_order.hpp"
 
 namespace granpack {
 
@@ -231,8 +232,8 @@ void DemSolver::finish_loads(const Packing& p, const LoadSums& sums, bool elasti
   touching_ = sums.touching;
 }
 
-void DemSolver::rebuild_pairs(const Packing& p, double skin) {
-  pairs_.rebuild(p, skin);
+void DemSolver::rebuild_pairs(const Packing& p, double skin, const std::vector<int>* new_of_old) {
+  pairs_.rebuild(p, skin, new_of_old);
   const std::size_t np = pairs_.size();
   pair_eff_radius_.resize(np);
   pair_eff_mass_.resize(np);
@@ -243,10 +244,33 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin) {
   }
 }
 
+std::vector<int> DemSolver::renumber_grains_in_space(Packing& p) {
+  const int n = p.size();
+  if (opt_.renumber_min_grains == 0 || n < opt_.renumber_min_grains) return {};
+  const std::vector<int> old_of_new = morton_order(p.position, p.cell);
+  if (user_id_.empty()) {
+    user_id_.resize(n);
+    for (int k = 0; k < n; ++k) user_id_[k] = k;
+  }
+  renumber_grains(p, old_of_new);
+  permute(user_id_, old_of_new);
+  for (auto* v : {&mass_, &inv_mass_, &inv_inertia_}) permute(*v, old_of_new);
+  for (auto* v : {&force_, &moment_, &elastic_force_}) permute(*v, old_of_new);
+  permute(in_contact_, old_of_new);
+  return inverse_permutation(old_of_new);
+}
+
+Packing DemSolver::in_user_order(const Packing& p) const {
+  Packing copy = p;
+  if (!user_id_.empty()) renumber_grains(copy, inverse_permutation(user_id_));
+  return copy;
+}
+
 void DemSolver::export_state(Packing& p) const {
   for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
   pairs_.store_history(p.contacts);
   p.pressure = opt_.pressure;
+  if (!user_id_.empty()) renumber_grains(p, inverse_permutation(user_id_));
 }
 
 bool DemSolver::static_criteria_met(const EquilibriumReport& r) const {
@@ -282,6 +306,8 @@ DemSummary DemSolver::run(Packing& p) {
   rs.start = rs.last_progress = rs.last_checkpoint = std::chrono::steady_clock::now();
   p.validate();
   const RunScales sc = begin_run(p);
+  user_id_.clear();
+  renumber_grains_in_space(p);  // p.contacts relabelled with the grains
   rebuild_pairs(p, sc.skin);
   pairs_.load_history(p.contacts);
   rs.build_length = p.cell.length;
@@ -383,7 +409,8 @@ void DemSolver::drift(Packing& p, const RunScales& sc, RunState& rs) {
       (p.cell.length.cwiseQuotient(rs.build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
   if (2.0 * rs.travel + (2.0 * sc.max_radius + sc.skin) * strain >= sc.skin) {
     for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
-    rebuild_pairs(p, sc.skin);
+    const std::vector<int> new_of_old = renumber_grains_in_space(p);
+    rebuild_pairs(p, sc.skin, new_of_old.empty() ? nullptr : &new_of_old);
     rs.build_length = p.cell.length;
     rs.travel = 0.0;
     ++rs.summary.rebuilds;
@@ -433,6 +460,7 @@ bool DemSolver::check_step(Packing& p, RunState& rs, const RunScales& sc) {
   if (opt_.quench_free_grains && !sum.residual.equilibrium && static_criteria_met(sum.residual))
     sum.quenched += quench_free_grains(p);
   if (std::string runaway = runaway_check(p, sum.residual, k_normal_max_, rs.step); !runaway.empty()) {
+    if (!user_id_.empty()) runaway = runaway_check(in_user_order(p), sum.residual, k_normal_max_, rs.step);
     sum.termination = Termination::NumericalFailure;
     sum.message = "numerical failure at " + runaway;
     return false;
@@ -475,8 +503,8 @@ DemSummary DemSolver::end_run(Packing& p, RunState& rs, const RunScales& sc) {
   DemSummary& sum = rs.summary;
   for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
   compute_forces(p, 0.0, true);
+  sum.residual = check(p);  // before export_state: in the solver's numbering, as force_
   export_state(p);
-  sum.residual = check(p);
   if (sum.termination == Termination::Converged && !sum.residual.equilibrium)
     sum.termination = Termination::NoConvergence;
   report_progress(p, rs, sc);

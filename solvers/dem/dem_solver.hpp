@@ -100,8 +100,15 @@ class DemSolver {
   // What run() leaves in a packing: positions wrapped, contact history stored, the
   // target pressure set (the final state and every checkpoint copy).
   void export_state(Packing& p) const;
-  // pairs_.rebuild, then the per-pair constants R* and m* of the new pairs.
-  void rebuild_pairs(const Packing& p, double skin);
+  // pairs_.rebuild, then the per-pair constants R* and m* of the new pairs; new_of_old
+  // as for PairList::rebuild.
+  void rebuild_pairs(const Packing& p, double skin, const std::vector<int>* new_of_old = nullptr);
+  // The grains of p and of the solver's per-grain arrays renumbered along the Morton
+  // curve (user_id_ follows); returns new_of_old for the pair list. Empty when n is below
+  // DemOptions::renumber_min_grains.
+  std::vector<int> renumber_grains_in_space(Packing& p);
+  // A copy of p in the user's numbering (runaway_check's messages name the user's grains).
+  Packing in_user_order(const Packing& p) const;
 
   DemOptions opt_;
   PairList pairs_;
@@ -111,6 +118,8 @@ class DemSolver {
   // (two divisions a touching pair would otherwise pay at every step).
   std::vector<double> pair_eff_radius_, pair_eff_mass_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
+  // The user's number of the solver's grain k; empty while the grains keep the user's order.
+  std::vector<int> user_id_;
   Mat3 stress_ = Mat3::Zero();         // last computed, all forces, Pa
   Mat3 static_stress_ = Mat3::Zero();  // the same without viscous forces, Pa
   Vec3 cell_stiffness_ = Vec3::Zero();  // affine sum K_N (r_a n_a)^2 / L_a^2, N/m
