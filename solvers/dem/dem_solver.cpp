@@ -63,8 +63,12 @@ __attribute__((always_inline)) inline bool DemSolver::pair_load(const Packing& p
   const double rs = R[a] + R[b];
   const double d2 = r.squaredNorm();
   if (d2 >= rs * rs) {
-    pairs_.overlap[k] = 0.0;  // separated: the history goes
-    pairs_.tangential_force[k].setZero();
+    // Separated: the history goes. A pair already apart (overlap 0, T 0) is not written,
+    // so the history arrays of the listed but open pairs stay clean in cache.
+    if (pairs_.overlap[k] != 0.0) {
+      pairs_.overlap[k] = 0.0;
+      pairs_.tangential_force[k].setZero();
+    }
     return false;
   }
   const double d = std::sqrt(d2);
