@@ -332,7 +332,7 @@ TEST_CASE("io: a packing that fails validation is reported with the file name") 
 
   const std::string mat = dir.file("mat.gps");
   write_text(mat, join_lines(kNativeLines, {{3, "material.poisson 0.7"}}));
-  CHECK(read_error(mat).find(mat + ": material.poisson = ") == 0);
+  CHECK(read_error(mat).find(mat + ": Material::poisson = 0.7. Violated constraint: -1 < poisson < 0.5") == 0);
 
   const std::string small = dir.file("small.xyz");
   write_text(small, join_lines(kXyzLines, {{2,

@@ -73,8 +73,8 @@ TEST_CASE("robust: Packing::validate refuses a non-finite pressure, strain rate,
       {"pressure", [](Packing& p) { p.pressure = kNan; }},
       {"strain rate", [](Packing& p) { p.cell.strain_rate[1] = kNan; }},
       {"cell length", [](Packing& p) { p.cell.length[2] = kInf; }},
-      {"material.young", [](Packing& p) { p.material.young = kInf; }},
-      {"material.friction", [](Packing& p) { p.material.friction = kNan; }},
+      {"Material::young", [](Packing& p) { p.material.young = kInf; }},
+      {"Material::mu", [](Packing& p) { p.material.friction = kNan; }},
       {"cell lengths from the cell", [](Packing& p) { p.position[3][0] = -1e300; }},
   };
   for (const Case& c : cases) {

@@ -2,6 +2,8 @@
 // Grain material and contact-law parameters (paper section II.A). SI units.
 #include <string>
 
+#include "model/option_fields.hpp"
+
 namespace granpack {
 
 struct Material {
@@ -24,7 +26,33 @@ struct Material {
   // alpha_T = (2 - 2 nu) / (2 - nu), eq. (2).
   double tangential_ratio() const { return (2.0 - 2.0 * poisson) / (2.0 - poisson); }
 
-  // Throws std::invalid_argument naming the parameter, its value and the allowed range.
+  // The material's fields (model/option_fields.hpp). A state file keeps the material
+  // under its own keys (material.young, ...; io/native_state.cpp), and every command but
+  // prepare and ensemble takes it from there; elastic_limit is not in state files.
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    const char* g = kMaterial;
+    visit(FieldInfo("young", "Young modulus E of the grains, Pa (glass: 70e9)").in(above(0.0)).grouped(g),
+          o.young);
+    visit(FieldInfo("poisson", "Poisson ratio nu of the grains (glass: 0.3)")
+              .in(open_range(-1.0, 0.5)).grouped(g),
+          o.poisson);
+    visit(FieldInfo("mu", "Coulomb friction coefficient of the contacts (paper: 0.3)")
+              .in(at_least(0.0)).grouped(g),
+          o.friction);
+    visit(FieldInfo("density", "Grain density, kg/m^3 (glass: 2500)").in(above(0.0)).grouped(g),
+          o.density);
+    visit(FieldInfo("damping", "zeta, fraction of the critical normal damping, eq. (3)-(4) "
+                               "(paper: 0.98)")
+              .in(at_least(0.0)).grouped(g),
+          o.damping);
+    visit(FieldInfo("elastic_limit", "The grains' elastic limit tau_max (eq. 9), Pa: warned "
+                                     "about, never enforced")
+              .in(above(0.0)).grouped(g).not_recorded(),
+          o.max_shear_stress);
+  }
+
+  // check_fields: throws InputError naming the parameter, its value and the allowed range.
   void validate() const;
 };
 

@@ -57,6 +57,10 @@ std::string FieldInfo::flag() const {
   return f;
 }
 
+std::string FieldInfo::flag_names() const {
+  return short_name ? std::string("-") + short_name + "," + flag() : flag();
+}
+
 std::string shortest_number(double v) {
   if (std::isnan(v)) return "nan";
   char text[32];

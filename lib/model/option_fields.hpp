@@ -55,6 +55,7 @@ inline constexpr const char* kAutoStrategy = "Auto strategy";
 inline constexpr const char* kDemTuning = "DEM tuning";
 inline constexpr const char* kMinimizerTuning = "Minimizer tuning";
 inline constexpr const char* kPreparation = "Preparation";
+inline constexpr const char* kMaterial = "Material";
 inline constexpr const char* kDiagnostics = "Diagnostics";
 inline constexpr const char* kDistributions = "Distributions";
 inline constexpr const char* kBondOrder = "Bond order";
@@ -67,6 +68,7 @@ struct FieldInfo {
   bool negated = false;       // bool: the flag --name sets the member false (value = !member)
   bool recorded = true;       // changes the result: recorded, and must match on a resume
   bool command_line = true;   // a CLI option (false: set by the program or the Python API)
+  char short_name = 0;        // a one-letter CLI alias (-p), or none
 
   FieldInfo(std::string keyword, std::string one_line)
       : name(std::move(keyword)), meaning(std::move(one_line)) {}
@@ -76,7 +78,9 @@ struct FieldInfo {
   // A budget or a reporting knob: not recorded, may change on a resume.
   FieldInfo& not_recorded() { recorded = false; return *this; }
   FieldInfo& programmatic() { command_line = false; return *this; }
+  FieldInfo& abbreviated(char letter) { short_name = letter; return *this; }
   std::string flag() const;  // "--newton-tol"
+  std::string flag_names() const;  // CLI11's names: "-p,--pressure", or flag()
 };
 
 // An enum field: its names (as to_string gives them) and how to read and set it.

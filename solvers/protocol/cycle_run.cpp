@@ -12,6 +12,7 @@
 #include "analysis/contact_stress.hpp"
 #include "analysis/cycle_irreversibility.hpp"
 #include "contact/static_forces.hpp"
+#include "io/field_record.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -142,27 +143,6 @@ std::string file_digest(const std::string& path) {
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
 }
-
-namespace {
-
-// The recorded fields of `options` into `record`, by keyword: numbers and choices as they
-// are, a negated flag as the flag's state (!member). `skip`: fields set per level.
-template <class Options>
-void record_fields(const Options& options, nlohmann::json& record,
-                   const std::vector<std::string>& skip = {}) {
-  Options::for_each_field(options, [&](const FieldInfo& f, const auto& member) {
-    if (!f.recorded || std::find(skip.begin(), skip.end(), f.name) != skip.end()) return;
-    using T = std::decay_t<decltype(member)>;
-    if constexpr (std::is_same_v<T, bool>)
-      record[f.name] = f.negated ? !member : member;
-    else if constexpr (std::is_same_v<T, ChoiceRef>)
-      record[f.name] = member.get();
-    else
-      record[f.name] = member;
-  });
-}
-
-}  // namespace
 
 nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
   const bool quasistatic = o.solver != SolverKind::Dem;

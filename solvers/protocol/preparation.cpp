@@ -33,12 +33,7 @@ void VibrationOptions::validate() const {
 }
 
 void PreparationOptions::validate() const {
-  gas.validate();
-  require_range("pressure", pressure, 0.0, INFINITY, false);
-  require_range("inertia_max", inertia_max, 0.0, 1.0, false);
-  require_range("friction_b", friction_b, 0.0, 10.0, true);
-  require_range("gas_agitation", gas_agitation, 0.0, 1e4, true);
-  if (protocol == Protocol::C) vibration.validate();
+  check_fields(*this, "PreparationOptions");
 }
 
 void dilate_and_agitate(Packing& p, double dilation, double agitation, double pressure,

@@ -119,6 +119,38 @@ struct PreparationOptions {
   // dem.checkpoint_seconds of each relaxation, and at the start of every tap of C (phase
   // Start, the equilibrium to be shaken). dem.checkpoint is ignored (this one replaces it).
   std::function<void(const PreparationResume&)> checkpoint;
+
+  // The preparation's fields (model/option_fields.hpp): its own, the gas's, the material's
+  // (friction as mu_d, protocol D's; the elastic limit is no preparation's) and protocol
+  // C's. The DEM's are dem's own list; a record keeps both (tools/cli/preparation_record).
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("protocol", "Preparation procedure: A, B, C or D"),
+          choice(o.protocol, {"A", "B", "C", "D"}, to_string, protocol_from_string));
+    GasOptions::for_each_field(o.gas, visit);
+    visit(FieldInfo("pressure", "Final pressure P, Pa (paper: 1e4 for A and C, 1e3 for B and D)")
+              .in(above(0.0)).abbreviated('p'),
+          o.pressure);
+    visit(FieldInfo("imax", "Bound on I = eps_dot sqrt(m/(aP)) while the gas is compressed "
+                            "and relaxed")
+              .in(open_range(0.0, 1.0)).grouped(kPreparation),
+          o.inertia_max);
+    visit(FieldInfo("gas_agitation", "rms speed of the initial gas, in sqrt(a^3 P/m) "
+                                     "(~ sqrt(P/rho)); 0: at rest")
+              .in(closed_open_range(0.0, 1e4)).grouped(kPreparation),
+          o.gas_agitation);
+    visit(FieldInfo("mu0", "Assembling friction coefficient of protocol B (paper: 0.02)")
+              .in(closed_open_range(0.0, 10.0)).grouped(kPreparation),
+          o.friction_b);
+    Material::for_each_field(o.gas.material, [&visit](FieldInfo f, auto&& member) {
+      if (f.name == "elastic_limit") return;
+      if (f.name == "mu")
+        f = FieldInfo("mu_d", "Assembling friction coefficient of protocol D (paper: 0.3)")
+                .in(f.range).grouped(kPreparation);
+      visit(f, member);
+    });
+    VibrationOptions::for_each_field(o.vibration, visit);
+  }
   void validate() const;
 };
 

@@ -24,7 +24,7 @@ expect_refusal "pressure = inf" analyze "$tmp/inf.xyz"
 sed '1s/pressure = [^,]*/pressure = inf/' "$tmp/s.data" > "$tmp/inf.data"
 expect_refusal "pressure = inf" analyze "$tmp/inf.data"
 sed 's/^material.young .*/material.young inf/' "$in" > "$tmp/young.gps"
-expect_refusal "material.young = inf" analyze "$tmp/young.gps"
+expect_refusal "Material::young = inf" analyze "$tmp/young.gps"
 sed 's/^cell.length .*/cell.length 0.005 inf 0.005/' "$in" > "$tmp/cell.gps"
 expect_refusal "cell length L2 = inf" analyze "$tmp/cell.gps"
 # A grain at x = -1e300: refused (P would be nan and kappa inf).

@@ -64,6 +64,23 @@ grep -q "sample-0 prepare D: resuming the preparation recorded in" "$T/e2.err" |
 [ -s "$T/ens/sample-0/initial.gps" ] || fail "no initial.gps"
 [ ! -e "$T/ens/sample-0/initial-unfinished.gps" ] || fail "initial-unfinished.gps left"
 grep -q '"termination": "converged"' "$T/ens/sample-0/prepare.json" || fail "prepare.json"
+# One name per field: prepare and ensemble record the same parameters (schema 2), each
+# under the name of the option that sets it in both commands (two are set by the program).
+"$GP" "${PREP[@]}" --seed 4 --max-steps 10 > /dev/null 2>&1 || true
+"$GP" prepare --help > "$T/prepare.help"
+"$GP" ensemble --help > "$T/ensemble.help"
+python3 - "$T/d.gps.resume.json" "$T/ens/sample-0/prepare.json" "$T/prepare.help" "$T/ensemble.help" <<'PY'
+import json, sys
+prep, ens = (json.load(open(f)) for f in sys.argv[1:3])
+assert prep["schema"] == 2 and ens["schema"] == 2, (prep.get("schema"), ens.get("schema"))
+keys = set(prep["parameters"])
+assert keys == set(ens["parameters"]), keys ^ set(ens["parameters"])
+for f in sys.argv[3:5]:
+    words = open(f).read().replace(",", " ").split()
+    missing = [k for k in keys - {"check_interval", "quench_free_grains"}
+               if "--" + k.replace("_", "-") not in words]
+    assert not missing, (f, missing)
+PY
 
 # 5. A record of an older build (no stage, no state slot) resumes from initial-unfinished.gps;
 #    a sample still preparing does not count as prepared in the aggregate.

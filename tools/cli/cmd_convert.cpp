@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "field_options.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "model/tiling.hpp"
@@ -13,9 +14,8 @@ namespace granpack::cli {
 namespace {
 struct ConvertArgs {
   std::string input, output;
-  // < 0: keep the input's value.
-  double young = -1.0, poisson = -1.0, mu = -1.0, density = -1.0, damping = -1.0;
-  double pressure = -1.0;
+  Material material;       // the options given override the input's
+  double pressure = -1.0;  // < 0: keep the input's value
   int tile = 1;
   bool quiet = false;
 };
@@ -43,12 +43,7 @@ Command add_convert(CLI::App& app) {
       "The options set what the input lacks (or override it).");
   sub->add_option("input", args->input, "State file to read")->required()->check(CLI::ExistingFile);
   sub->add_option("output", args->output, "State file to write (written atomically)")->required();
-  sub->add_option("--young", args->young, "Young's modulus E, Pa (paper: 70e9)")->check(CLI::PositiveNumber);
-  sub->add_option("--poisson", args->poisson, "Poisson's ratio nu (paper: 0.3)")->check(CLI::Range(0.0, 0.5));
-  sub->add_option("--mu", args->mu, "Friction coefficient mu (paper: 0.3)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--density", args->density, "Grain density, kg/m^3 (paper: 2500)")->check(CLI::PositiveNumber);
-  sub->add_option("--damping", args->damping, "Normal damping zeta, fraction of critical (paper: 0.98)")
-      ->check(CLI::Range(0.0, 1.0));
+  add_overriding_fields(sub, args->material, {"elastic_limit"});
   sub->add_option("--pressure,-p", args->pressure, "Target pressure P recorded with the state, Pa")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--tile", args->tile,
@@ -56,14 +51,10 @@ Command add_convert(CLI::App& app) {
                   "history carried to every copy; model/tiling.hpp)")
       ->capture_default_str()->check(CLI::Range(1, 64));
   sub->add_flag("-q,--quiet", args->quiet, "No summary line on stderr");
-  return [args] {
+  return [args, sub] {
     Packing p = read_state(args->input);
     if (args->tile > 1) p = tile_packing(p, args->tile);
-    if (args->young >= 0.0) p.material.young = args->young;
-    if (args->poisson >= 0.0) p.material.poisson = args->poisson;
-    if (args->mu >= 0.0) p.material.friction = args->mu;
-    if (args->density >= 0.0) p.material.density = args->density;
-    if (args->damping >= 0.0) p.material.damping = args->damping;
+    override_given_fields(*sub, args->material, p.material);
     if (args->pressure >= 0.0) p.pressure = args->pressure;
     try {
       p.material.validate();

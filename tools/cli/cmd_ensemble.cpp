@@ -39,45 +39,25 @@ namespace fs = std::filesystem;
 namespace {
 
 struct EnsembleArgs {
-  std::string out, protocol = "A";
+  std::string out;
   int samples = 5, sample = -1, jobs = 0;
   bool aggregate_only = false, quiet = false;
-  PreparationOptions prep;
+  PreparationOptions prep;  // the base seed; the DEM is the cycle's
   CycleOptions cycle;
-  double prep_imax = 1e-2;
 };
-
-// The parameters of a prepared state; a sample folder prepared with others is refused.
-nlohmann::json prepare_parameters(const EnsembleArgs& a, std::uint64_t seed) {
-  const PreparationOptions& p = a.prep;
-  const DemOptions& d = a.cycle.dem;
-  return {{"protocol", a.protocol},        {"n", p.gas.n},
-          {"seed", seed},                  {"pressure", p.pressure},
-          {"phi0", p.gas.solid_fraction},  {"diameter", p.gas.diameter},
-          {"mu_d", p.gas.material.friction}, {"mu0", p.friction_b},
-          {"taps", p.vibration.taps},      {"dilation", p.vibration.dilation},
-          {"agitation", p.vibration.agitation},
-          {"agitation_time", p.vibration.agitation_time},
-          {"tap_mu", p.vibration.friction}, {"imax", a.prep_imax},
-          {"tol_force", d.criteria.tol_force}, {"tol_energy", d.criteria.tol_energy},
-          {"dt_fraction", d.time_step_fraction}};
-}
 
 // Prepare (unless done) and cycle sample K in this process.
 int run_sample(const EnsembleArgs& a, int k) {
   const fs::path dir = fs::path(a.out) / sample_dir_name(k);
   fs::create_directories(dir);
   const DirectoryLock lock(DirectoryLock::file_in(dir.string()), "ensemble " + sample_dir_name(k));
-  const std::uint64_t seed = a.prep.gas.seed + static_cast<std::uint64_t>(k);
-  const nlohmann::json params = prepare_parameters(a, seed);
+  PreparationOptions prep = a.prep;
+  prep.gas.seed += static_cast<std::uint64_t>(k);
+  prep.dem = a.cycle.dem;
+  const nlohmann::json params = preparation_parameters(prep);
   const PreparationFiles files{dir / "initial.gps", dir / "initial-unfinished.gps",
                                dir / "prepare.json"};
-  const std::string label = sample_dir_name(k) + " prepare " + a.protocol;
-  PreparationOptions prep = a.prep;
-  prep.protocol = protocol_from_string(a.protocol);
-  prep.gas.seed = seed;
-  prep.inertia_max = a.prep_imax;
-  prep.dem = a.cycle.dem;
+  const std::string label = sample_dir_name(k) + " prepare " + to_string(prep.protocol);
   const RecordCheck rc = check_record(files, params, prep, true, label, a.quiet);
   if (!rc.converged) {
     const PreparationResult r = run_recorded_preparation(
@@ -140,21 +120,15 @@ int worker_threads(const EnsembleArgs& a) {
 // The command line of one worker: this ensemble with --sample k (the cycle's and the
 // back-ends' options from their field lists).
 std::vector<std::string> worker_args(const EnsembleArgs& a, int k) {
-  const PreparationOptions& p = a.prep;
   const CycleOptions& c = a.cycle;
-  const auto x = shortest_number;
   std::vector<std::string> v = {
       "granpack", "ensemble", "--out", a.out, "--sample", std::to_string(k),
-      "--protocol", a.protocol, "--pressure", x(p.pressure),
-      "--mu-d", x(p.gas.material.friction), "--mu0", x(p.friction_b),
-      "--prep-imax", x(a.prep_imax),
-      "--checkpoint-seconds", x(c.dem.checkpoint_seconds),
+      "--checkpoint-seconds", shortest_number(c.dem.checkpoint_seconds),
       "--threads", std::to_string(worker_threads(a))};
   auto add = [&v](std::vector<std::string> words) {
     for (std::string& w : words) v.push_back(std::move(w));
   };
-  add(field_words(p.gas, {"polydispersity"}));
-  add(field_words(p.vibration));
+  add(field_words(a.prep));
   add(field_words(c, {"pmin"}));
   add(field_words(c.dem.criteria));
   add(field_words(c.dem, {"imax", "imax_contraction", "threads"}));
@@ -243,23 +217,11 @@ constexpr const char* kEnsembleHelp =
 
 // How each sample is prepared (as prepare; the seed is the base seed).
 void add_sample_preparation_options(CLI::App* sub, EnsembleArgs& a) {
-  sub->add_option("--protocol", a.protocol, "Preparation procedure A, B, C or D (A0: A, --mu 0)")
-      ->capture_default_str()->check(CLI::IsMember({"A", "B", "C", "D", "a", "b", "c", "d"}));
-  add_fields(sub, a.prep.gas, {"polydispersity"});
+  add_fields(sub, a.prep);
   sub->get_option("--seed")->description("Base seed; sample K uses seed + K");
-  sub->add_option("--pressure,-p", a.prep.pressure,
-                  "Preparation pressure = P0 of the cycle, Pa (paper: 1e4 for A and C, 1e3 "
-                  "for B and D)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  const char* g = kPreparation;
-  sub->add_option("--mu-d", a.prep.gas.material.friction,
-                  "Assembling friction coefficient of protocol D")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
-  sub->add_option("--mu0", a.prep.friction_b, "Assembling friction coefficient of protocol B")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
-  add_fields(sub, a.prep.vibration);  // protocol C
-  sub->add_option("--prep-imax", a.prep_imax, "Bound on I during the preparation")
-      ->capture_default_str()->check(CLI::Range(1e-12, 1.0))->group(g);
+  sub->get_option("--pressure")->description(
+      "Preparation pressure = P0 of the cycle, Pa (paper: 1e4 for A and C, 1e3 for B and D)");
+  sub->get_option("--protocol")->description("Preparation procedure A, B, C or D (A0: A, --mu 0)");
 }
 
 void add_ensemble_options(CLI::App* sub, EnsembleArgs& a) {

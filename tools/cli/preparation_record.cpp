@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "analysis/state_report.hpp"
+#include "io/field_record.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
@@ -23,7 +24,35 @@ nlohmann::json to_json(const PreparationStage& s) {
   return {{"tap", s.tap}, {"phase", to_string(s.phase)}, {"agitation_steps", s.agitation_steps}};
 }
 
+nlohmann::json preparation_parameters(const PreparationOptions& o) {
+  nlohmann::json p = nlohmann::json::object();
+  record_fields(o, p);
+  record_fields(o.dem.criteria, p);
+  record_fields(o.dem, p, {"imax", "imax_contraction"});  // the preparation's own bound
+  return p;
+}
+
+nlohmann::json upgrade_preparation_parameters(const nlohmann::json& was, int schema) {
+  if (schema != 1)
+    throw InputError("preparation record schema " + std::to_string(schema) + " is not one "
+                     "this granpack reads (1 to " + std::to_string(kPreparationSchema) + ")");
+  nlohmann::json now = preparation_parameters(PreparationOptions{});
+  for (auto it = was.begin(); it != was.end(); ++it) now[it.key()] = it.value();
+  if (was.contains("protocol") && was["protocol"].is_string())  // written as typed: "d"
+    now["protocol"] = to_string(protocol_from_string(was["protocol"].get<std::string>()));
+  return now;
+}
+
 namespace {
+
+// The parameters of a record, upgraded to kPreparationSchema.
+nlohmann::json current_parameters(const nlohmann::json& record) {
+  nlohmann::json p = record.value("parameters", nlohmann::json::object());
+  const int schema = record.value("schema", 1);
+  if (schema > kPreparationSchema) upgrade_preparation_parameters(p, schema);  // throws
+  for (int s = schema; s < kPreparationSchema; ++s) p = upgrade_preparation_parameters(p, s);
+  return p;
+}
 
 // The resume point of an unfinished record, or empty with the reason in *why.
 std::optional<PreparationResume> resume_point(const nlohmann::json& record,
@@ -77,8 +106,25 @@ std::optional<PreparationResume> resume_point(const nlohmann::json& record,
 nlohmann::json record_of(const nlohmann::json& params, const std::string& termination,
                          const std::string& message, const PreparationStage& stage,
                          long steps, double wall) {
-  return {{"parameters", params}, {"termination", termination}, {"message", message},
+  return {{"schema", kPreparationSchema}, {"parameters", params},
+          {"termination", termination}, {"message", message},
           {"stage", to_json(stage)}, {"steps", steps}, {"wall_seconds", wall}};
+}
+
+// The converged state to files.state, and the record beside it (keep_record) or none;
+// the checkpoint slots removed.
+void write_converged(const Packing& packing, nlohmann::json record,
+                     const PreparationFiles& files, bool keep_record) {
+  write_state(packing, files.state.string());
+  std::error_code ec;
+  if (keep_record) {
+    record["state"] = files.state.filename().string();
+    write_text_atomic(files.record.string(), record.dump(2) + "\n");
+  } else {
+    fs::remove(files.record, ec);
+  }
+  fs::remove(files.slot(0), ec);
+  fs::remove(files.slot(1), ec);
 }
 
 }  // namespace
@@ -93,7 +139,13 @@ RecordCheck check_record(const PreparationFiles& files, const nlohmann::json& pa
     throw InputError(files.record.string() + ": not a preparation record (a JSON object "
                      "expected); delete it to start the preparation over");
   std::string why;
-  const nlohmann::json old_params = old.value("parameters", nlohmann::json());
+  nlohmann::json old_params;
+  try {
+    old_params = current_parameters(old);
+  } catch (const std::exception& e) {  // a json type error or an unknown schema
+    throw InputError(files.record.string() + ": " + e.what() +
+                     "; delete it to start the preparation over");
+  }
   if (old_params != params) {
     if (refuse_other_parameters)
       throw InputError(files.record.parent_path().string() +
@@ -173,21 +225,11 @@ PreparationResult run_recorded_preparation(const PreparationOptions& options,
     if (old.value("state", "") == files.slot(0).filename().string()) next = 1;
   }
   const PreparationResult r = prepare(prep, from);
-  const StateReport rep = analyze_state(r.packing, prep.pressure, {}, &r.summary.residual);
   nlohmann::json j = record_of(params, to_string(r.summary.termination), r.summary.message,
                                r.stage, r.summary.steps, r.summary.wall_seconds);
-  j["report"] = to_json(rep);
+  j["report"] = to_json(analyze_state(r.packing, prep.pressure, {}, &r.summary.residual));
   if (r.summary.equilibrium()) {
-    write_state(r.packing, files.state.string());
-    std::error_code ec;
-    if (keep_converged_record) {
-      j["state"] = files.state.filename().string();
-      write_text_atomic(files.record.string(), j.dump(2) + "\n");
-    } else {
-      fs::remove(files.record, ec);
-    }
-    fs::remove(files.slot(0), ec);
-    fs::remove(files.slot(1), ec);
+    write_converged(r.packing, j, files, keep_converged_record);
   } else {
     save(r.packing, j);
     if (files.unfinished != files.slot(0) && files.unfinished != files.slot(1))

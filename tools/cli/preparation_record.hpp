@@ -31,6 +31,23 @@ struct PreparationFiles {
 
 nlohmann::json to_json(const PreparationStage& stage);
 
+// Everything that decides the prepared state, as the record's "parameters" (a resume
+// needs the same): the recorded fields of the preparation's list and of its DEM's
+// (criteria included; the bounds on I are the preparation's), keyed by their keywords,
+// which are the CLI options' names and the words handed to ensemble workers.
+nlohmann::json preparation_parameters(const PreparationOptions& options);
+
+// The record's "schema": 2 keys the parameters by the fields' keywords and records every
+// field. A record without the number is schema 1 (granpack before the field lists:
+// prepare and ensemble each recorded a hand-picked set).
+constexpr int kPreparationSchema = 2;
+
+// The "parameters" of a record of schema `schema` as schema `schema` + 1 records them:
+// the protocol by its name, and the fields not recorded then at their defaults (the
+// values they had then, but for an ensemble run with other DEM tuning, which it did not
+// record). Throws InputError for an unknown schema.
+nlohmann::json upgrade_preparation_parameters(const nlohmann::json& parameters, int schema);
+
 // What an existing record means for a run with `params`: converged (the state is there
 // to reuse), a resume point, or neither (no record; finished unusably; other parameters).
 // With other parameters, refuse_other_parameters throws InputError naming both sets;
