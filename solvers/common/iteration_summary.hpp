@@ -10,6 +10,7 @@
 #include <string>
 
 #include "analysis/equilibrium.hpp"
+#include "common/solve_cost.hpp"
 
 namespace granpack {
 
@@ -27,7 +28,9 @@ struct WorstGrain {
   bool unknown = false;   // an active grain (false: a rattler, or pinned out)
 };
 
-struct IterationSummary {
+// The SolveCost is the cost so far (the run's totals at this iterate): newton fills
+// factorizations, krylov_iterations and wall_seconds.
+struct IterationSummary : SolveCost {
   IterationSource source = IterationSource::Newton;
   long iteration = 0;  // within the increment (Newton), else since the run's start
   // Residuals at the iterate (velocities zero for the quasistatic solvers): forces in
@@ -64,11 +67,7 @@ struct IterationSummary {
   long step_krylov_iterations = 0;
   long step_factorizations = 0;
 
-  // Cost so far (the run's totals at this iterate).
-  long factorizations = 0;
-  long krylov_iterations = 0;
-  long residual_evaluations = 0;
-  double wall_seconds = 0.0;
+  long residual_evaluations = 0;  // newton: so far
 };
 
 }  // namespace granpack

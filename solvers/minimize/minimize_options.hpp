@@ -75,11 +75,11 @@ struct MinimizeOptions {
   void validate() const;  // throws InputError
 };
 
-struct MinimizeSummary {
+// SolveCost: iterations (FIRE steps / L-BFGS evaluations of H and its gradient),
+// wall_seconds.
+struct MinimizeSummary : SolveCost {
   Termination termination = Termination::NoConvergence;
   std::string message;
-  long iterations = 0;   // FIRE steps / L-BFGS evaluations of H and its gradient
-  double wall_seconds = 0.0;
   EquilibriumReport residual;  // of the final state (static forces)
   bool equilibrium() const { return termination == Termination::Converged; }
 };

@@ -231,7 +231,9 @@ struct NewtonOptions {
   void validate() const;  // throws InputError naming the field, its value and the range
 };
 
-struct NewtonSummary {
+// SolveCost: iterations (linear solves accepted or not), factorizations, krylov_iterations
+// (mu > 0, linear solver auto), wall_seconds.
+struct NewtonSummary : SolveCost {
   Termination termination = Termination::NoConvergence;
   std::string message;
   bool lost_rigidity = false;  // singular / indefinite stiffness with no descent
@@ -243,9 +245,6 @@ struct NewtonSummary {
   // NoConvergence; relax() accepts the state if the user's criteria hold.
   bool round_off_limited = false;
   double round_off_floor = 0.0;  // NetworkModel::round_off_floor() of the final state, P a^2
-  long iterations = 0;         // Newton iterations (linear solves accepted or not)
-  long factorizations = 0;     // sparse Cholesky / LU factorisations (all attempts)
-  long krylov_iterations = 0;  // GMRES iterations (mu > 0, linear solver auto)
   // GMRES solves that stagnated short of their tolerance and were accepted as inexact
   // Newton steps (relative residual <= 1e-3 in inexact mode, 1e-6 with exact solves;
   // BorderedSolver::set_stagnation_tolerance).
@@ -258,7 +257,6 @@ struct NewtonSummary {
   int rattlers = 0;            // grains outside the backbone at the end
   int sliding = 0;             // contacts with slip status at the end
   std::string linear_solver;   // back-end of the last factorisation
-  double wall_seconds = 0.0;
   // Where the time went (within wall_seconds): assembling the stiffness (evaluate with
   // K), the linear solves (factorisations included), the factorisations alone.
   double assembly_seconds = 0.0;

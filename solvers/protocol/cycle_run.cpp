@@ -36,8 +36,12 @@ const std::vector<std::string>& legacy_columns() {
 }  // namespace
 
 const std::vector<std::string>& cycle_cost_columns() {
-  static const std::vector<std::string> columns = {
-      "dem_steps", "iterations", "factorizations", "krylov_iterations", "newton_attempts"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    const SolveCost none;
+    SolveCost::for_each_count(none, [&c](const char* name, long) { c.push_back(name); });
+    return c;
+  }();
   return columns;
 }
 
@@ -120,9 +124,9 @@ std::string format_cycle_row(const CycleRow& r) {
                    r.w_tilde, r.Z53_tilde, r.max_force_residual})
     s += "," + fmt(v);
   s += "," + std::to_string(r.steps) + "," + wall;
-  for (long v :
-       {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
-    s += "," + (v >= 0 ? std::to_string(v) : std::string());
+  SolveCost::for_each_count(r, [&s](const char*, long v) {
+    s += "," + (v >= 0 ? std::to_string(v) : std::string());  // < 0: not known
+  });
   s += "," + (std::isnan(r.min_stress_ratio) ? std::string() : fmt(r.min_stress_ratio));
   return s;
 }

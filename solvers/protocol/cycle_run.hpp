@@ -31,9 +31,9 @@ namespace granpack {
 
 // The table's header, in order.
 const std::vector<std::string>& cycle_columns();
-// The cost columns (dem_steps ... newton_attempts) are the last ones; tables written
-// before they existed have the columns before them only, and read back with those fields
-// empty.
+// The cost columns: SolveCost's counts (dem_steps ... newton_attempts), after steps and
+// wall_seconds; tables written before they existed lack them, and read back with those
+// fields empty.
 const std::vector<std::string>& cycle_cost_columns();
 
 // "level,branch,...\n" row text of the table (no newline).

@@ -89,13 +89,9 @@ CycleRow make_row(const Packing& packing, const CycleLevel& level, const RelaxSu
   r.w_tilde = energy.w_tilde;
   r.Z53_tilde = energy.Z53_tilde;
   r.max_force_residual = summary.residual.max_force_residual;
-  r.steps = summary.dem_steps + summary.iterations;
+  static_cast<SolveCost&>(r) = summary;
   r.wall_seconds = wall_seconds;
-  r.dem_steps = summary.dem_steps;
-  r.iterations = summary.iterations;
-  r.factorizations = summary.factorizations;
-  r.krylov_iterations = summary.krylov_iterations;
-  r.newton_attempts = summary.newton_attempts;
+  r.steps = summary.dem_steps + summary.iterations;
   r.min_stress_ratio = summary.min_stress_ratio;
   return r;
 }

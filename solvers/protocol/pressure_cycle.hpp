@@ -132,18 +132,13 @@ RelaxOptions level_relax_options(const CycleOptions& options, const CycleLevel& 
 
 // One row of the cycle table (docs/cycle.md). pressure and kappa are the level's target
 // P and (E~/P)^(2/3); the rest is measured on the equilibrated state.
-struct CycleRow {
+// SolveCost: what the level cost (RelaxSummary's counts, and the level's wall time).
+struct CycleRow : SolveCost {
   CycleLevel level;
   double kappa = 0, phi = 0, z = 0, z_star = 0, x0 = 0, Z2 = 0, M1 = 0, M2 = 0;
   double w_tilde = 0, Z53_tilde = 0;  // eqs. (12)-(13), analysis/elastic_energy.hpp
   double max_force_residual = 0;      // max force component, in P a^2
   long steps = 0;                     // DEM steps + quasistatic iterations of the level
-  double wall_seconds = 0;
-  // What the level cost (RelaxSummary): DEM steps, Newton / minimiser iterations, sparse
-  // factorisations, GMRES iterations, Newton attempts (auto: each failed one handed back
-  // to DEM). -1: not recorded (a table written before these columns existed).
-  long dem_steps = -1, iterations = -1, factorizations = -1, krylov_iterations = -1;
-  long newton_attempts = -1;
   // RelaxSummary::min_stress_ratio: the least mean static stress of the level's DEM
   // stages relative to P (NaN: no DEM ran, or a table written before the column).
   double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();

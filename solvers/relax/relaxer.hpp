@@ -127,27 +127,22 @@ struct RelaxOptions {
   void validate() const;
 };
 
-struct RelaxSummary {
+// SolveCost: every count of the back-ends that ran; wall_seconds the whole relaxation.
+struct RelaxSummary : SolveCost {
   SolverKind solver = SolverKind::Dem;
   Termination termination = Termination::NoConvergence;
   std::string message;
   EquilibriumReport residual;  // of the final state
-  long dem_steps = 0;
   long dem_rebuilds = 0;            // Verlet-list rebuilds of the DEM
   double dem_simulated_time = 0.0;  // DEM's simulated time, in sqrt(m/(aP)) (DemSummary)
-  long iterations = 0;       // Newton / minimiser iterations
   long minimizer_steps = 0;  // auto, mu = 0: L-BFGS evaluations + FIRE steps before Newton
-  long factorizations = 0;   // sparse factorizations
-  long krylov_iterations = 0;  // GMRES iterations of Newton's solves (mu > 0)
-  long stagnated_solves = 0;   // of them, accepted short of their tolerance (NewtonSummary)
-  int newton_attempts = 0;   // auto: Newton runs (a failed one hands back to DEM)
+  long stagnated_solves = 0;   // GMRES solves accepted short of their tolerance (NewtonSummary)
   // auto: the DEM tolerance (force, P a^2) of the state from which the Newton attempt
   // that ended the run started (the switch tolerance when the minimisers' path, mu = 0,
   // ended it); 0 when none did (DEM finished).
   double newton_switch_tol = 0.0;
   // The least DemSummary::min_stress_ratio of the DEM stages; NaN when no DEM ran.
   double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();
-  double wall_seconds = 0.0;
   // Where the time went: DEM, Newton (within it: stiffness assembly, linear solves,
   // factorisations), s.
   double dem_seconds = 0.0;

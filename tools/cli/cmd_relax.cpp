@@ -134,16 +134,12 @@ void print_relax_json(const StateReport& r, const RelaxSummary& s, double wall,
                       const StiffnessCheckReport* stiffness) {
   nlohmann::json j = to_json(r);
   j["solver"] = to_string(s.solver);
-  j["iterations"] = s.iterations;
-  j["factorizations"] = s.factorizations;
-  j["krylov_iterations"] = s.krylov_iterations;
+  SolveCost::for_each_count(s, [&j](const char* name, long count) { j[name] = count; });
   j["stagnated_solves"] = s.stagnated_solves;
-  j["dem_steps"] = s.dem_steps;
   j["dem_rebuilds"] = s.dem_rebuilds;
   j["dem_simulated_time"] = s.dem_simulated_time;
   j["minimizer_steps"] = s.minimizer_steps;
   j["steps"] = s.dem_steps;
-  j["newton_attempts"] = s.newton_attempts;
   j["min_stress_ratio"] = std::isnan(s.min_stress_ratio) ? nlohmann::json() : nlohmann::json(s.min_stress_ratio);
   j["solver_seconds"] = s.wall_seconds;
   j["seconds"] = {{"dem", s.dem_seconds},
