@@ -71,6 +71,7 @@ class NewtonRun {
   void report_iteration() const;
   void record_progress();
   bool stop(Termination t, const std::string& message);
+  bool stop_not_settled();
   // Stop rules (each true when it ends the run; it then sets the summary).
   bool interrupted();
   bool non_finite();

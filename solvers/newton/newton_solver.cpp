@@ -278,13 +278,15 @@ bool NewtonRun::stalled() {
                   " iterations (increment " + std::to_string(inc_.index) + ")");
 }
 
-namespace {
-std::string not_settled_message(double residual, int iterations, double start, int increment) {
-  return "the network is not settled: force residual " + fmt(residual) + " P a^2 after " +
-         std::to_string(iterations) + " iterations, from " + fmt(start) + " (increment " +
-         std::to_string(increment) + ")";
+// Ends the run as not settled (NewtonSummary::not_settled), the residual's progress over
+// the increment in the message.
+bool NewtonRun::stop_not_settled() {
+  sum_.not_settled = true;
+  return stop(Termination::NoConvergence,
+              "the network is not settled: force residual " + fmt(rep_.max_force_residual) +
+                  " P a^2 after " + std::to_string(inc_.iterations) + " iterations, from " +
+                  fmt(inc_.start_residual) + " (increment " + std::to_string(inc_.index) + ")");
 }
-}  // namespace
 
 // The residual has not fallen below settle_ratio times its start after settle_iterations:
 // the network is still rearranging.
@@ -292,10 +294,7 @@ bool NewtonRun::not_settled() {
   if (!(inc_.iterations >= opt_.settle_iterations &&
         !(rep_.max_force_residual < opt_.settle_ratio * inc_.start_residual)))
     return false;
-  sum_.not_settled = true;
-  return stop(Termination::NoConvergence,
-              not_settled_message(rep_.max_force_residual, inc_.iterations, inc_.start_residual,
-                                  inc_.index));
+  return stop_not_settled();
 }
 
 // The steps lead away into a rearrangement: the residual exceeds divergence_ratio times
@@ -306,10 +305,7 @@ bool NewtonRun::diverging() {
             opt_.divergence_ratio * std::max({inc_.start_residual, 100.0 * model_.round_off_floor(),
                                               opt_.tol_force})))
     return false;
-  sum_.not_settled = true;
-  return stop(Termination::NoConvergence,
-              not_settled_message(rep_.max_force_residual, inc_.iterations, inc_.start_residual,
-                                  inc_.index));
+  return stop_not_settled();
 }
 
 bool NewtonRun::out_of_iterations() {
