@@ -12,6 +12,7 @@
 #include "analysis/contact_stress.hpp"
 #include "analysis/cycle_irreversibility.hpp"
 #include "contact/static_forces.hpp"
+#include "io/field_record.hpp"
 #include "io/json_file.hpp"
 #include "io/state_io.hpp"
 #include "io/vtu_writer.hpp"
@@ -36,8 +37,12 @@ const std::vector<std::string>& legacy_columns() {
 }  // namespace
 
 const std::vector<std::string>& cycle_cost_columns() {
-  static const std::vector<std::string> columns = {
-      "dem_steps", "iterations", "factorizations", "krylov_iterations", "newton_attempts"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    const SolveCost none;
+    SolveCost::for_each_count(none, [&c](const char* name, long) { c.push_back(name); });
+    return c;
+  }();
   return columns;
 }
 
@@ -136,9 +141,9 @@ std::string format_cycle_row(const CycleRow& r) {
                    r.w_tilde, r.Z53_tilde, r.max_force_residual})
     s += "," + fmt(v);
   s += "," + std::to_string(r.steps) + "," + wall;
-  for (long v :
-       {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
-    s += "," + (v >= 0 ? std::to_string(v) : std::string());
+  SolveCost::for_each_count(r, [&s](const char*, long v) {
+    s += "," + (v >= 0 ? std::to_string(v) : std::string());  // < 0: not known
+  });
   s += "," + (std::isnan(r.min_stress_ratio) ? std::string() : fmt(r.min_stress_ratio));
   return s;
 }
@@ -159,27 +164,6 @@ std::string file_digest(const std::string& path) {
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
 }
-
-namespace {
-
-// The recorded fields of `options` into `record`, by keyword: numbers and choices as they
-// are, a negated flag as the flag's state (!member). `skip`: fields set per level.
-template <class Options>
-void record_fields(const Options& options, nlohmann::json& record,
-                   const std::vector<std::string>& skip = {}) {
-  Options::for_each_field(options, [&](const FieldInfo& f, const auto& member) {
-    if (!f.recorded || std::find(skip.begin(), skip.end(), f.name) != skip.end()) return;
-    using T = std::decay_t<decltype(member)>;
-    if constexpr (std::is_same_v<T, bool>)
-      record[f.name] = f.negated ? !member : member;
-    else if constexpr (std::is_same_v<T, ChoiceRef>)
-      record[f.name] = member.get();
-    else
-      record[f.name] = member;
-  });
-}
-
-}  // namespace
 
 nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::string& digest) {
   const bool quasistatic = o.solver != SolverKind::Dem;
