@@ -18,7 +18,7 @@ out = sys.argv[2] if len(sys.argv) > 2 else "table1_mu.png"
 mus = [0.1, 0.3, 0.6]
 rows = []
 for mu in mus:
-    state, r = granpack.prepare(protocol="D", n=n, seed=1, pressure=1e4, mu=mu)
+    state, r = granpack.prepare(protocol="D", n=n, seed=1, pressure=1e4, mu_d=mu)
     rows.append(r)
     print(f"mu {mu}: Phi {r['phi']:.4f}  z* {r['z_star']:.3f}  x0 {100 * r['x0']:.1f} %  "
           f"equilibrium {r['equilibrium']}")

@@ -10,8 +10,7 @@ void take_relax(Keywords& k, RelaxCall& c) {
 
 void take_prepare(Keywords& k, PrepareCall& c) {
   PreparationOptions& p = c.prep;
-  k.fields_of<PrepareCall>(p).fields(p.gas).fields(p.vibration);
-  k.fields(p.dem.criteria).fields(p.dem, {"imax_contraction"});
+  k.fields(p).fields(p.dem.criteria).fields(p.dem, {"imax", "imax_contraction"});
 }
 
 void take_cycle(Keywords& k, CycleCall& c) {

@@ -46,32 +46,7 @@ void take_relax(Keywords& k, RelaxCall& c);
 // granpack prepare: the gas, protocol C's taps, DEM and the criteria from their lists,
 // and prepare's own --protocol, --pressure, --mu0, --gas-agitation and material options.
 struct PrepareCall {
-  PreparationOptions prep;
-  PrepareCall() { prep.dem.inertia_max = 1e-2; }  // prepare's default --imax
-
-  template <class Visit>
-  static void for_each_field(PreparationOptions& o, Visit&& visit) {
-    visit(FieldInfo("protocol", "Preparation procedure: A, B, C or D"),
-          choice(o.protocol, {"A", "B", "C", "D"}, to_string, protocol_from_string));
-    visit(FieldInfo("pressure", "Final pressure P, Pa").in(above(0.0)), o.pressure);
-    visit(FieldInfo("mu0", "Assembling friction coefficient of protocol B (paper: 0.02)")
-              .in(at_least(0.0)),
-          o.friction_b);
-    visit(FieldInfo("gas_agitation", "rms speed of the initial gas, in sqrt(a^3 P/m); 0: at rest")
-              .in(closed_range(0.0, 1e4)).grouped(kPreparation),
-          o.gas_agitation);
-    Material& m = o.gas.material;  // ranges of Material::validate
-    const char* g = "Material";
-    visit(FieldInfo("mu", "Friction coefficient of protocol D").in(at_least(0.0)).grouped(g),
-          m.friction);
-    visit(FieldInfo("young", "Young modulus E, Pa").in(above(0.0)).grouped(g), m.young);
-    visit(FieldInfo("poisson", "Poisson ratio nu").in(open_range(-1.0, 0.5)).grouped(g),
-          m.poisson);
-    visit(FieldInfo("density", "Grain density, kg/m^3").in(above(0.0)).grouped(g), m.density);
-    visit(FieldInfo("damping", "zeta, fraction of critical normal damping")
-              .in(at_least(0.0)).grouped(g),
-          m.damping);
-  }
+  PreparationOptions prep;  // its field list: the procedure, gas, P, material, taps
 };
 void take_prepare(Keywords& k, PrepareCall& c);
 

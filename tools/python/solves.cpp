@@ -94,7 +94,6 @@ py::tuple prepare_state(py::kwargs kw) {
   take_prepare(k, c);
   k.finish();
   PreparationOptions prep = c.prep;
-  prep.inertia_max = prep.dem.inertia_max;
   hooks.attach(prep.dem);
   PreparationResult r;
   {
