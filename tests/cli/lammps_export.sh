@@ -13,8 +13,8 @@
 #   the branch vector, so it adds nothing to the trace. So |tr(sigma)/3 - P| / P < eps_F,
 #   and the kinetic energy per grain < eps_E P a^3 (the velocities are in the dump);
 # - the packing is the same one, a little denser (Phi up by less than 1e-3, same n).
-# Installs Debian's lammps and openmpi-bin when missing (root and apt-get needed); skips
-# with the reason when they cannot be installed (exit 77).
+# Installs Debian's lammps and openmpi-bin when missing (tools/apt_install.sh: root or sudo,
+# and apt-get); skips with the reason when they cannot be installed (exit 77).
 # Usage: lammps_export.sh PATH/TO/granpack
 set -euo pipefail
 GP=$1
@@ -23,12 +23,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 skip() { echo "SKIP: lammps_export: $*" >&2; exit 77; }
 
 if ! command -v lmp > /dev/null || ! command -v mpirun > /dev/null; then
-  [ "$(id -u)" -eq 0 ] || skip "lmp or mpirun missing and not root: cannot apt-get install lammps openmpi-bin"
-  command -v apt-get > /dev/null || skip "lmp or mpirun missing and no apt-get to install lammps openmpi-bin"
-  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q lammps openmpi-bin > /dev/null 2>&1 ||
-    { apt-get -o DPkg::Lock::Timeout=300 update -q > /dev/null 2>&1 &&
-      DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q lammps openmpi-bin > /dev/null 2>&1; } ||
-    skip "apt-get install lammps openmpi-bin failed (no network or no such package)"
+  bash "$(dirname "$0")/../../tools/apt_install.sh" lammps openmpi-bin ||
+    skip "lmp or mpirun missing and apt-get cannot install lammps openmpi-bin (tools/apt_install.sh says why above)"
 fi
 mpi=(mpirun -np 2)
 [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root --oversubscribe)

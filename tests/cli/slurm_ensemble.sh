@@ -6,9 +6,9 @@
 # the same numbers as the same ensemble run with --jobs: every sample is the same
 # computation (same binary, options and seed, one DEM thread) in another process, so every
 # column agrees to the last digit written except wall_seconds (a time, not a result).
-# Installs Debian's slurm-wlm and munge when missing (root and apt-get needed; the dpkg lock
-# is waited for up to 5 min, as another test may be installing); skips, with
-# the reason, when they cannot be installed (ctest: exit 77 = skipped).
+# Installs Debian's slurm-wlm and munge when missing (tools/apt_install.sh: root or sudo, and
+# apt-get; it waits for the dpkg lock, as another test may be installing); skips, with the
+# reason, when they cannot be installed (ctest: exit 77 = skipped).
 # Usage: slurm_ensemble.sh PATH/TO/granpack
 set -euo pipefail
 GP=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
@@ -22,12 +22,8 @@ for c in slurmctld slurmd sbatch squeue scontrol munged mungekey; do
   command -v "$c" > /dev/null || need+=("$c")
 done
 if [ ${#need[@]} -gt 0 ]; then
-  [ "$(id -u)" -eq 0 ] || skip "${need[*]} missing and not root: cannot apt-get install slurm-wlm munge"
-  command -v apt-get > /dev/null || skip "${need[*]} missing and no apt-get to install slurm-wlm munge"
-  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q slurm-wlm munge > /dev/null 2>&1 ||
-    { apt-get -o DPkg::Lock::Timeout=300 update -q > /dev/null 2>&1 &&
-      DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -q slurm-wlm munge > /dev/null 2>&1; } ||
-    skip "apt-get install slurm-wlm munge failed (no network or no such package)"
+  bash "$(dirname "$0")/../../tools/apt_install.sh" slurm-wlm munge ||
+    skip "${need[*]} missing and apt-get cannot install slurm-wlm munge (tools/apt_install.sh says why above)"
 fi
 # slurmd must start jobs as their user (root here, as in CI); another user's slurmd could not.
 [ "$(id -u)" -eq 0 ] || skip "slurmd runs jobs only as root here, and this is uid $(id -u)"
