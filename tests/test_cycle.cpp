@@ -154,7 +154,7 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
       "level", "branch", "pressure", "kappa", "phi", "z", "z_star", "x0",
       "Z2", "M1", "M2", "w_tilde", "Z53_tilde", "max_force_residual", "steps",
       "wall_seconds", "dem_steps", "iterations", "factorizations", "krylov_iterations",
-      "newton_attempts", "min_stress_ratio"};
+      "newton_attempts", "min_stress_ratio", "next_switch_tol"};
   CHECK(cycle_columns() == expected);
   CycleRow r;
   r.level = {3, Branch::Down, 31622.77};
@@ -167,19 +167,23 @@ TEST_CASE("cycle: table columns are exactly the documented ones") {
   r.newton_attempts = 1;
   std::string line = format_cycle_row(r);
   CHECK(line.rfind("3,down,31622.77,", 0) == 0);
-  CHECK(std::count(line.begin(), line.end(), ',') == 21);
+  CHECK(std::count(line.begin(), line.end(), ',') == 22);
   auto ends_with = [&](const std::string& tail) {
     return line.size() >= tail.size() &&
            line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
   };
-  CHECK(ends_with(",42,1.500,30,12,2,57,1,"));  // min_stress_ratio NaN: not recorded
+  CHECK(ends_with(",42,1.500,30,12,2,57,1,,0.0"));  // min_stress_ratio NaN: not recorded
   r.min_stress_ratio = 2.5e-4;
   line = format_cycle_row(r);
-  CHECK(ends_with(",42,1.500,30,12,2,57,1,0.00025"));
+  CHECK(ends_with(",42,1.500,30,12,2,57,1,0.00025,0.0"));
   // Costs not recorded (-1) are empty fields.
   r.krylov_iterations = -1;
   line = format_cycle_row(r);
-  CHECK(ends_with(",42,1.500,30,12,2,,1,0.00025"));
+  CHECK(ends_with(",42,1.500,30,12,2,,1,0.00025,0.0"));
+  // The carried switch tolerance reads back as the same double (a resumed run reuses it).
+  r.next_switch_tol = 0.1 + 0.2;
+  line = format_cycle_row(r);
+  CHECK(std::strtod(line.substr(line.rfind(',') + 1).c_str(), nullptr) == 0.1 + 0.2);
 }
 
 TEST_CASE("cycle: an elastic frictionless lattice cycle is reversible, Delta Phi_irr = 0") {
@@ -240,9 +244,12 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   const nlohmann::json s = nlohmann::json::parse(slurp(full / "summary.json"));
   for (const char* key :
        {"format", "input", "parameters", "levels_total", "levels_done", "complete", "status",
-        "message", "pressures", "branches", "total_steps", "total_wall_seconds", "initial",
-        "top", "final", "delta_phi_cycle", "delta_phi_irr", "delta_w_ext"})
+        "message", "total_steps", "total_wall_seconds", "initial", "top", "final",
+        "delta_phi_cycle", "delta_phi_irr", "delta_w_ext"})
     CHECK_MESSAGE(s.contains(key), key);
+  // Per-level data is the table's (issue 28: summary.json stays small).
+  CHECK(s["schema"] == 3);
+  for (const char* key : {"switch_tol", "pressures", "branches"}) CHECK_MESSAGE(!s.contains(key), key);
   CHECK(s["levels_total"] == 5);
   CHECK(s["levels_done"] == 5);
   CHECK(s["complete"] == true);
@@ -258,9 +265,10 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
     CHECK_MESSAGE(s["parameters"].contains(key), key);
   CHECK(s["parameters"]["p0"] == 1e4);  // from the input state
   // Per level, the switch tolerance carried to the next (auto; with DEM: one notch above
-  // the criteria).
-  REQUIRE(s["switch_tol"].size() == 5);
-  for (const auto& v : s["switch_tol"]) CHECK(v.get<double>() == doctest::Approx(1e-8));
+  // the criteria), in the table's last column.
+  const auto rows = read_cycle_table((full / "cycle.csv").string());
+  REQUIRE(rows.size() == 5);
+  for (const auto& f : rows) CHECK(std::strtod(f.back().c_str(), nullptr) == doctest::Approx(1e-8));
 
   // Run again: nothing to do, same table.
   CycleRunResult again = run_cycle(ro);
@@ -333,7 +341,7 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   }
   // A table with the costs but from before min_stress_ratio (up to 2026-12-21).
   std::ofstream(full / "cycle.csv") << full_text;
-  REQUIRE(column("min_stress_ratio") + 1 == columns.size());
+  REQUIRE(column("min_stress_ratio") + 2 == columns.size());
   cut_table(column("min_stress_ratio"));
   again = run_cycle(ro);
   CHECK(again.levels_resumed == 3);
@@ -347,6 +355,19 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
     CHECK(s2["initial"]["min_stress_ratio"].is_null());
     CHECK(s2["collapses"] == nlohmann::json::array());  // a rigid network: none
     CHECK(again.collapses.empty());
+  }
+  // A table from before next_switch_tol (summary.json schema 2): its rows carry 0 (the
+  // default) when the summary has no "switch_tol" array, the new rows their value.
+  std::ofstream(full / "cycle.csv") << full_text;
+  REQUIRE(column("next_switch_tol") + 1 == columns.size());
+  cut_table(column("next_switch_tol"));
+  again = run_cycle(ro);
+  CHECK(again.levels_resumed == 3);
+  {
+    const auto rows = read_cycle_table((full / "cycle.csv").string());
+    REQUIRE(rows.size() == 5);
+    CHECK(rows[0][column("next_switch_tol")] == "0.0");
+    CHECK(std::strtod(rows[4][column("next_switch_tol")].c_str(), nullptr) == doctest::Approx(1e-8));
   }
   std::ofstream(full / "cycle.csv") << full_text;  // back to the new table for what follows
 
@@ -392,19 +413,14 @@ TEST_CASE("cycle: directory output, summary keys, resume and refusal of other pa
   fs::remove_all(dir);
 }
 
-TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and used on resume") {
-  // D, n = 150, 10 -> 100 kPa and back (levels 0-2 up, 3-4 down). The carried values are
-  // edited in summary.json and the last levels redone: a level on the branch of the one
-  // before starts at its value; the first level of a branch does not.
+TEST_CASE("cycle: auto's carried switch tolerance is kept in the table and used on resume") {
+  // D, n = 150 (tests/data), 10 -> 100 kPa and back (levels 0-2 up, 3-4 down). The carried values are
+  // edited in the table (or, as a schema 2 directory kept them, in summary.json) and the
+  // last levels redone: a level on the branch of the one before starts at its value; the
+  // first level of a branch does not.
   const fs::path dir = fresh_dir("carry");
-  PreparationOptions prep;
-  prep.protocol = Protocol::D;
-  prep.gas.n = 150;
-  prep.gas.seed = 3;
-  prep.pressure = 1e4;
-  write_state(prepare(prep).packing, (dir / "init.gps").string());
   CycleRunOptions ro;
-  ro.input = (dir / "init.gps").string();
+  ro.input = std::string(GRANPACK_TEST_DATA) + "/D-n150-seed4-10kPa.gps";  // as prepared
   ro.out_dir = (dir / "run").string();
   ro.cycle.max_pressure = 1e5;
   ro.cycle.solver = SolverKind::Auto;
@@ -418,16 +434,25 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
     const auto at = m.find("to eps_F = ");
     return at == std::string::npos ? std::string() : m.substr(at + 11, m.find(' ', at + 11) - at - 11);
   };
-  auto redo_from = [&](int first, const std::vector<double>& carried) {
-    nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
-    REQUIRE(s["switch_tol"].size() == 5);
-    s["switch_tol"] = carried;
-    std::ofstream(run / "summary.json") << s.dump(2);
+  // The table cut to its rows before `first`, their next_switch_tol (the last column) set
+  // to `carried`; `schema2`: the column cut and `carried` in summary.json "switch_tol".
+  auto redo_from = [&](int first, const std::vector<double>& carried, bool schema2 = false) {
+    REQUIRE(read_cycle_table((run / "cycle.csv").string()).size() == 5);
     std::ifstream in(run / "cycle.csv");
     std::string text, line;
-    for (int k = 0; k <= first && std::getline(in, line); ++k) text += line + "\n";  // header + rows < first
+    for (int k = -1; k < first && std::getline(in, line); ++k) {  // header + rows < first
+      const std::string kept = line.substr(0, line.rfind(','));
+      if (schema2) text += kept + "\n";
+      else text += (k < 0 ? line : kept + "," + nlohmann::json(carried[k]).dump()) + "\n";
+    }
     in.close();
     std::ofstream(run / "cycle.csv") << text;
+    if (schema2) {
+      nlohmann::json s = nlohmann::json::parse(slurp(run / "summary.json"));
+      s["schema"] = 2;
+      s["switch_tol"] = carried;
+      std::ofstream(run / "summary.json") << s.dump(2);
+    }
     messages.clear();
     REQUIRE(run_cycle(ro).levels_resumed == first);
   };
@@ -435,6 +460,9 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   CHECK(first_stage(4) == "0.001");
   redo_from(3, {0.01, 0.01, 1e-3, 1e-3, 0.01});  // level 3 starts the down branch
   CHECK(first_stage(3) == "0.01");
+  redo_from(4, {0.01, 0.01, 0.01, 3e-3, 0.01}, true);  // a schema 2 directory
+  CHECK(first_stage(4) == "0.003");
+  CHECK(read_cycle_table((run / "cycle.csv").string())[3].back() == "0.003");
   // An auto cycle resumed without carrying is another run: refused.
   CycleRunOptions fixed = ro;
   fixed.cycle.carry_switch_tolerance = false;
@@ -477,7 +505,7 @@ TEST_CASE("cycle: auto's carried switch tolerance is kept in summary.json and us
   c.automatic.switch_tol_force = 3e-3;
   int traced = 0;
   c.on_iteration = [&traced](const IterationSummary& it) { traced += it.source == IterationSource::Newton; };
-  Packing p = read_state((dir / "init.gps").string());
+  Packing p = read_state(ro.input);
   const LevelOutcome level0 = run_level(p, cycle_levels(1e4, 1e5, c.factor)[0], c);
   CHECK(level0.summary.equilibrium());
   CHECK_MESSAGE(level0.summary.message.find("to eps_F = 0.003 ") != std::string::npos,

@@ -137,4 +137,11 @@ TEST_CASE("cycle parameters: a schema 1 summary upgrades to today's record") {
   nlohmann::json future = old;
   future["schema"] = kCycleSchema + 1;
   CHECK_THROWS_AS(current_cycle_parameters(future), InputError);
+  // Summaries of another shape than granpack writes (a hand-edited file; tests/fuzz, the
+  // cycle_json harness): an InputError, never nlohmann's type_error nor an out-of-range
+  // conversion of the schema number.
+  for (const char* text : {R"([1, 2, {"parameters": null}])", R"({"schema": "x"})",
+                           R"({"schema": 1e300})", R"({"schema": 2.5})", R"({"parameters": 3})",
+                           R"({"parameters": {"solver": 3}})", R"({"parameters": {"mu": "x"}})"})
+    CHECK_THROWS_AS(current_cycle_parameters(nlohmann::json::parse(text)), InputError);
 }

@@ -45,6 +45,7 @@ const std::vector<std::string>& cycle_columns() {
     std::vector<std::string> c = legacy_columns();
     c.insert(c.end(), cycle_cost_columns().begin(), cycle_cost_columns().end());
     c.push_back("min_stress_ratio");  // added 2026-12-21
+    c.push_back("next_switch_tol");   // summary.json schema 3 (before: its "switch_tol" array)
     return c;
   }();
   return columns;
@@ -52,15 +53,18 @@ const std::vector<std::string>& cycle_columns() {
 
 namespace {
 // The widths of the tables granpack has written, oldest first: the legacy columns, then
-// the cost columns, then min_stress_ratio. An older table has a prefix of today's columns.
+// the cost columns, then min_stress_ratio, then next_switch_tol. An older table has a
+// prefix of today's columns.
 const std::vector<std::size_t>& table_widths() {
   static const std::vector<std::size_t> widths = {
       legacy_columns().size(), legacy_columns().size() + cycle_cost_columns().size(),
-      cycle_columns().size()};
+      cycle_columns().size() - 1, cycle_columns().size()};
   return widths;
 }
 
 std::string fmt(double v) { return format_number(v, 12); }
+// The shortest text that reads back as the same double (a value a resumed run reuses).
+std::string exact(double v) { return nlohmann::json(v).dump(); }
 
 // The header of the first `width` columns (all by default).
 std::string header_line(std::size_t width = cycle_columns().size()) {
@@ -123,6 +127,7 @@ std::string format_cycle_row(const CycleRow& r) {
        {r.dem_steps, r.iterations, r.factorizations, r.krylov_iterations, r.newton_attempts})
     s += "," + (v >= 0 ? std::to_string(v) : std::string());
   s += "," + (std::isnan(r.min_stress_ratio) ? std::string() : fmt(r.min_stress_ratio));
+  s += "," + exact(r.next_switch_tol);
   return s;
 }
 
@@ -179,9 +184,13 @@ nlohmann::json cycle_parameters(const CycleOptions& o, double p0, const std::str
 }
 
 nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
-  if (schema != 1)
+  if (schema < 1 || schema >= kCycleSchema)
     throw InputError("summary.json schema " + std::to_string(schema) + " is not one this "
                      "granpack reads (1 to " + std::to_string(kCycleSchema) + ")");
+  // Schema 2 -> 3 moved the per-level arrays out of summary.json (the carried switch
+  // tolerances into the table's next_switch_tol column, legacy_switch_tolerances); the
+  // parameters stay as they were.
+  if (schema == 2) return was;
   // Schema 1 -> 2. The parameters schema 1 did not record, at their values then: the
   // ones no option could set (their defaults, as today), and
   //   imax_down_contraction  0 (before it existed: inertia_down both ways);
@@ -218,11 +227,20 @@ nlohmann::json upgrade_cycle_parameters(const nlohmann::json& was, int schema) {
 }
 
 nlohmann::json current_cycle_parameters(const nlohmann::json& summary) {
-  nlohmann::json p = summary.value("parameters", nlohmann::json::object());
-  const int schema = summary.value("schema", 1);
-  if (schema > kCycleSchema) upgrade_cycle_parameters(p, schema);  // throws: unknown schema
-  for (int s = schema; s < kCycleSchema; ++s) p = upgrade_cycle_parameters(p, s);
-  return p;
+  if (!summary.is_object()) throw InputError("summary.json is not a JSON object");
+  const nlohmann::json& number = summary.contains("schema") ? summary["schema"] : nlohmann::json(1);
+  if (!number.is_number_integer() || number < 1 || number > kCycleSchema)
+    throw InputError("summary.json schema " + excerpt(number.dump()) + " is not one this granpack "
+                     "reads (1 to " + std::to_string(kCycleSchema) + ")");
+  const nlohmann::json& p = summary.contains("parameters") ? summary["parameters"] : nlohmann::json::object();
+  if (!p.is_object()) throw InputError("summary.json \"parameters\" is not a JSON object");
+  try {  // a value of another type than granpack writes (a hand-edited file)
+    nlohmann::json now = p;
+    for (int s = number.get<int>(); s < kCycleSchema; ++s) now = upgrade_cycle_parameters(now, s);
+    return now;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("summary.json \"parameters\": " + excerpt(e.what(), 200));
+  }
 }
 
 std::vector<std::vector<std::string>> read_cycle_table(const std::string& csv_path) {
@@ -270,7 +288,13 @@ void require_same_parameters(const CycleFiles& files, const nlohmann::json& para
     throw InputError(files.dir.string() + " has a cycle.csv but no summary.json: its "
                      "parameters cannot be checked; use another --out");
   if (!fs::exists(files.summary)) return;
-  const nlohmann::json was = current_cycle_parameters(read_json_file(files.summary.string()));
+  const nlohmann::json summary = read_json_file(files.summary.string());
+  nlohmann::json was;
+  try {
+    was = current_cycle_parameters(summary);
+  } catch (const InputError& e) {  // "summary.json ...": say which one
+    throw InputError(files.dir.string() + "/" + e.what());
+  }
   std::string diff;
   for (auto it = params.begin(); it != params.end(); ++it) {
     if (was.contains(it.key()) && was[it.key()] == it.value()) continue;
@@ -283,10 +307,13 @@ void require_same_parameters(const CycleFiles& files, const nlohmann::json& para
                      "): run with the same input and options to resume, or use another --out");
 }
 
-// The switch tolerances a summary.json carries from its finished levels ("switch_tol").
-std::vector<double> carried_switch_tolerances(const nlohmann::json& summary) {
+// The switch tolerances a summary.json of schema 1 or 2 carries from its finished levels
+// (its "switch_tol" array; schema 3 keeps them in the table's next_switch_tol column).
+std::vector<double> legacy_switch_tolerances(const nlohmann::json& summary) {
   std::vector<double> carried;
-  if (summary.is_object() && summary.contains("switch_tol") && summary["switch_tol"].is_array())
+  const bool old = summary.is_object() && (!summary.contains("schema") ||
+                                           (summary["schema"].is_number() && summary["schema"] < 3));
+  if (old && summary.contains("switch_tol") && summary["switch_tol"].is_array())
     for (const auto& v : summary["switch_tol"])
       if (v.is_number()) carried.push_back(v.get<double>());
   return carried;
@@ -314,9 +341,9 @@ void add_irreversibility(nlohmann::json& s, const std::vector<nlohmann::json>& r
   }
 }
 
-// The finished levels of a cycle directory: their table rows, and auto's switch
-// tolerance carried from each (next_switch_tolerance, kept in summary.json so that a
-// resumed run makes the same choices). Writes the table and the summary.
+// The finished levels of a cycle directory: their table rows, auto's switch tolerance
+// carried from each among them (column next_switch_tol, so that a resumed run makes the
+// same choices). Writes the table and the summary.
 class CycleRecord {
  public:
   CycleRecord(const CycleRunOptions& ro, const CycleFiles& files,
@@ -324,15 +351,17 @@ class CycleRecord {
       : ro_(ro), files_(files), levels_(std::move(levels)), params_(std::move(params)),
         modulus_(modulus) {}
 
-  // Consecutive rows from level 0 of the pressures of this cycle whose state file exists.
+  // Consecutive rows from level 0 of the pressures of this cycle whose state file exists;
+  // a row of an older table takes its carried tolerance from the old summary.json.
   void read_finished() {
-    if (fs::exists(files_.summary)) {
-      carried_ = carried_switch_tolerances(read_json_file(files_.summary.string()));
-    }
     if (!fs::exists(files_.csv)) return;
-    for (const auto& f : read_cycle_table(files_.csv.string())) {
+    const std::vector<double> legacy =
+        fs::exists(files_.summary) ? legacy_switch_tolerances(read_json_file(files_.summary.string()))
+                                   : std::vector<double>();
+    for (auto f : read_cycle_table(files_.csv.string())) {
       const std::size_t k = lines_.size();
       if (k >= levels_.size() || !same_level(f, levels_[k]) || !fs::exists(files_.state(k))) break;
+      if (f.back().empty()) f.back() = k < legacy.size() ? exact(legacy[k]) : exact(0.0);
       std::string line;
       for (const auto& field : f) line += (line.empty() ? "" : ",") + field;
       lines_.push_back(line);
@@ -346,15 +375,12 @@ class CycleRecord {
   double carried_to(int k) const {
     const bool carry = ro_.cycle.solver == SolverKind::Auto && ro_.cycle.carry_switch_tolerance &&
                        k > 0 && levels_[k - 1].branch == levels_[k].branch &&
-                       static_cast<int>(carried_.size()) >= k;
-    return carry ? carried_[k - 1] : 0.0;
+                       static_cast<int>(rows_.size()) >= k;
+    return carry ? rows_[k - 1]["next_switch_tol"].get<double>() : 0.0;
   }
 
-  // A finished level k: its tolerance first (never behind the table), then its row.
-  void add(int k, const CycleRow& row, double next_tolerance) {
-    carried_.resize(k, 0.0);  // 0: the default (an older directory kept none)
-    carried_.push_back(next_tolerance);
-    write_summary("running", "");
+  // A finished level: its row (with the tolerance it carries), then the summary.
+  void add(const CycleRow& row) {
     lines_.push_back(format_cycle_row(row));
     rows_.push_back(fields_json(split_csv(lines_.back())));
     write_table();
@@ -388,14 +414,6 @@ class CycleRecord {
     s["complete"] = complete();
     s["status"] = status;
     s["message"] = message;
-    s["switch_tol"] = carried_;
-    nlohmann::json pressures = nlohmann::json::array(), branches = nlohmann::json::array();
-    for (const auto& l : levels_) {
-      pressures.push_back(l.pressure);
-      branches.push_back(to_string(l.branch));
-    }
-    s["pressures"] = pressures;
-    s["branches"] = branches;
     add_results(s);
     write_text_atomic(files_.summary.string(), s.dump(2) + "\n");
   }
@@ -438,7 +456,6 @@ class CycleRecord {
   const double modulus_;  // E~ of eq. (14), Pa
   std::vector<std::string> lines_;
   std::vector<nlohmann::json> rows_;
-  std::vector<double> carried_;
 };
 
 // The run ends early (interrupted, or a level short of equilibrium).
@@ -485,9 +502,9 @@ CycleRunResult run_levels(const CycleRunOptions& ro, const CycleFiles& files,
     }
     write_state(packing, files.state(k).string());
     fs::remove(files.state(k, "-unfinished"), ec);
-    record.add(k, out.row,
-               next_switch_tolerance(out.summary, o.automatic.switch_tol_force,
-                                     o.dem.criteria.tol_force, o.automatic.retry_factor));
+    out.row.next_switch_tol = next_switch_tolerance(
+        out.summary, o.automatic.switch_tol_force, o.dem.criteria.tol_force, o.automatic.retry_factor);
+    record.add(out.row);
     result.rows_run.push_back(out.row);
     result.levels_done = k + 1;
     if (ro.on_level_done) ro.on_level_done(out.row, out.summary.message, n_levels);
@@ -543,7 +560,7 @@ std::vector<double> resume_summary(const std::string& summary_path, const nlohma
                                    const CycleOptions& options) {
   const CycleFiles files(fs::path(summary_path).parent_path().string());
   require_same_parameters(files, params);
-  return carried_switch_tolerances(read_json_file(summary_path));
+  return legacy_switch_tolerances(read_json_file(summary_path));
 }
 
 }  // namespace granpack

@@ -1,13 +1,16 @@
 #pragma once
 // A whole pressure cycle (protocol/pressure_cycle.hpp) run into a directory, resumable:
 //
-//   DIR/cycle.csv        one row per finished level, columns kCycleColumns (docs/cycle.md)
+//   DIR/cycle.csv        one row per finished level, columns cycle_columns() (docs/cycle.md)
 //   DIR/states/level-NNN.gps   the equilibrium state of level NNN (native, exact)
-//   DIR/summary.json     parameters, progress and result (keys: docs/cycle.md)
+//   DIR/summary.json     parameters, progress and result (keys: docs/cycle.md); of the
+//                        levels it lists only the collapsed ones and, once complete,
+//                        delta_phi_irr at the up pressures: per-level data is the table's
 //
 // Each level's state is written first, then the table is rewritten whole (temporary file
 // + rename), then the summary: a level counts as finished when its row is in the table
-// and its state file exists. Run again with the same parameters, the cycle resumes after
+// and its state file exists. The row carries what a resumed run needs of the level
+// (next_switch_tol, auto's carried switch tolerance). Run again with the same parameters, the cycle resumes after
 // the last finished level, from that level's state file. Every level, in a fresh run as
 // in a resumed one, starts from the state file of the level before (read back exactly),
 // so a resumed run ends with the same table as an uninterrupted one (wall_seconds
@@ -104,14 +107,16 @@ CycleRunResult run_cycle(const CycleRunOptions& options);
 nlohmann::json cycle_parameters(const CycleOptions& options, double p0,
                                 const std::string& input_digest);
 
-// summary.json's "schema": 2 keys the parameters by the fields' keywords. A summary
+// summary.json's "schema": 3 keeps no per-level arrays (the carried switch tolerances
+// are the table's next_switch_tol column); 2 keys the parameters by the
+// fields' keywords and keeps "switch_tol", "pressures" and "branches" arrays. A summary
 // without the number is schema 1 (granpack before the field lists: some keys named after
 // the struct members, each parameter recorded from the day it became one).
-constexpr int kCycleSchema = 2;
+constexpr int kCycleSchema = 3;
 
 // The "parameters" of schema `schema` as schema `schema` + 1 records them: renamed keys,
-// and the parameters added since at the values they had then. Throws InputError for an
-// unknown schema.
+// and the parameters added since at the values they had then (2 -> 3: the same). Throws
+// InputError for an unknown schema.
 nlohmann::json upgrade_cycle_parameters(const nlohmann::json& parameters, int schema);
 
 // The parameters of a summary.json, upgraded to kCycleSchema.
@@ -119,7 +124,8 @@ nlohmann::json current_cycle_parameters(const nlohmann::json& summary);
 
 // DIR/summary.json of a directory a run resumes: InputError naming the parameters that
 // differ from `params` (cycle_parameters of the options `options`), or the switch
-// tolerances carried from its finished levels (summary.json "switch_tol"; empty if none).
+// tolerances a summary of schema 1 or 2 carries from its finished levels ("switch_tol";
+// empty if none, and for schema 3, whose table carries them).
 std::vector<double> resume_summary(const std::string& summary_path, const nlohmann::json& params,
                                    const CycleOptions& options);
 

@@ -23,11 +23,13 @@ namespace {
 // Columns of the cycle table averaged over the samples: every numeric one (pressure too,
 // whose sd is 0 within one series, so that every quantity has its _mean and _sd) but
 // min_stress_ratio, which mean.csv reduces to a count of collapsed samples instead (a
-// mean would hide one collapse among rigid samples).
+// mean would hide one collapse among rigid samples), and next_switch_tol.
 std::vector<std::string> averaged_columns() {
   std::vector<std::string> c;
   for (const auto& name : cycle_columns())
-    if (name != "level" && name != "branch" && name != "min_stress_ratio") c.push_back(name);
+    if (name != "level" && name != "branch" && name != "min_stress_ratio" &&
+        name != "next_switch_tol")  // a solver setting, not a measured quantity
+      c.push_back(name);
   return c;
 }
 

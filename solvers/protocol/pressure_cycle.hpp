@@ -147,6 +147,9 @@ struct CycleRow {
   // RelaxSummary::min_stress_ratio: the least mean static stress of the level's DEM
   // stages relative to P (NaN: no DEM ran, or a table written before the column).
   double min_stress_ratio = std::numeric_limits<double>::quiet_NaN();
+  // auto: the switch tolerance carried from this level to the next on its branch
+  // (next_switch_tolerance; 0: none recorded, the next level starts at AutoOptions' own).
+  double next_switch_tol = 0;
 };
 
 struct LevelOutcome {

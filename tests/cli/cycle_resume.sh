@@ -18,7 +18,7 @@ CYCLE=(cycle "$T/init.gps" --pmax 1e5 -q)
 "$GP" "${CYCLE[@]}" --out "$T/full" > "$T/full.out"
 grep -q "5 of 5 levels done (0 resumed)" "$T/full.out" || fail "first run: $(cat "$T/full.out")"
 [ "$(head -1 "$T/full/cycle.csv")" = \
-  "level,branch,pressure,kappa,phi,z,z_star,x0,Z2,M1,M2,w_tilde,Z53_tilde,max_force_residual,steps,wall_seconds,dem_steps,iterations,factorizations,krylov_iterations,newton_attempts,min_stress_ratio" ] \
+  "level,branch,pressure,kappa,phi,z,z_star,x0,Z2,M1,M2,w_tilde,Z53_tilde,max_force_residual,steps,wall_seconds,dem_steps,iterations,factorizations,krylov_iterations,newton_attempts,min_stress_ratio,next_switch_tol" ] \
   || fail "header: $(head -1 "$T/full/cycle.csv")"
 [ "$(wc -l < "$T/full/cycle.csv")" -eq 6 ] || fail "expected 5 rows"
 [ "$(cut -d, -f2 "$T/full/cycle.csv" | tr '\n' ' ')" = "branch up up up down down " ] \
@@ -26,10 +26,14 @@ grep -q "5 of 5 levels done (0 resumed)" "$T/full.out" || fail "first run: $(cat
 for k in 000 001 002 003 004; do
   [ -f "$T/full/states/level-$k.gps" ] || fail "missing states/level-$k.gps"
 done
-for key in format input parameters levels_total levels_done complete status message pressures \
-           branches total_steps total_wall_seconds initial top final delta_phi_cycle \
+for key in format input parameters levels_total levels_done complete status message \
+           total_steps total_wall_seconds initial top final delta_phi_cycle \
            input_digest p0 pmax factor imax_up imax_down mu solver collapses collapse_stress_ratio; do
   grep -q "\"$key\":" "$T/full/summary.json" || fail "summary.json has no key $key"
+done
+# No per-level arrays: they are the table's (the summary stays small).
+for key in pressures branches; do
+  ! grep -q "\"$key\":" "$T/full/summary.json" || fail "summary.json still has $key"
 done
 grep -q '"complete": true' "$T/full/summary.json" || fail "summary not complete"
 

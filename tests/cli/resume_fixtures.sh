@@ -14,7 +14,7 @@
 # Usage: resume_fixtures.sh PATH/TO/granpack
 source "$(dirname "$0")/d150_fixture.bash"
 fixtures="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/../data/resume"
-table() { cut -d, -f1-15,17- "$1"; }  # without wall_seconds
+table() { cut -d, -f1-15,17-22 "$1"; }  # without wall_seconds (and next_switch_tol, added since)
 
 cp -r "$fixtures/cycle-auto" "$tmp/cycle"
 "$gp" cycle "$in" --pmax 1e5 --solver auto --out "$tmp/cycle" -q > "$tmp/cycle.out" \
@@ -25,7 +25,11 @@ diff <(table "$tmp/cycle/cycle.csv") "$fixtures/cycle-auto.expected.csv" > /dev/
 "$gp" cycle "$in" --pmax 1e5 --solver auto --out "$tmp/fresh" -q > /dev/null
 diff <(table "$tmp/fresh/cycle.csv") "$fixtures/cycle-auto.expected.csv" > /dev/null \
   || fail "uninterrupted cycle: rows differ from the fixture's"
-grep -q '"schema": 2' "$tmp/cycle/summary.json" || fail "resumed summary.json has no schema 2"
+grep -q '"schema": 3' "$tmp/cycle/summary.json" || fail "resumed summary.json has no schema 3"
+# The old summary's carried tolerance (switch_tol [0.01]) now in the table's last column.
+[ "$(sed -n 2p "$tmp/cycle/cycle.csv" | awk -F, '{print $NF}')" = 0.01 ] \
+  || fail "level 0's carried switch tolerance not moved to the table: $(sed -n 2p "$tmp/cycle/cycle.csv")"
+! grep -q '"pressures"' "$tmp/cycle/summary.json" || fail "resumed summary.json keeps its pressures"
 grep -q '"switch_tol": 0.01' "$tmp/cycle/summary.json" || fail "resumed summary.json: switch_tol_force not renamed"
 # The old directory resumed with another Newton target is refused, the parameter named.
 rc=0

@@ -23,6 +23,7 @@ first binary.
 import argparse
 import csv
 import json
+import math
 import os
 import shlex
 import subprocess
@@ -73,16 +74,41 @@ def as_word(v):
     return v if isinstance(v, str) else repr(v)
 
 
-def relax_args(summary, k, start):
+def level_pressures(par):
+    """The up pressures of the cycle, exactly as cycle_levels (pressure_cycle.cpp) plans
+    them from p0, pmax and factor (the table prints them to 12 digits only)."""
+    p0, pmax, factor = par["p0"], par["pmax"], par["factor"]
+    up = [p0]
+    if abs(pmax - p0) > 1e-9 * pmax:
+        k = 1
+        while True:
+            p = p0 * math.pow(factor, k)
+            if abs(p - pmax) <= 1e-3 * pmax or p > pmax:
+                up.append(pmax)
+                break
+            up.append(p)
+            k += 1
+    return up + up[-2::-1]
+
+
+def carried_tolerances(summary, rows):
+    """auto's switch tolerance carried from each finished level: the table's
+    next_switch_tol column, or summary.json's switch_tol array (schema 1 and 2)."""
+    if rows and rows[0].get("next_switch_tol"):
+        return [float(r["next_switch_tol"]) for r in rows]
+    return summary.get("switch_tol", [])
+
+
+def relax_args(summary, rows, k, start):
     """The relax command line of level k of the cycle (pressure_cycle.cpp, run_level), as
-    (option, value or None) pairs after the leading words."""
+    (option, value or None) pairs after the leading words; rows: cycle.csv's."""
     par = summary["parameters"]
     for key, value in FIXED.items():
         if key in par and par[key] != value:
             sys.exit(f"the cycle ran with {key} = {par[key]}; relax sets only {value}: "
                      "it cannot be replayed")
-    branch = summary["branches"][k]
-    head = ["relax", start, "-p", repr(summary["pressures"][k]), "--json", "-q"]
+    branch = rows[k]["branch"]
+    head = ["relax", start, "-p", repr(level_pressures(par)[k]), "--json", "-q"]
     opts = [("--mu", repr(par["mu"])), ("--solver", par["solver"]),
             ("--imax", repr(par["imax_up"] if branch == "up" else par["imax_down"])),
             ("--tol-force", repr(par["tol_force"])), ("--tol-energy", repr(par["tol_energy"])),
@@ -95,11 +121,11 @@ def relax_args(summary, k, start):
     if par["solver"] == "auto":
         base, energy = par.get("switch_tol", par.get("switch_tol_force")), par["switch_tol_energy"]
         tol = base
-        carried = summary.get("switch_tol", [])
+        carried = carried_tolerances(summary, rows)
         # The level after the top starts a branch: the base tolerance (cycle_run.cpp).
         carry = not par.get("fixed_switch_tol", not par.get("carry_switch_tol", True))
         if carry and k > 0 and k - 1 < len(carried) and \
-                summary["branches"][k - 1] == branch:
+                rows[k - 1]["branch"] == branch:
             tol = carried[k - 1]
         opts += [("--switch-tol", repr(tol)), ("--switch-tol-energy", repr(energy * tol / base))]
     return head, opts
@@ -131,6 +157,7 @@ def main():
     a = ap.parse_args()
 
     summary = json.load(open(os.path.join(a.cycle, "summary.json")))
+    rows = list(csv.DictReader(open(os.path.join(a.cycle, "cycle.csv"))))
     bins = [b.split("=", 1) for b in a.bin]
     if any(len(b) != 2 for b in bins):
         sys.exit("--bin takes NAME=PATH")
@@ -138,7 +165,7 @@ def main():
     for e in a.extra:
         name, _, args = e.partition("=")
         extra[name] = shlex.split(args)
-    n = int(summary["levels_done"])
+    n = len(rows)
     fields = ["level", "branch", "pressure", "binary", "steps", "dem_steps", "iterations",
               "factorizations", "krylov_iterations", "newton_attempts", "max_force_residual",
               "phi", "solver_seconds", "wall", "termination"]
@@ -151,7 +178,7 @@ def main():
             start = summary["input"] if k == 0 else os.path.join(a.cycle, "states", f"level-{k - 1:03d}.gps")
             for name, path in bins:
                 out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
-                head, opts = relax_args(summary, k, start)
+                head, opts = relax_args(summary, rows, k, start)
                 cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + [path] + \
                     command_words(head, opts, extra.get(name, [])) + ["-o", out]
                 t0 = time.time()
@@ -162,7 +189,7 @@ def main():
                     j = json.loads(p.stdout)
                 except json.JSONDecodeError:
                     sys.exit(f"level {k}, {name}: {' '.join(cmd)}\n{p.stderr[-500:]}")
-                row = dict(level=k, branch=summary["branches"][k], pressure=summary["pressures"][k],
+                row = dict(level=k, branch=rows[k]["branch"], pressure=rows[k]["pressure"],
                            binary=name, steps=j["dem_steps"] + j["iterations"], dem_steps=j["dem_steps"],
                            iterations=j["iterations"], factorizations=j["factorizations"],
                            krylov_iterations=j.get("krylov_iterations", 0),
