@@ -9,12 +9,22 @@ target_link_libraries(granpack_tests PRIVATE granpack_solvers doctest::doctest)
 target_compile_definitions(granpack_tests PRIVATE
   GRANPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GRANPACK_CLI="$<TARGET_FILE:granpack_cli>")
-doctest_discover_tests(granpack_tests)
+doctest_discover_tests(granpack_tests TEST_LIST granpack_unit_tests)
+# The label "sanitize" (CI's sanitizer pass) on the unit tests: tests/sanitize_labels.cmake.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_SOURCE_DIR}/sanitize_labels.cmake)
 
-# CLI-level tests: shell scripts that drive build/granpack.
+# CLI-level tests: shell scripts that drive build/granpack. Labelled "sanitize" (CI's
+# sanitizer pass) but these: long physics runs and the scripts that drive another program
+# (Slurm, MPI LAMMPS, Python) more than granpack's readers, writers and error paths.
+set(GRANPACK_UNSANITIZED_CLI_TESTS analyze_tables ipopt_options lammps_export predict
+    relax_dilate replay_levels slurm_ensemble)
 file(GLOB GRANPACK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${GRANPACK_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:granpack_cli>)
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  if(NOT name IN_LIST GRANPACK_UNSANITIZED_CLI_TESTS)
+    set_tests_properties(cli.${name} PROPERTIES LABELS sanitize)
+  endif()
 endforeach()

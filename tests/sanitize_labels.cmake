@@ -1,0 +1,30 @@
+# Run by ctest after the doctest cases are added (tests/CMakeLists.txt, TEST_INCLUDE_FILES):
+# labels "sanitize" every unit test but the long physics runs named here, which repeat,
+# at a larger n or over more steps, code paths that shorter tests run. The label is the
+# sanitizer pass of CI (tools/test.sh --sanitize -L sanitize, .ci/run): every reader and
+# writer, the cycle and ensemble directories, the options and the error paths are in it.
+set(granpack_unsanitized_units
+  "protocol: A, C, D at n = 200"
+  "protocol: B at n = 150"
+  "protocol: C interrupted in its"
+  "protocol: a dense gas"
+  "newton: a loaded grain on too few contacts"
+  "newton: auto for mu = 0 takes a sqrt(10) step"
+  "newton: Newton and DEM reach the same state"
+  "newton: a decompression step"
+  "newton: a frictionless isostatic packing"
+  "force bounds: a D packing's own forces"
+  "force bounds: an interrupt stops them"
+  "minimize: L-BFGS takes a random packing")
+foreach(test IN LISTS granpack_unit_tests)
+  set(sanitized TRUE)
+  foreach(prefix IN LISTS granpack_unsanitized_units)
+    string(FIND "${test}" "${prefix}" at)
+    if(at EQUAL 0)
+      set(sanitized FALSE)
+    endif()
+  endforeach()
+  if(sanitized)
+    set_tests_properties("${test}" PROPERTIES LABELS sanitize)
+  endif()
+endforeach()
