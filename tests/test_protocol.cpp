@@ -381,5 +381,5 @@ TEST_CASE("protocol: C's free agitation runs at its own mu, the recompression at
 
   PreparationOptions bad = o;
   bad.vibration.agitation_friction = 20.0;
-  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("agitation_friction"), InputError);
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("agitation_mu"), InputError);
 }
