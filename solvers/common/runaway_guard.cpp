@@ -9,14 +9,17 @@ namespace granpack {
 namespace {
 
 // The first grain with a non-finite position, velocity or spin, or "" (also for the cell).
+// The message is built only for the grain that fails: the DEM asks at every check, and a
+// string per grain there was 4 % of its step (callgrind, n = 200).
 std::string non_finite_quantity(const Packing& p) {
   if (!p.cell.length.allFinite()) return "non-finite cell length";
   if (!p.cell.strain_rate.allFinite()) return "non-finite cell strain rate";
   for (int k = 0; k < p.size(); ++k) {
-    const std::string grain = "grain " + std::to_string(k) + ": non-finite ";
-    if (!p.position[k].allFinite()) return grain + "position";
-    if (!p.velocity[k].allFinite()) return grain + "velocity";
-    if (!p.angular_velocity[k].allFinite()) return grain + "angular velocity";
+    const char* what = !p.position[k].allFinite()           ? "position"
+                       : !p.velocity[k].allFinite()         ? "velocity"
+                       : !p.angular_velocity[k].allFinite() ? "angular velocity"
+                                                            : nullptr;
+    if (what) return "grain " + std::to_string(k) + ": non-finite " + what;
   }
   return {};
 }
@@ -50,15 +53,15 @@ double overlap_ratio_bound(const Packing& p, double k_normal) {
 }
 
 std::string out_of_scale_load(const EquilibriumReport& r, double bound) {
-  const std::string limit = " (bound " + format_number(bound) + ")";
+  const auto limit = [bound] { return " (bound " + format_number(bound) + ")"; };
   if (r.max_force_residual > bound)
-    return "force residual " + format_number(r.max_force_residual, 3) + " P a^2" + limit;
+    return "force residual " + format_number(r.max_force_residual, 3) + " P a^2" + limit();
   if (r.max_moment_residual > bound)
-    return "moment residual " + format_number(r.max_moment_residual, 3) + " P a^3" + limit;
+    return "moment residual " + format_number(r.max_moment_residual, 3) + " P a^3" + limit();
   if (r.stress_error > bound)
-    return "stress error |sigma_aa - P|/P = " + format_number(r.stress_error, 3) + limit;
+    return "stress error |sigma_aa - P|/P = " + format_number(r.stress_error, 3) + limit();
   if (r.kinetic_energy > bound)
-    return "kinetic energy " + format_number(r.kinetic_energy, 3) + " P a^3 per grain" + limit;
+    return "kinetic energy " + format_number(r.kinetic_energy, 3) + " P a^3 per grain" + limit();
   return {};
 }
 
@@ -80,25 +83,25 @@ void require_enough_grains(const Packing& p) {
 
 std::string runaway_check(const Packing& p, const EquilibriumReport& residual,
                           double max_normal_stiffness, long step, const RunawayLimits& limits) {
-  const std::string at = "step " + std::to_string(step) + ": ";
+  const auto at = [step] { return "step " + std::to_string(step) + ": "; };  // on failure only
   std::string what = non_finite_quantity(p);
-  if (!what.empty()) return at + what;
+  if (!what.empty()) return at() + what;
   const double phi = p.solid_fraction();
   if (phi > limits.max_solid_fraction)
-    return at + "solid fraction " + format_number(phi, 4) + " > " +
+    return at() + "solid fraction " + format_number(phi, 4) + " > " +
            format_number(limits.max_solid_fraction) + " (the cell shrank past any packing; " +
            std::to_string(p.size()) + " grains hold no stress in it)";
   if (max_normal_stiffness > 0.0 &&
       overlap_ratio_bound(p, max_normal_stiffness) > limits.max_overlap_ratio) {
     const WorstOverlap w = worst_overlap(p);
     if (w.ratio > limits.max_overlap_ratio)
-      return at + "grains " + std::to_string(w.i) + " and " + std::to_string(w.j) +
+      return at() + "grains " + std::to_string(w.i) + " and " + std::to_string(w.j) +
              " overlap by h/a = " + format_number(w.ratio, 3) + ", past the small-strain bound " +
              format_number(limits.max_overlap_ratio) + " of the Hertz law";
   }
   what = out_of_scale_load(residual, limits.max_load_ratio);
-  if (!what.empty()) return at + what;
-  if (!std::isfinite(residual.max_force_residual)) return at + "non-finite forces";
+  if (!what.empty()) return at() + what;
+  if (!std::isfinite(residual.max_force_residual)) return at() + "non-finite forces";
   return {};
 }
 
