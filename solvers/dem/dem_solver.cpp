@@ -415,9 +415,12 @@ void DemSolver::half_kick(Packing& p, const RunScales& sc, double dt) const {
 // rebuilt when a pair might have come within reach unseen.
 void DemSolver::drift(Packing& p, const RunScales& sc, RunState& rs) {
   const double dt = rs.dt;
+  // n read once: Eigen's stores may alias anything, so p.size() in the loop's test would
+  // be reloaded at every grain (5 instructions per particle-step, callgrind).
+  const int n = p.size();
   double vmax2 = 0.0;
   const Vec3 g = (Vec3::Ones() + dt * p.cell.strain_rate);
-  for (int k = 0; k < p.size(); ++k) {
+  for (int k = 0; k < n; ++k) {
     p.position[k] = (p.position[k] + dt * p.velocity[k]).cwiseProduct(g);
     vmax2 = std::max(vmax2, p.velocity[k].squaredNorm());
   }
@@ -428,7 +431,7 @@ void DemSolver::drift(Packing& p, const RunScales& sc, RunState& rs) {
   const double strain =
       (p.cell.length.cwiseQuotient(rs.build_length) - Vec3::Ones()).cwiseAbs().maxCoeff();
   if (2.0 * rs.travel + (2.0 * sc.max_radius + sc.skin) * strain >= sc.skin) {
-    for (int k = 0; k < p.size(); ++k) p.position[k] = p.cell.wrap(p.position[k]);
+    for (int k = 0; k < n; ++k) p.position[k] = p.cell.wrap(p.position[k]);
     const std::vector<int> new_of_old = renumber_grains_in_space(p);
     rebuild_pairs(p, sc.skin, new_of_old.empty() ? nullptr : &new_of_old);
     rs.build_length = p.cell.length;
