@@ -105,6 +105,15 @@ TEST_CASE("robust: the runaway check names the step, the grain and the quantity"
   Packing bad = p;
   bad.velocity[4][2] = kNan;
   CHECK(runaway_check(bad, ok, 0.0, 7) == "step 7: grain 4: non-finite velocity");
+  bad = p;  // an infinity, not only a NaN, and in each of the grains' arrays
+  bad.position[2][0] = kInf;
+  CHECK(runaway_check(bad, ok, 0.0, 7) == "step 7: grain 2: non-finite position");
+  bad = p;
+  bad.angular_velocity[5][1] = -kInf;
+  CHECK(runaway_check(bad, ok, 0.0, 7) == "step 7: grain 5: non-finite angular velocity");
+  bad = p;
+  bad.velocity.back()[2] = kInf;  // the last component the sum reads
+  CHECK(runaway_check(bad, ok, 0.0, 7).find("non-finite velocity") != std::string::npos);
   bad = p;
   bad.cell.length *= 0.5;  // Phi = 8 pi/6 / 0.999^3 > 1
   CHECK(runaway_check(bad, ok, 0.0, 9).find("step 9: solid fraction") == 0);

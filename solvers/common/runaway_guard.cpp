@@ -8,12 +8,23 @@
 namespace granpack {
 namespace {
 
+// Whether every component of `v` is finite, in one vectorised sum: x * 0 is 0 for a
+// finite x and NaN for an infinite or NaN one, and a NaN survives any sum (in any order).
+bool all_finite(const std::vector<Vec3>& v) {
+  const Eigen::Map<const Eigen::ArrayXd> a(v.empty() ? nullptr : v[0].data(),
+                                           static_cast<Eigen::Index>(3 * v.size()));
+  return (a * 0.0).sum() == 0.0;
+}
+
 // The first grain with a non-finite position, velocity or spin, or "" (also for the cell).
-// The message is built only for the grain that fails: the DEM asks at every check, and a
-// string per grain there was 4 % of its step (callgrind, n = 200).
+// The grains are searched, and the message built, only when a sum above says one is
+// there: the DEM asks at every check, and a string per grain there was 4 % of its step
+// (callgrind, n = 200).
 std::string non_finite_quantity(const Packing& p) {
   if (!p.cell.length.allFinite()) return "non-finite cell length";
   if (!p.cell.strain_rate.allFinite()) return "non-finite cell strain rate";
+  if (all_finite(p.position) && all_finite(p.velocity) && all_finite(p.angular_velocity))
+    return {};
   for (int k = 0; k < p.size(); ++k) {
     const char* what = !p.position[k].allFinite()           ? "position"
                        : !p.velocity[k].allFinite()         ? "velocity"
