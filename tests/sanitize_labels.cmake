@@ -15,7 +15,11 @@ set(granpack_unsanitized_units
   "newton: a frictionless isostatic packing"
   "force bounds: a D packing's own forces"
   "force bounds: an interrupt stops them"
-  "minimize: L-BFGS takes a random packing")
+  "minimize: L-BFGS takes a random packing"
+  # Each takes minutes under ASan at -O1 (160 s and more on one idle core):
+  "dem: the least mean stress of a run tells a collapse"
+  "dem: unloaded at I <= 1e-5, a D network collapses"
+  "cycle: auto's carried switch tolerance")
 foreach(test IN LISTS granpack_unit_tests)
   set(sanitized TRUE)
   foreach(prefix IN LISTS granpack_unsanitized_units)
