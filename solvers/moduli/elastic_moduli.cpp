@@ -183,4 +183,16 @@ ElasticModuli elastic_moduli(const Packing& packing, const ModuliOptions& o) {
   return m;
 }
 
+std::string not_in_equilibrium_warning(const EquilibriumReport& r) {
+  constexpr double eps = 1e-4;
+  if (r.max_force_residual < eps && r.max_moment_residual < eps && r.stress_error < eps) return "";
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "the state is not in equilibrium (force residual %.3g P a^2, moment residual "
+                "%.3g P a^3, stress error %.3g; criterion %.0e): the tensor is the tangent at a "
+                "state that is not balanced (relax it first)",
+                r.max_force_residual, r.max_moment_residual, r.stress_error, eps);
+  return text;
+}
+
 }  // namespace granpack

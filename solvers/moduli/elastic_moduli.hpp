@@ -76,6 +76,11 @@ int set_backbone_unknowns(NetworkModel& model, Packing& q, double threshold);
 int stiffen_trivial_mechanisms(const NetworkModel& model, const Packing& q, double stiffness,
                                Eigen::SparseMatrix<double>& K);
 
+// What `granpack moduli` warns of when the state is not in equilibrium by the paper's
+// criterion eps_F = 1e-4 (paper I, section III.A) on the force (P a^2), moment (P a^3) or
+// stress residual: the residuals and what to do. Empty when all three are below it.
+std::string not_in_equilibrium_warning(const EquilibriumReport& residual);
+
 // The isotropic averages of the formulas above, Pa.
 double isotropic_bulk(const Matrix6& C);
 double isotropic_shear(const Matrix6& C);

@@ -1,6 +1,7 @@
 #include "protocol/result_json.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace granpack {
 
@@ -37,6 +38,46 @@ nlohmann::json relax_result_json(const StateReport& report, const RelaxSummary& 
   j["wall_seconds"] = wall_seconds;
   j["termination"] = to_string(s.termination);
   j["message"] = s.message;
+  return j;
+}
+
+void add_strained_cell_json(const Vec3& strain, const Eigen::Matrix<double, 6, 1>& stress,
+                            nlohmann::json& j) {
+  j["strain"] = std::vector<double>(strain.data(), strain.data() + 3);
+  j["stress_voigt"] = std::vector<double>(stress.data(), stress.data() + 6);
+}
+
+nlohmann::json moduli_result_json(const ElasticModuli& m, ContactTreatment contacts) {
+  nlohmann::json j;
+  j["rigid"] = m.rigid;
+  j["message"] = m.message;
+  j["contacts"] = to_string(contacts);
+  nlohmann::json C = nlohmann::json::array();
+  for (int r = 0; r < 6; ++r) {
+    std::vector<double> row(6);
+    for (int c = 0; c < 6; ++c) row[c] = m.stiffness(r, c);
+    C.push_back(row);
+  }
+  const auto if_rigid = [&m](const nlohmann::json& v) { return m.rigid ? v : nlohmann::json(); };
+  j["stiffness_tensor"] = if_rigid(C);
+  j["bulk_modulus"] = if_rigid(m.bulk);
+  j["shear_modulus"] = if_rigid(m.shear);
+  j["bulk_modulus_voigt"] = m.bulk_voigt;
+  j["shear_modulus_voigt"] = m.shear_voigt;
+  j["positive_definite"] = m.positive_definite;
+  j["lowest_eigenvalues"] = m.eigenvalues;
+  j["mean_contact_stiffness"] = m.mean_contact_stiffness;
+  j["rattlers"] = m.rattlers;
+  j["contacts_touching"] = m.contacts;
+  j["unknowns"] = m.unknowns;
+  j["trivial_mechanisms"] = m.trivial_mechanisms;
+  j["residual"] = {{"force", m.residual.max_force_residual},
+                   {"moment", m.residual.max_moment_residual},
+                   {"stress", m.residual.stress_error}};
+  j["seconds"] = {{"assembly", m.assembly_seconds},
+                  {"factorization", m.factorization_seconds},
+                  {"solves", m.solve_seconds},
+                  {"eigenvalues", m.eigen_seconds}};
   return j;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
-// The JSON objects of `granpack prepare|relax|analyze --json` (docs/cli.md), built in one
+// The JSON objects of `granpack prepare|relax|analyze|moduli --json` (docs/cli.md), built in one
 // place so that the CLI and the Python module (tools/python) give the same keys and values.
 #include <nlohmann/json.hpp>
 
 #include "analysis/state_report.hpp"
 #include "dem/dem_options.hpp"
+#include "model/vec.hpp"
+#include "moduli/elastic_moduli.hpp"
 #include "network/rigidity.hpp"
 #include "relax/relaxer.hpp"
 
@@ -19,6 +21,18 @@ nlohmann::json dem_result_json(const StateReport& report, const DemSummary* summ
 // factorizations, ..., seconds {dem, newton, ...}, termination, message.
 nlohmann::json relax_result_json(const StateReport& report, const RelaxSummary& summary,
                                  double wall_seconds);
+
+// relax --strain's keys in `j`: "strain" (e_a as given) and "stress_voigt" (the final
+// Cauchy stress, Voigt xx yy zz yz xz xy, compressive positive, Pa).
+void add_strained_cell_json(const Vec3& strain, const Eigen::Matrix<double, 6, 1>& stress,
+                            nlohmann::json& j);
+
+// granpack moduli --json: rigid, message, contacts (the treatment), stiffness_tensor (6 rows
+// of 6, Pa), bulk_modulus, shear_modulus (null when not rigid), bulk_modulus_voigt,
+// shear_modulus_voigt, positive_definite, lowest_eigenvalues (N/m), mean_contact_stiffness,
+// rattlers, contacts_touching, unknowns, trivial_mechanisms, residual {force, moment,
+// stress} and seconds {assembly, factorization, solves, eigenvalues}.
+nlohmann::json moduli_result_json(const ElasticModuli& moduli, ContactTreatment contacts);
 
 // The "rigidity" object of analyze --rigidity --json.
 nlohmann::json rigidity_json(const RigidityReport& rigidity);

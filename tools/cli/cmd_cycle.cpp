@@ -6,10 +6,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "cycle_moduli.hpp"
 #include "io/directory_lock.hpp"
 #include "field_options.hpp"
 #include "progress.hpp"
+#include "protocol/cycle_moduli.hpp"
 #include "protocol/cycle_run.hpp"
 #include "shared_options.hpp"
 

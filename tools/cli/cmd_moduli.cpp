@@ -3,13 +3,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "field_options.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
 #include "moduli/elastic_moduli.hpp"
+#include "protocol/result_json.hpp"
 
 namespace granpack::cli {
 
@@ -19,50 +19,6 @@ struct ModuliArgs {
   bool json = false;
   ModuliOptions options;
 };
-
-// The paper's criterion eps_F = 1e-4 (section III.A) on every residual.
-void warn_if_not_in_equilibrium(const EquilibriumReport& r) {
-  constexpr double eps = 1e-4;
-  if (r.max_force_residual < eps && r.max_moment_residual < eps && r.stress_error < eps) return;
-  std::fprintf(stderr,
-               "granpack moduli: warning: the state is not in equilibrium (force residual %.3g P a^2, "
-               "moment residual %.3g P a^3, stress error %.3g; criterion %.0e): the tensor is the "
-               "tangent at a state that is not balanced (relax it first)\n",
-               r.max_force_residual, r.max_moment_residual, r.stress_error, eps);
-}
-
-nlohmann::json to_json(const ElasticModuli& m, const std::string& contacts) {
-  nlohmann::json j;
-  j["rigid"] = m.rigid;
-  j["message"] = m.message;
-  j["contacts"] = contacts;
-  nlohmann::json C = nlohmann::json::array();
-  for (int r = 0; r < 6; ++r) {
-    std::vector<double> row(6);
-    for (int c = 0; c < 6; ++c) row[c] = m.stiffness(r, c);
-    C.push_back(row);
-  }
-  j["stiffness_tensor"] = m.rigid ? C : nlohmann::json();
-  j["bulk_modulus"] = m.rigid ? nlohmann::json(m.bulk) : nlohmann::json();
-  j["shear_modulus"] = m.rigid ? nlohmann::json(m.shear) : nlohmann::json();
-  j["bulk_modulus_voigt"] = m.bulk_voigt;
-  j["shear_modulus_voigt"] = m.shear_voigt;
-  j["positive_definite"] = m.positive_definite;
-  j["lowest_eigenvalues"] = m.eigenvalues;
-  j["mean_contact_stiffness"] = m.mean_contact_stiffness;
-  j["rattlers"] = m.rattlers;
-  j["contacts_touching"] = m.contacts;
-  j["unknowns"] = m.unknowns;
-  j["trivial_mechanisms"] = m.trivial_mechanisms;
-  j["residual"] = {{"force", m.residual.max_force_residual},
-                   {"moment", m.residual.max_moment_residual},
-                   {"stress", m.residual.stress_error}};
-  j["seconds"] = {{"assembly", m.assembly_seconds},
-                  {"factorization", m.factorization_seconds},
-                  {"solves", m.solve_seconds},
-                  {"eigenvalues", m.eigen_seconds}};
-  return j;
-}
 
 void print_text(const ElasticModuli& m, const std::string& contacts) {
   std::printf("contacts: %s; %d touching, %d rattlers, %d unknowns, %d two-contact grains' free "
@@ -103,12 +59,12 @@ Command add_moduli(CLI::App& app) {
     o.validate();
     const Packing p = read_state(args->input);
     const ElasticModuli m = elastic_moduli(p, o);
-    warn_if_not_in_equilibrium(m.residual);
-    const std::string contacts = to_string(o.contacts);
+    const std::string warning = not_in_equilibrium_warning(m.residual);
+    if (!warning.empty()) std::fprintf(stderr, "granpack moduli: warning: %s\n", warning.c_str());
     if (args->json)
-      std::cout << to_json(m, contacts).dump(2) << std::endl;
+      std::cout << moduli_result_json(m, o.contacts).dump(2) << std::endl;
     else
-      print_text(m, contacts);
+      print_text(m, to_string(o.contacts));
     return m.rigid ? kExitOk : kExitNotConverged;
   };
 }

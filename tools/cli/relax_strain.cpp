@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "field_options.hpp"
+#include "protocol/result_json.hpp"
 #include "relax/strained_relax.hpp"
 
 namespace granpack::cli {
@@ -26,8 +27,7 @@ RelaxSummary relax_at_strain(Packing& packing, const RelaxOptions& o, StrainArgs
 }
 
 void add_strain_json(const StrainArgs& a, nlohmann::json& j) {
-  j["strain"] = a.strain;
-  j["stress_voigt"] = std::vector<double>(a.stress.data(), a.stress.data() + 6);
+  add_strained_cell_json(Vec3(a.strain[0], a.strain[1], a.strain[2]), a.stress, j);
 }
 
 void print_strain_text(const StrainArgs& a) {

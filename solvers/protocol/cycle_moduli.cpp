@@ -1,4 +1,4 @@
-#include "cycle_moduli.hpp"
+#include "protocol/cycle_moduli.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -7,7 +7,7 @@
 #include "model/errors.hpp"
 #include "moduli/elastic_moduli.hpp"
 
-namespace granpack::cli {
+namespace granpack {
 
 void write_cycle_moduli(const std::string& dir, int levels, const ModuliOptions& options) {
   const std::string path = dir + "/moduli.csv";
@@ -26,4 +26,4 @@ void write_cycle_moduli(const std::string& dir, int levels, const ModuliOptions&
   }
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack
