@@ -23,8 +23,20 @@ def d150():
     return str(DATA / "D-n150-seed4-10kPa.gps")
 
 
-def run_json(cli, *args):
-    """Runs the CLI with --json and returns the parsed object."""
+@pytest.fixture(scope="session")
+def d100(cli, tmp_path_factory):
+    """A D state at 10 kPa, n = 100, seed 1, made by `granpack prepare` (about 2 s): rigid
+    with every contact sticking, not rigid with the sliding ones free (granpack moduli)."""
+    path = tmp_path_factory.mktemp("d100") / "d100.gps"
+    subprocess.run([cli, "prepare", "--protocol", "D", "--n", "100", "--seed", "1",
+                    "--pressure", "1e4", "-o", str(path), "-q"], check=True, capture_output=True)
+    return str(path)
+
+
+def run_json(cli, *args, statuses=(0,)):
+    """Runs the CLI with --json and returns the parsed object; an exit status outside
+    `statuses` fails."""
     import json
-    out = subprocess.run([cli, *args, "--json"], check=True, capture_output=True, text=True)
+    out = subprocess.run([cli, *args, "--json"], capture_output=True, text=True)
+    assert out.returncode in statuses, (args, out.returncode, out.stderr)
     return json.loads(out.stdout)

@@ -163,21 +163,18 @@ def cli_options(cli, command):
 # CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
 NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
                 "checkpoint_seconds", "elastic_limit", "out"}
-# CLI features the module does not have yet (docs/python.md, "Not in the module"): the
-# strained cell of relax and the cycle's moduli table (granpack moduli, issue 25).
-NOT_YET = {"relax": {"strain", "strain_stick"}, "cycle": {"moduli", "contacts"}}
 
 
-@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze"])
+@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze", "moduli"])
 def test_every_cli_field_is_a_keyword(cli, command):
     """The keywords are the CLI's options (from the same field lists), and the fields the
     CLI leaves to programs (FieldInfo::programmatic) besides."""
     keywords = {k["name"] for k in granpack.keywords(command)}
-    cli = cli_options(cli, command) - NOT_KEYWORDS - NOT_YET.get(command, set())
+    cli = cli_options(cli, command) - NOT_KEYWORDS
     if command == "analyze":  # the CSV tables of --pf, --gr, ... are the CLI's
         cli = {o for o in cli if o in {"pressure", "rigidity", "tol_force", "tol_energy"}}
     assert cli - keywords == set()
-    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze")
+    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze", "moduli")
     for k in granpack.keywords(command):
         assert k["meaning"], k
 

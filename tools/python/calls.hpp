@@ -5,9 +5,12 @@
 // few lists below, with the CLI's names and ranges). take_* registers them all with a
 // Keywords; granpack.keywords(function) lists what it saw.
 #include <cstdint>
+#include <vector>
 
 #include "analysis/state_report.hpp"
 #include "keywords.hpp"
+#include "moduli/fixed_strain.hpp"
+#include "moduli/moduli_options.hpp"
 #include "protocol/cycle_run.hpp"
 #include "protocol/preparation.hpp"
 #include "relax/relaxer.hpp"
@@ -15,13 +18,17 @@
 namespace granpack::python {
 
 // granpack relax: RelaxOptions (solver, the DEM, Newton, auto and minimiser fields, the
-// criteria) and relax's own --pressure, --mu, --dilate, --agitate, --seed.
+// criteria), relax's own --pressure, --mu, --dilate, --agitate, --seed and --strain, and
+// the strained cell's FixedStrainOptions (strain_stick; its strain_xx, ... are --strain's,
+// its strain_tol is newton_tol).
 struct RelaxCall {
   double pressure = 0.0;  // required
   double mu = -1.0;       // < 0: the state's
   double dilate = 0.0, agitate = 0.0;
   std::uint64_t seed = 1;
+  std::vector<double> strain;  // exx, eyy, ezz (empty: the stress-controlled cell)
   RelaxOptions relax;
+  FixedStrainOptions strained;
   RelaxCall() { relax.dem.inertia_max = 1e-3; }  // relax's default --imax (add_dem_options)
 
   template <class Self, class Visit>
@@ -39,6 +46,12 @@ struct RelaxCall {
               .in(closed_range(0.0, 1e4)).grouped(kPreparation),
           o.agitate);
     visit(FieldInfo("seed", "Random seed of agitate").grouped(kPreparation), o.seed);
+    // relax --strain's range (tools/cli/relax_strain.cpp), on each of the three.
+    visit(FieldInfo("strain", "(exx, eyy, ezz): strain the cell (L_a -> (1 + e_a) L_a) and "
+                              "hold it fixed while the grains relax, with any solver (the "
+                              "stress criterion is left out; pressure sets the criteria's units)")
+              .in(closed_range(-0.0999999, 0.0999999)),
+          o.strain);
   }
 };
 void take_relax(Keywords& k, RelaxCall& c);
@@ -51,10 +64,19 @@ struct PrepareCall {
 void take_prepare(Keywords& k, PrepareCall& c);
 
 // granpack cycle: CycleOptions, the back-ends' fields, the criteria, DEM's (but imax and
-// imax_contraction, set per level) and CycleRunOptions' (collapse_ratio, vtu, ...).
-// DIR is the function's `out` argument.
+// imax_contraction, set per level), CycleRunOptions' (collapse_ratio, vtu, ...), and
+// --moduli with ModuliOptions' contacts. DIR is the function's `out` argument.
 struct CycleCall {
   CycleRunOptions run;
+  bool moduli = false;           // cycle --moduli
+  ModuliOptions moduli_options;  // its --contacts
+
+  template <class Self, class Visit>
+  static void for_each_field(Self& o, Visit&& visit) {
+    visit(FieldInfo("moduli", "At the end, the elastic moduli of every finished level (K, G, "
+                              "K_V, G_V) in out/moduli.csv, one row per level"),
+          o.moduli);
+  }
 };
 void take_cycle(Keywords& k, CycleCall& c);
 
@@ -74,5 +96,11 @@ struct AnalyzeCall {
   }
 };
 void take_analyze(Keywords& k, AnalyzeCall& c);
+
+// granpack moduli: ModuliOptions (contacts, eigenvalues, rattler_threshold, ...).
+struct ModuliCall {
+  ModuliOptions moduli;
+};
+void take_moduli(Keywords& k, ModuliCall& c);
 
 }  // namespace granpack::python

@@ -111,4 +111,31 @@ void Keywords::assign(const FieldInfo& f, const ChoiceRef& member, py::handle va
   member.set(s);
 }
 
+std::string Keywords::value_text(const std::vector<double>& member) {
+  if (member.empty()) return "None";
+  std::string t;
+  for (double v : member) t += (t.empty() ? "(" : ", ") + shortest_number(v);
+  return t + ")";
+}
+
+void Keywords::assign(const FieldInfo& f, std::vector<double>& member, py::handle value) const {
+  if (value.is_none()) {
+    member.clear();
+    return;
+  }
+  if (py::isinstance<py::str>(value) || !PySequence_Check(value.ptr()))
+    throw py::type_error(function_ + "(): " + f.name + " takes three numbers, not " +
+                         py::str(value.get_type().attr("__name__")).cast<std::string>());
+  const py::sequence items = py::reinterpret_borrow<py::sequence>(value);
+  if (items.size() != 3)
+    throw InputError(function_ + "(): " + f.name + " has " + std::to_string(items.size()) +
+                     " values. Violated constraint: three numbers (exx, eyy, ezz).");
+  std::vector<double> v;
+  for (const py::handle x : items) {
+    v.push_back(number(f, x, false));
+    check(f, v.back(), false);
+  }
+  member = v;
+}
+
 }  // namespace granpack::python

@@ -3,7 +3,9 @@
 // a keyword is a field's name (the CLI option with '_' for '-': newton_tol is --newton-tol),
 // its type the member's, its range the field's. A field added to an Options struct is
 // thereby a keyword of every function that takes that struct: nothing here names a field.
-// The CLI's programmatic fields (FieldInfo::programmatic) are keywords too.
+// The CLI's programmatic fields (FieldInfo::programmatic) are keywords too. Besides the
+// members of model/option_fields.hpp, a std::vector<double> field is a triple of numbers
+// (the calls' own lists: relax's strain).
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
@@ -39,7 +41,7 @@ class Keywords {
     List::for_each_field(target, [&](const FieldInfo& f, auto&& member) {
       for (const auto& s : skip)
         if (s == f.name) return;
-      seen_.push_back({f.name, f.meaning, f.group, field_text(member), range_text(f, member)});
+      seen_.push_back({f.name, f.meaning, f.group, value_text(member), range_text(f, member)});
       if (const pybind11::handle value = find(f.name)) assign(f, member, value);
     });
     return *this;
@@ -52,9 +54,16 @@ class Keywords {
  private:
   pybind11::handle find(const std::string& name);
   template <class T>
+  static std::string value_text(const T& member) {
+    return field_text(member);
+  }
+  static std::string value_text(const std::vector<double>& member);
+  template <class T>
   static std::string range_text(const FieldInfo& f, const T&) {
     if constexpr (std::is_same_v<T, ChoiceRef>) return "";
     else if constexpr (std::is_same_v<T, bool>) return "True or False";
+    else if constexpr (std::is_same_v<T, std::vector<double>>)
+      return "three numbers, each " + f.range.describe(f.name);
     else {
       FieldRange r = f.range;
       r.integer = r.integer || std::is_integral_v<T>;
@@ -69,6 +78,8 @@ class Keywords {
   void assign(const FieldInfo& f, std::uint64_t& member, pybind11::handle value) const;
   void assign(const FieldInfo& f, bool& member, pybind11::handle value) const;
   void assign(const FieldInfo& f, const ChoiceRef& member, pybind11::handle value) const;
+  // A triple (relax's strain): None, or a sequence of three numbers in the field's range.
+  void assign(const FieldInfo& f, std::vector<double>& member, pybind11::handle value) const;
   double number(const FieldInfo& f, pybind11::handle value, bool whole) const;
   void check(const FieldInfo& f, double v, bool whole) const;
 

@@ -33,4 +33,5 @@ PYBIND11_MODULE(_granpack, m) {
   bind_state(m);
   bind_solves(m);
   bind_analyses(m);
+  bind_moduli(m);
 }

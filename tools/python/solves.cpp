@@ -13,7 +13,9 @@
 #include "io/directory_lock.hpp"
 #include "io/state_io.hpp"
 #include "model/errors.hpp"
+#include "protocol/cycle_moduli.hpp"
 #include "protocol/result_json.hpp"
+#include "relax/strained_relax.hpp"
 #include "solve_hooks.hpp"
 
 namespace granpack::python {
@@ -45,8 +47,9 @@ void warn(const std::string& text) {
   if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
 }
 
-// granpack relax STATE --json with the keywords as options; `state` ends in the relaxed
-// state, or the state at the interruption. A numerical failure leaves it as it was (the
+// granpack relax STATE --json with the keywords as options (strain: relax --strain, the
+// result's "strain" and "stress_voigt" besides); `state` ends in the relaxed state, or the
+// state at the interruption. A numerical failure leaves it as it was (the
 // CLI does not write OUT) and says so in the result's termination and message.
 py::object relax_state(py::object state_object, py::kwargs kw) {
   const auto t0 = Clock::now();
@@ -72,15 +75,26 @@ py::object relax_state(py::object state_object, py::kwargs kw) {
   o.target.criteria = o.dem.criteria;
   hooks.attach(o);
   RelaxSummary s;
+  StrainedRelaxResult strained;
   {
     py::gil_scoped_release released;
-    s = relax(p, o);
+    if (c.strain.empty()) {
+      s = relax(p, o);
+    } else {  // relax --strain (tools/cli/relax_strain.cpp)
+      FixedStrainOptions f = c.strained;
+      f.strain = Vec3(c.strain[0], c.strain[1], c.strain[2]);
+      strained = relax_strained(p, o, f);
+      s = strained.summary;
+    }
   }
   if (s.termination != Termination::NumericalFailure) state = std::move(p);
   hooks.rethrow(state_object);
   const StateReport r = analyze_state(state, o.target.pressure, {}, &s.residual);
   warn(elastic_limit_warning(state, r.contact_stress));
-  return to_python(relax_result_json(r, s, seconds_since(t0)));
+  nlohmann::json j = relax_result_json(r, s, seconds_since(t0));
+  if (!c.strain.empty())
+    add_strained_cell_json(Vec3(c.strain[0], c.strain[1], c.strain[2]), strained.stress, j);
+  return to_python(j);
 }
 
 // granpack prepare --json: (state, result). Interrupted, the KeyboardInterrupt's `state`
@@ -108,7 +122,8 @@ py::tuple prepare_state(py::kwargs kw) {
 
 // granpack cycle STATE --out DIR --json: DIR/summary.json as a dict. The state is written
 // to DIR/input.gps first (the cycle's input, whose digest a resume checks): the same call
-// again resumes after the last finished level.
+// again resumes after the last finished level. moduli=True is --moduli: DIR/moduli.csv of
+// the levels done, written as the CLI writes it, also after an interruption.
 py::object cycle_state(const Packing& state, const std::string& out, py::kwargs kw) {
   py::dict kwargs(kw);
   SolveHooks hooks = take_hooks(kwargs);
@@ -130,7 +145,8 @@ py::object cycle_state(const Packing& state, const std::string& out, py::kwargs 
       py::gil_scoped_acquire gil;
       if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) PyErr_Clear();
     };
-    run_cycle(run);
+    const CycleRunResult r = run_cycle(run);
+    if (c.moduli) write_cycle_moduli(run.out_dir, r.levels_done, c.moduli_options);
   }
   hooks.rethrow(py::handle());
   std::ifstream in(run.out_dir + "/summary.json");
@@ -144,13 +160,15 @@ py::list keywords_of(const std::string& function) {
   PrepareCall prep;
   CycleCall cycle;
   AnalyzeCall analyze;
+  ModuliCall moduli;
   if (function == "relax") take_relax(k, relax);
   else if (function == "prepare") take_prepare(k, prep);
   else if (function == "cycle") take_cycle(k, cycle);
   else if (function == "analyze") take_analyze(k, analyze);
+  else if (function == "moduli") take_moduli(k, moduli);
   else
     throw InputError("keywords(): function = '" + function +
-                     "'. Violated constraint: one of relax, prepare, cycle, analyze.");
+                     "'. Violated constraint: one of relax, prepare, cycle, analyze, moduli.");
   py::list list;
   for (const KeywordInfo& i : k.seen()) {
     py::dict d;
@@ -168,17 +186,19 @@ py::list keywords_of(const std::string& function) {
 void bind_solves(py::module_& m) {
   m.def("relax", &relax_state, py::arg("state"),
         "Relaxes `state` in place to equilibrium at pressure=P (Pa) with the keywords of "
-        "`granpack relax` (solver, mu, imax, tol_force, newton_tol, ...: keywords(\"relax\")); "
-        "returns the dict of `relax --json`. progress=callable(dict), progress_seconds=s.");
+        "`granpack relax` (solver, mu, imax, tol_force, newton_tol, strain, ...: "
+        "keywords(\"relax\")); returns the dict of `relax --json`. progress=callable(dict), "
+        "progress_seconds=s.");
   m.def("prepare", &prepare_state,
         "A state by protocol A, B, C or D with the keywords of `granpack prepare` (protocol, n, "
         "seed, pressure, ...: keywords(\"prepare\")); returns (State, dict of `prepare --json`).");
   m.def("cycle", &cycle_state, py::arg("state"), py::arg("out"),
         "The pressure cycle of `granpack cycle` from `state` into the directory `out` (pmax, "
-        "pmin, solver, vtu, ...: keywords(\"cycle\")); returns DIR/summary.json as a dict.");
+        "pmin, solver, vtu, moduli, contacts, ...: keywords(\"cycle\")); returns "
+        "DIR/summary.json as a dict.");
   m.def("keywords", &keywords_of, py::arg("function"),
-        "The keywords of relax, prepare, cycle or analyze, from the Options structs' field "
-        "lists: a list of dicts (name, meaning, group, default, range).");
+        "The keywords of relax, prepare, cycle, analyze or moduli, from the Options structs' "
+        "field lists: a list of dicts (name, meaning, group, default, range).");
 }
 
 }  // namespace granpack::python
