@@ -81,6 +81,14 @@ nlohmann::json moduli_result_json(const ElasticModuli& m, ContactTreatment conta
   return j;
 }
 
+nlohmann::json bond_order_json(const BondOrder& bo) {
+  return {{"r_cut", bo.r_cut},       {"bonds", bo.bonds},
+          {"mean_neighbors", bo.mean_neighbors}, {"Q4", bo.Q4},
+          {"Q6", bo.Q6},             {"mean_q4", bo.mean_q4},
+          {"mean_q6", bo.mean_q6},   {"crystal_like", bo.crystal_like},
+          {"crystal_fraction", bo.crystal_fraction}};
+}
+
 nlohmann::json rigidity_json(const RigidityReport& rig) {
   return {{"grains", rig.grains},
           {"contacts", rig.contacts},

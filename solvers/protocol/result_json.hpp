@@ -3,6 +3,7 @@
 // place so that the CLI and the Python module (tools/python) give the same keys and values.
 #include <nlohmann/json.hpp>
 
+#include "analysis/bond_order.hpp"
 #include "analysis/state_report.hpp"
 #include "dem/dem_options.hpp"
 #include "model/vec.hpp"
@@ -33,6 +34,10 @@ void add_strained_cell_json(const Vec3& strain, const Eigen::Matrix<double, 6, 1
 // rattlers, contacts_touching, unknowns, trivial_mechanisms, residual {force, moment,
 // stress} and seconds {assembly, factorization, solves, eigenvalues}.
 nlohmann::json moduli_result_json(const ElasticModuli& moduli, ContactTreatment contacts);
+
+// The "bond_order" object of analyze --bond-order --json: r_cut, bonds, mean_neighbors, Q4,
+// Q6, mean_q4, mean_q6, crystal_like, crystal_fraction (the per-grain values are not in it).
+nlohmann::json bond_order_json(const BondOrder& bond_order);
 
 // The "rigidity" object of analyze --rigidity --json.
 nlohmann::json rigidity_json(const RigidityReport& rigidity);

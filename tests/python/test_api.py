@@ -47,6 +47,42 @@ def test_relax_matches_cli_bit_for_bit(cli, d150, tmp_path):
     assert np.array_equal(state.cell_lengths, written.cell_lengths)
 
 
+def csv_text(x):
+    """x as the CLI's tables print it (std::ostream, precision 10: %.10g; flags as 0/1)."""
+    if isinstance(x, (bool, np.bool_)):
+        return str(int(x))
+    if isinstance(x, (int, np.integer)):
+        return str(x)
+    return f"{x:.10g}"
+
+
+def test_analyze_tables_match_cli(cli, d100, tmp_path):
+    """pf, gr, zh and bond_order: the JSON keys the CLI prints with them, and the arrays
+    equal to the columns of its CSV files as it prints them (10 significant digits)."""
+    import csv
+    files = {t: str(tmp_path / (t + ".csv")) for t in ("pf", "gr", "zh", "bond_order_grains")}
+    c = run_json(cli, "analyze", d100, "--pf", files["pf"], "--gr", files["gr"], "--gr-rmax", "2",
+                 "--zh", files["zh"], "--phi0", "0.6", "--push-seed", "3", "--bond-order",
+                 "--bond-order-csv", files["bond_order_grains"], "--force-threshold", "1e-3")
+    p = granpack.analyze(granpack.load(d100), pf=True, gr=True, gr_rmax=2, zh=True, phi0=0.6,
+                         push_seed=3, bond_order=True, force_threshold=1e-3)
+    same_values({k: v for k, v in p.items() if k not in files}, c)
+    assert c["pushed_rattlers"] > 0 and "bond_order" in c
+    for table, path in files.items():
+        rows = list(csv.DictReader(open(path)))
+        columns = {k: v for k, v in p[table].items()}
+        if table == "bond_order_grains":
+            columns["grain"] = np.arange(len(rows))
+        assert set(columns) == set(rows[0]), (table, set(columns), set(rows[0]))
+        for name, values in columns.items():
+            assert len(values) == len(rows), (table, name)
+            assert [csv_text(x) for x in values] == [r[name] for r in rows], (table, name)
+    assert abs(np.sum(p["pf"]["density"] * 0.1) - 1) < 0.1  # P(f) integrates to ~1 (bins 0.1)
+    z1, z2 = p["zh"]["zI"], p["zh"]["zII"]
+    assert np.all(np.diff(z1) >= 0) and np.all(np.diff(z2) >= 0)  # pairs with gap <= h
+    assert z2[0] > z1[0]  # the pushed rattlers touch the backbone: more contacts at h = 0
+
+
 def test_arrays_round_trip(d150, tmp_path):
     s = granpack.load(d150)
     x, r, v, w = s.positions, s.radii, s.velocities, s.angular_velocities
@@ -163,6 +199,11 @@ def cli_options(cli, command):
 # CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
 NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
                 "checkpoint_seconds", "elastic_limit", "out"}
+# analyze's options that write files the module returns otherwise (--bond-order-csv:
+# "bond_order_grains") or not at all (the pushed state; docs/python.md says why), and its
+# Ipopt force-network analyses, the CLI's (docs/python.md, "analyze").
+ANALYZE_CLI_ONLY = {"bond_order_csv", "push_rattlers", "force_bounds", "bounds_log",
+                    "min_energy", "min_energy_csv"}
 
 
 @pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze", "moduli"])
@@ -171,8 +212,8 @@ def test_every_cli_field_is_a_keyword(cli, command):
     CLI leaves to programs (FieldInfo::programmatic) besides."""
     keywords = {k["name"] for k in granpack.keywords(command)}
     cli = cli_options(cli, command) - NOT_KEYWORDS
-    if command == "analyze":  # the CSV tables of --pf, --gr, ... are the CLI's
-        cli = {o for o in cli if o in {"pressure", "rigidity", "tol_force", "tol_energy"}}
+    if command == "analyze":
+        cli -= ANALYZE_CLI_ONLY
     assert cli - keywords == set()
     assert "newton_max_iterations" in keywords or command in ("prepare", "analyze", "moduli")
     for k in granpack.keywords(command):

@@ -286,14 +286,6 @@ Analysis analyze(const AnalyzeArgs& a) {
   return s;
 }
 
-nlohmann::json bond_order_json(const BondOrder& bo) {
-  return {{"r_cut", bo.r_cut},       {"bonds", bo.bonds},
-          {"mean_neighbors", bo.mean_neighbors}, {"Q4", bo.Q4},
-          {"Q6", bo.Q6},             {"mean_q4", bo.mean_q4},
-          {"mean_q6", bo.mean_q6},   {"crystal_like", bo.crystal_like},
-          {"crystal_fraction", bo.crystal_fraction}};
-}
-
 nlohmann::json force_bounds_json(const ForceBounds& fb, const ContactForces& forces) {
   nlohmann::json list = nlohmann::json::array();
   for (const ContactForceBound& b : fb.bounds)

@@ -6,7 +6,9 @@
 #include <chrono>
 
 #include "analysis/backbone.hpp"
+#include "analysis/bond_order.hpp"
 #include "analysis/elastic_energy.hpp"
+#include "analysis_tables.hpp"
 #include "bindings.hpp"
 #include "calls.hpp"
 #include "model/errors.hpp"
@@ -20,7 +22,37 @@ namespace granpack::python {
 namespace py = pybind11;
 
 namespace {
-// granpack analyze STATE --json (and --rigidity): the same keys and values.
+// The distributions and bond order `k` asks for, as analyze --pf, --gr, --zh and
+// --bond-order compute them: their tables into `tables` (arrays), the keys they add to
+// analyze --json (pushed_*, bond_order) into `j`.
+void add_tables(const AnalyzeCall& k, const Packing& p, const ContactForces& forces,
+                const Backbone& backbone, py::dict& tables, nlohmann::json& j) {
+  if (k.pf)
+    tables["pf"] = force_distribution_table(force_distribution(forces, backbone, k.pf_options));
+  if (k.gr) {
+    PairCorrelationOptions o = k.gr_options;
+    o.phi0 = k.phi0;
+    tables["gr"] = pair_correlation_table(pair_correlation(p, o));
+  }
+  if (k.zh) {
+    GapCoordinationOptions o = k.zh_options;
+    o.phi0 = k.phi0;
+    const RattlerPushResult pushed = push_rattlers(p, backbone, k.push);
+    tables["zh"] = gap_coordination_table(gap_coordination(p, o),
+                                          gap_coordination(pushed.packing, o), o.phi0 > 0.0);
+    j["pushed_rattlers"] = pushed.n_rattlers;
+    j["pushed_stable"] = pushed.n_stable;
+    j["pushed_unsettled"] = pushed.n_unsettled;
+  }
+  if (k.bond_order) {
+    const BondOrder bo = bond_order(p, k.bonds);
+    j["bond_order"] = bond_order_json(bo);
+    tables["bond_order_grains"] = bond_order_table(bo);
+  }
+}
+
+// granpack analyze STATE --json (and --rigidity, --bond-order): the same keys and values,
+// and the tables asked for as arrays.
 py::object analyze(const Packing& p, py::kwargs kw) {
   const auto t0 = std::chrono::steady_clock::now();
   AnalyzeCall k;
@@ -31,6 +63,9 @@ py::object analyze(const Packing& p, py::kwargs kw) {
   const StateReport r = analyze_state(p, forces, k.pressure, k.analysis);
   const Backbone backbone = find_backbone(p, forces, k.analysis.backbone);
   const ElasticEnergy energy = elastic_energy(p, forces, backbone);
+  nlohmann::json j;
+  py::dict tables;
+  add_tables(k, p, forces, backbone, tables, j);
   RigidityReport rig;
   if (k.rigidity) {
     RigidityOptions o;
@@ -39,11 +74,13 @@ py::object analyze(const Packing& p, py::kwargs kw) {
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json j = dem_result_json(r, nullptr, wall);
+  j.update(dem_result_json(r, nullptr, wall));
   j["w_tilde"] = energy.w_tilde;
   j["Z53_tilde"] = energy.Z53_tilde;
   if (k.rigidity) j["rigidity"] = rigidity_json(rig);
-  return to_python(j);
+  py::dict result = to_python(j);
+  for (const auto& item : tables) result[item.first] = item.second;
+  return result;
 }
 
 py::object rigidity_of(const Packing& p) {
@@ -104,8 +141,9 @@ py::dict predict(const Packing& p, py::object phi, py::object pressure) {
 
 void bind_analyses(py::module_& m) {
   m.def("analyze", &analyze, py::arg("state"),
-        "The dict of `granpack analyze --json`: keywords pressure, rigidity (bool), tol_force, "
-        "tol_energy (keywords(\"analyze\")).");
+        "The dict of `granpack analyze --json`: keywords pressure, rigidity, tol_force, "
+        "tol_energy, force_threshold, min_contacts; pf, gr, zh, bond_order (True: the tables "
+        "as arrays under those keys) and their fields (keywords(\"analyze\")).");
   m.def("rigidity", &rigidity_of, py::arg("state"),
         "The backbone's force indeterminacy and mechanisms (analyze --rigidity's \"rigidity\").");
   m.def("predict", &predict, py::arg("state"), py::arg("phi") = py::none(),

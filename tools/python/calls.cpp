@@ -21,7 +21,11 @@ void take_cycle(Keywords& k, CycleCall& c) {
   k.fields(c).fields(c.moduli_options, {"eigenvalues", "eigen_tolerance", "rattler_threshold"});
 }
 
-void take_analyze(Keywords& k, AnalyzeCall& c) { k.fields(c).fields(c.analysis.criteria); }
+void take_analyze(Keywords& k, AnalyzeCall& c) {
+  k.fields(c).fields(c.analysis.criteria).fields(c.analysis.backbone);
+  k.fields(c.pf_options).fields(c.gr_options, {"gr_phi0"}).fields(c.zh_options, {"zh_phi0"});
+  k.fields(c.push).fields(c.bonds);
+}
 
 void take_moduli(Keywords& k, ModuliCall& c) { k.fields(c.moduli); }
 

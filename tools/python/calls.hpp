@@ -7,6 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "analysis/bond_order.hpp"
+#include "analysis/force_distribution.hpp"
+#include "analysis/gap_coordination.hpp"
+#include "analysis/pair_correlation.hpp"
+#include "analysis/rattler_push.hpp"
 #include "analysis/state_report.hpp"
 #include "keywords.hpp"
 #include "moduli/fixed_strain.hpp"
@@ -80,11 +85,21 @@ struct CycleCall {
 };
 void take_cycle(Keywords& k, CycleCall& c);
 
-// granpack analyze: --pressure, --rigidity and the criteria.
+// granpack analyze: --pressure, --rigidity, the criteria and the backbone's fields, and the
+// distributions and bond order: the CLI's --pf FILE, --gr FILE, --zh FILE and
+// --bond-order[-csv] FILE are flags here (the tables come back as arrays), with their
+// Options' fields (gr_phi0 and zh_phi0 are phi0, as --phi0 sets both).
 struct AnalyzeCall {
   double pressure = 0.0;  // 0: the state's
   bool rigidity = false;
+  bool pf = false, gr = false, zh = false, bond_order = false;
+  double phi0 = 0.0;  // 0: no rescaling
   AnalysisOptions analysis;
+  ForceDistributionOptions pf_options;
+  PairCorrelationOptions gr_options;
+  GapCoordinationOptions zh_options;
+  RattlerPushOptions push;
+  BondOrderOptions bonds;
 
   template <class Self, class Visit>
   static void for_each_field(Self& o, Visit&& visit) {
@@ -93,6 +108,24 @@ struct AnalyzeCall {
           o.pressure);
     visit(FieldInfo("rigidity", "Also the backbone's rigidity (result key \"rigidity\")"),
           o.rigidity);
+    visit(FieldInfo("pf", "Also P(f), f = N/<N> over the backbone contacts (result key \"pf\": "
+                          "f_center, density, count)").grouped(kDistributions),
+          o.pf);
+    visit(FieldInfo("gr", "Also g(r) of the centres (result key \"gr\": r, r_star, g, count, "
+                          "cumulative; r in a)").grouped(kDistributions),
+          o.gr);
+    visit(FieldInfo("zh", "Also z^I(h) and z^II(h), the rattlers pushed against the backbone "
+                          "(result key \"zh\": h, zI, zII[, h_star]; h in a)")
+              .grouped(kDistributions),
+          o.zh);
+    visit(FieldInfo("phi0", "Phi0 of r* = r (Phi/Phi0)^(1/3) and h* = (Phi/Phi0)^(1/3) (a + h) - "
+                            "a (0: no rescaling)")
+              .in(closed_open_range(0.0, 1.0)).grouped(kDistributions),
+          o.phi0);
+    visit(FieldInfo("bond_order", "Also the bond-orientational order (result keys "
+                                  "\"bond_order\" and \"bond_order_grains\")")
+              .grouped(kBondOrder),
+          o.bond_order);
   }
 };
 void take_analyze(Keywords& k, AnalyzeCall& c);
