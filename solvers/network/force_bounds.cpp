@@ -1,5 +1,6 @@
 #include "network/force_bounds.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -69,6 +70,16 @@ ForceBounds contact_force_bounds(const Packing& p, const ContactForces& f,
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+std::vector<int> spread_backbone_contacts(const Backbone& backbone, int count) {
+  std::vector<int> rows;
+  for (std::size_t c = 0; c < backbone.contact_active.size(); ++c)
+    if (backbone.contact_active[c]) rows.push_back(static_cast<int>(c));
+  std::vector<int> pick;
+  const std::size_t k = std::min<std::size_t>(rows.size(), static_cast<std::size_t>(count));
+  for (std::size_t q = 0; q < k; ++q) pick.push_back(rows[q * rows.size() / k]);
+  return pick;
 }
 
 }  // namespace granpack

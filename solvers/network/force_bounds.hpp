@@ -61,4 +61,9 @@ ForceBounds contact_force_bounds(const Packing& packing, const ContactForces& fo
                                  const std::vector<int>& contacts,
                                  const ForceBoundsOptions& options = {});
 
+// `count` backbone contacts (rows of ContactForces with backbone.contact_active) spread
+// evenly over the contact list: the q-th is the (q m / count)-th of the m backbone rows
+// (analyze --force-bounds K). All of them when count >= m.
+std::vector<int> spread_backbone_contacts(const Backbone& backbone, int count);
+
 }  // namespace granpack

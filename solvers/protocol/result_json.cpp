@@ -89,6 +89,37 @@ nlohmann::json bond_order_json(const BondOrder& bo) {
           {"crystal_fraction", bo.crystal_fraction}};
 }
 
+nlohmann::json force_bounds_json(const ForceBounds& fb, const ContactForces& forces) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ContactForceBound& b : fb.bounds)
+    list.push_back({{"contact", b.contact}, {"i", forces.i[b.contact]},
+                    {"j", forces.j[b.contact]}, {"N", b.actual}, {"N_min", b.lower},
+                    {"N_max", b.upper}, {"N_min_certified", b.lower_certified},
+                    {"N_max_certified", b.upper_certified}, {"solved", b.solved}});
+  return {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
+          {"seconds", fb.seconds}, {"interrupted", fb.interrupted},
+          {"contacts", list}};
+}
+
+nlohmann::json min_energy_json(const MinEnergyForces& me) {
+  return {{"energy", me.energy},
+          {"actual_energy", me.actual_energy},
+          {"mean_force", me.mean_force},
+          {"pressure", me.pressure},
+          {"mean_abs_difference", me.mean_abs_difference},
+          {"rms_difference", me.rms_difference},
+          {"max_abs_difference", me.max_abs_difference},
+          {"mean_tangential_difference", me.mean_tangential_difference},
+          {"sliding", me.sliding},
+          {"actual_sliding", me.actual_sliding},
+          {"contacts", me.contact.size()},
+          {"equality_residual", me.equality_residual},
+          {"solved", me.solved},
+          {"interrupted", me.interrupted},
+          {"iterations", me.iterations},
+          {"seconds", me.seconds}};
+}
+
 nlohmann::json rigidity_json(const RigidityReport& rig) {
   return {{"grains", rig.grains},
           {"contacts", rig.contacts},

@@ -8,6 +8,8 @@
 #include "dem/dem_options.hpp"
 #include "model/vec.hpp"
 #include "moduli/elastic_moduli.hpp"
+#include "network/force_bounds.hpp"
+#include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
 #include "relax/relaxer.hpp"
 
@@ -38,6 +40,16 @@ nlohmann::json moduli_result_json(const ElasticModuli& moduli, ContactTreatment 
 // The "bond_order" object of analyze --bond-order --json: r_cut, bonds, mean_neighbors, Q4,
 // Q6, mean_q4, mean_q6, crystal_like, crystal_fraction (the per-grain values are not in it).
 nlohmann::json bond_order_json(const BondOrder& bond_order);
+
+// The "force_bounds" object of analyze --force-bounds K --json: mean_force, pressure,
+// seconds, interrupted, and contacts (contact, i, j, N, N_min, N_max, their certified
+// forms, solved: one object per contact bounded).
+nlohmann::json force_bounds_json(const ForceBounds& bounds, const ContactForces& forces);
+
+// The "min_energy" object of analyze --min-energy --json: energy, actual_energy,
+// mean_force, pressure, the differences to the state's forces, sliding, actual_sliding,
+// contacts, equality_residual, solved, interrupted, iterations, seconds.
+nlohmann::json min_energy_json(const MinEnergyForces& min_energy);
 
 // The "rigidity" object of analyze --rigidity --json.
 nlohmann::json rigidity_json(const RigidityReport& rigidity);

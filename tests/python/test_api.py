@@ -2,6 +2,7 @@
 interruption from a progress callback, and the exceptions of bad arguments."""
 import json
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -81,6 +82,27 @@ def test_analyze_tables_match_cli(cli, d100, tmp_path):
     z1, z2 = p["zh"]["zI"], p["zh"]["zII"]
     assert np.all(np.diff(z1) >= 0) and np.all(np.diff(z2) >= 0)  # pairs with gap <= h
     assert z2[0] > z1[0]  # the pushed rattlers touch the backbone: more contacts at h = 0
+
+
+def test_force_networks_match_cli(cli, tmp_path):
+    """force_bounds and min_energy (Ipopt) on a frictionless A state at n = 60: the CLI's
+    JSON objects bit for bit, the network per contact equal to --min-energy-csv as printed,
+    each N inside its bounds and the minimum energy below the state's own."""
+    import csv
+    a60, table = str(tmp_path / "a60.gps"), str(tmp_path / "me.csv")
+    subprocess.run([cli, "prepare", "--protocol", "A", "--n", "60", "--seed", "1", "-o", a60,
+                    "-q"], check=True, capture_output=True)
+    c = run_json(cli, "analyze", a60, "--force-bounds", "2", "--min-energy", "--min-energy-csv",
+                 table, "-q")
+    p = granpack.analyze(granpack.load(a60), force_bounds=2, min_energy=True)
+    same_values({k: v for k, v in p.items() if k != "min_energy_contacts"}, c)
+    rows = list(csv.DictReader(open(table)))
+    assert set(p["min_energy_contacts"]) == set(rows[0])
+    for name, values in p["min_energy_contacts"].items():
+        assert [csv_text(x) for x in values] == [r[name] for r in rows], name
+    for b in p["force_bounds"]["contacts"]:
+        assert b["solved"] and b["N_min"] <= b["N"] <= b["N_max"], b
+    assert 0 < p["min_energy"]["energy"] <= p["min_energy"]["actual_energy"]
 
 
 def test_arrays_round_trip(d150, tmp_path):
@@ -199,11 +221,10 @@ def cli_options(cli, command):
 # CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
 NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
                 "checkpoint_seconds", "elastic_limit", "out"}
-# analyze's options that write files the module returns otherwise (--bond-order-csv:
-# "bond_order_grains") or not at all (the pushed state; docs/python.md says why), and its
-# Ipopt force-network analyses, the CLI's (docs/python.md, "analyze").
-ANALYZE_CLI_ONLY = {"bond_order_csv", "push_rattlers", "force_bounds", "bounds_log",
-                    "min_energy", "min_energy_csv"}
+# analyze's options that write files the module returns as arrays (--bond-order-csv:
+# "bond_order_grains", --min-energy-csv: "min_energy_contacts") or not at all (the pushed
+# state), and the Ipopt log of --bounds-log (docs/python.md, "analyze").
+ANALYZE_CLI_ONLY = {"bond_order_csv", "min_energy_csv", "push_rattlers", "bounds_log"}
 
 
 @pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze", "moduli"])

@@ -215,12 +215,7 @@ void write_bond_order(const AnalyzeArgs& a, const Analysis& s) {
 
 // The bounds of the normal force of K backbone contacts spread over the contact list.
 ForceBounds force_bounds_of(const AnalyzeArgs& a, const Analysis& s) {
-  std::vector<int> rows;
-  for (std::size_t c = 0; c < s.forces.size(); ++c)
-    if (s.backbone.contact_active[c]) rows.push_back(static_cast<int>(c));
-  std::vector<int> pick;
-  const std::size_t k = std::min<std::size_t>(rows.size(), a.force_bounds);
-  for (std::size_t q = 0; q < k; ++q) pick.push_back(rows[q * rows.size() / k]);
+  const std::vector<int> pick = spread_backbone_contacts(s.backbone, a.force_bounds);
   ForceBoundsOptions o;
   o.backbone = a.analysis.backbone;
   o.interrupted = interrupted;
@@ -284,37 +279,6 @@ Analysis analyze(const AnalyzeArgs& a) {
   if (s.min_energy) s.min_energy_forces = min_energy_of(a, s);
   if (s.min_energy && !a.min_energy_file.empty()) write_min_energy(a, s);
   return s;
-}
-
-nlohmann::json force_bounds_json(const ForceBounds& fb, const ContactForces& forces) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const ContactForceBound& b : fb.bounds)
-    list.push_back({{"contact", b.contact}, {"i", forces.i[b.contact]},
-                    {"j", forces.j[b.contact]}, {"N", b.actual}, {"N_min", b.lower},
-                    {"N_max", b.upper}, {"N_min_certified", b.lower_certified},
-                    {"N_max_certified", b.upper_certified}, {"solved", b.solved}});
-  return {{"mean_force", fb.mean_force}, {"pressure", fb.pressure},
-          {"seconds", fb.seconds}, {"interrupted", fb.interrupted},
-          {"contacts", list}};
-}
-
-nlohmann::json min_energy_json(const MinEnergyForces& me) {
-  return {{"energy", me.energy},
-          {"actual_energy", me.actual_energy},
-          {"mean_force", me.mean_force},
-          {"pressure", me.pressure},
-          {"mean_abs_difference", me.mean_abs_difference},
-          {"rms_difference", me.rms_difference},
-          {"max_abs_difference", me.max_abs_difference},
-          {"mean_tangential_difference", me.mean_tangential_difference},
-          {"sliding", me.sliding},
-          {"actual_sliding", me.actual_sliding},
-          {"contacts", me.contact.size()},
-          {"equality_residual", me.equality_residual},
-          {"solved", me.solved},
-          {"interrupted", me.interrupted},
-          {"iterations", me.iterations},
-          {"seconds", me.seconds}};
 }
 
 void print_json(const AnalyzeArgs& a, const Analysis& s, double wall) {

@@ -12,6 +12,8 @@
 #include "bindings.hpp"
 #include "calls.hpp"
 #include "model/errors.hpp"
+#include "network/force_bounds.hpp"
+#include "network/min_energy_forces.hpp"
 #include "network/rigidity.hpp"
 #include "predict/homogeneous_strain.hpp"
 #include "protocol/result_json.hpp"
@@ -51,8 +53,33 @@ void add_tables(const AnalyzeCall& k, const Packing& p, const ContactForces& for
   }
 }
 
-// granpack analyze STATE --json (and --rigidity, --bond-order): the same keys and values,
-// and the tables asked for as arrays.
+// analyze --force-bounds K and --min-energy(-csv): their JSON objects into `j`, the
+// minimum-energy network per backbone contact into `tables` (the CSV's columns). Ctrl-C
+// stops Ipopt (the solvers' interrupt hook, GIL held) and raises KeyboardInterrupt.
+void add_force_networks(const AnalyzeCall& k, const Packing& p, const ContactForces& forces,
+                        const Backbone& backbone, py::dict& tables, nlohmann::json& j) {
+  bool stop = false;
+  const auto interrupted = [&stop] { return stop = stop || PyErr_CheckSignals() != 0; };
+  if (k.force_bounds > 0) {
+    ForceBoundsOptions o;
+    o.backbone = k.analysis.backbone;
+    o.interrupted = interrupted;
+    const std::vector<int> pick = spread_backbone_contacts(backbone, k.force_bounds);
+    j["force_bounds"] = force_bounds_json(contact_force_bounds(p, forces, pick, o), forces);
+  }
+  if (k.min_energy && !stop) {
+    MinEnergyForcesOptions o;
+    o.backbone = k.analysis.backbone;
+    o.interrupted = interrupted;
+    const MinEnergyForces me = min_energy_forces(p, forces, o);
+    j["min_energy"] = min_energy_json(me);
+    tables["min_energy_contacts"] = min_energy_table(me, forces);
+  }
+  if (stop) throw py::error_already_set();
+}
+
+// granpack analyze STATE --json (and --rigidity, --bond-order, --force-bounds,
+// --min-energy): the same keys and values, and the tables asked for as arrays.
 py::object analyze(const Packing& p, py::kwargs kw) {
   const auto t0 = std::chrono::steady_clock::now();
   AnalyzeCall k;
@@ -72,6 +99,7 @@ py::object analyze(const Packing& p, py::kwargs kw) {
     o.backbone = k.analysis.backbone;
     rig = rigidity(p, forces, o);
   }
+  add_force_networks(k, p, forces, backbone, tables, j);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j.update(dem_result_json(r, nullptr, wall));
@@ -142,8 +170,8 @@ py::dict predict(const Packing& p, py::object phi, py::object pressure) {
 void bind_analyses(py::module_& m) {
   m.def("analyze", &analyze, py::arg("state"),
         "The dict of `granpack analyze --json`: keywords pressure, rigidity, tol_force, "
-        "tol_energy, force_threshold, min_contacts; pf, gr, zh, bond_order (True: the tables "
-        "as arrays under those keys) and their fields (keywords(\"analyze\")).");
+        "tol_energy, force_threshold, min_contacts; pf, gr, zh, bond_order, min_energy (True: "
+        "the tables as arrays), force_bounds=K and their fields (keywords(\"analyze\")).");
   m.def("rigidity", &rigidity_of, py::arg("state"),
         "The backbone's force indeterminacy and mechanisms (analyze --rigidity's \"rigidity\").");
   m.def("predict", &predict, py::arg("state"), py::arg("phi") = py::none(),

@@ -67,4 +67,26 @@ py::dict bond_order_table(const BondOrder& b) {
   return t;
 }
 
+py::dict min_energy_table(const MinEnergyForces& me, const ContactForces& forces) {
+  std::vector<int> i, j;
+  std::vector<double> N, T, T_min;
+  for (std::size_t q = 0; q < me.contact.size(); ++q) {
+    const int c = me.contact[q];
+    i.push_back(forces.i[c]);
+    j.push_back(forces.j[c]);
+    N.push_back(forces.normal_force[c]);
+    T.push_back(forces.tangential[c].norm());
+    T_min.push_back(me.tangential[q].norm());
+  }
+  py::dict t;
+  t["contact"] = column(me.contact);
+  t["i"] = column(i);
+  t["j"] = column(j);
+  t["N"] = column(N);
+  t["N_min_energy"] = column(me.normal);
+  t["T"] = column(T);
+  t["T_min_energy"] = column(T_min);
+  return t;
+}
+
 }  // namespace granpack::python

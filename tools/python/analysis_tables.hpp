@@ -1,12 +1,15 @@
 #pragma once
 // analyze's tables as dicts of numpy arrays, one array per column of the CSV file the CLI
-// writes for them (--pf, --gr, --zh, --bond-order-csv; docs/analysis.md), same names.
+// writes for them (--pf, --gr, --zh, --bond-order-csv, --min-energy-csv; docs/analysis.md),
+// same names.
 #include <pybind11/pybind11.h>
 
 #include "analysis/bond_order.hpp"
 #include "analysis/force_distribution.hpp"
 #include "analysis/gap_coordination.hpp"
 #include "analysis/pair_correlation.hpp"
+#include "contact/static_forces.hpp"
+#include "network/min_energy_forces.hpp"
 
 namespace granpack::python {
 
@@ -20,5 +23,8 @@ pybind11::dict gap_coordination_table(const GapCoordination& zI, const GapCoordi
                                       bool rescaled);
 // Per grain: q4, q6 (NaN without bonds), neighbors, connections, crystal (bool).
 pybind11::dict bond_order_table(const BondOrder& b);
+// Per backbone contact: contact (row of the static forces), i, j, N, N_min_energy, T,
+// T_min_energy (|T| of the state and of the network), forces in N.
+pybind11::dict min_energy_table(const MinEnergyForces& me, const ContactForces& forces);
 
 }  // namespace granpack::python

@@ -85,15 +85,18 @@ struct CycleCall {
 };
 void take_cycle(Keywords& k, CycleCall& c);
 
-// granpack analyze: --pressure, --rigidity, the criteria and the backbone's fields, and the
+// granpack analyze: --pressure, --rigidity, the criteria and the backbone's fields, the
 // distributions and bond order: the CLI's --pf FILE, --gr FILE, --zh FILE and
 // --bond-order[-csv] FILE are flags here (the tables come back as arrays), with their
-// Options' fields (gr_phi0 and zh_phi0 are phi0, as --phi0 sets both).
+// Options' fields (gr_phi0 and zh_phi0 are phi0, as --phi0 sets both); and the force
+// networks, --force-bounds K and --min-energy[-csv FILE] (a flag, the table as arrays).
 struct AnalyzeCall {
   double pressure = 0.0;  // 0: the state's
   bool rigidity = false;
   bool pf = false, gr = false, zh = false, bond_order = false;
   double phi0 = 0.0;  // 0: no rescaling
+  int force_bounds = 0;  // contacts bounded (0: none)
+  bool min_energy = false;
   AnalysisOptions analysis;
   ForceDistributionOptions pf_options;
   PairCorrelationOptions gr_options;
@@ -126,6 +129,17 @@ struct AnalyzeCall {
                                   "\"bond_order\" and \"bond_order_grains\")")
               .grouped(kBondOrder),
           o.bond_order);
+    // analyze --force-bounds's range (tools/cli/cmd_analyze.cpp), or 0.
+    visit(FieldInfo("force_bounds", "Also the range of N of this many backbone contacts over "
+                                    "every admissible force network of the frozen backbone "
+                                    "(Ipopt; result key \"force_bounds\"; 0: none)")
+              .in(zero_or(closed_range(1.0, 1e5))).grouped("Force networks"),
+          o.force_bounds);
+    visit(FieldInfo("min_energy", "Also the minimum-elastic-energy force network of the frozen "
+                                  "backbone (Ipopt; result keys \"min_energy\" and "
+                                  "\"min_energy_contacts\")")
+              .grouped("Force networks"),
+          o.min_energy);
   }
 };
 void take_analyze(Keywords& k, AnalyzeCall& c);
