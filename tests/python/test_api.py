@@ -84,6 +84,20 @@ def test_analyze_tables_match_cli(cli, d100, tmp_path):
     assert z2[0] > z1[0]  # the pushed rattlers touch the backbone: more contacts at h = 0
 
 
+def test_push_rattlers_matches_cli(cli, d100, tmp_path):
+    """The pushed state of analyze --push-rattlers, every bit, and its counts."""
+    out = str(tmp_path / "pushed.gps")
+    c = run_json(cli, "analyze", d100, "--push-rattlers", out, "--push-seed", "5")
+    s = granpack.load(d100)
+    pushed, counts = granpack.push_rattlers(s, push_seed=5)
+    for k in ("pushed_rattlers", "pushed_stable", "pushed_unsettled"):
+        assert counts[k] == c[k], (k, counts, c)
+    assert counts["pushed_rattlers"] > 0
+    written = granpack.load(out)
+    assert np.array_equal(pushed.positions, written.positions)
+    assert not np.array_equal(pushed.positions, s.positions)  # the input is left as it was
+
+
 def test_force_networks_match_cli(cli, tmp_path):
     """force_bounds and min_energy (Ipopt) on a frictionless A state at n = 60: the CLI's
     JSON objects bit for bit, the network per contact equal to --min-energy-csv as printed,
@@ -221,9 +235,9 @@ def cli_options(cli, command):
 # CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
 NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
                 "checkpoint_seconds", "elastic_limit", "out"}
-# analyze's options that write files the module returns as arrays (--bond-order-csv:
-# "bond_order_grains", --min-energy-csv: "min_energy_contacts") or not at all (the pushed
-# state), and the Ipopt log of --bounds-log (docs/python.md, "analyze").
+# analyze's options that write files the module returns otherwise (--bond-order-csv:
+# "bond_order_grains", --min-energy-csv: "min_energy_contacts", --push-rattlers FILE: the
+# State of granpack.push_rattlers), and the Ipopt log of --bounds-log (docs/python.md).
 ANALYZE_CLI_ONLY = {"bond_order_csv", "min_energy_csv", "push_rattlers", "bounds_log"}
 
 

@@ -111,6 +111,23 @@ py::object analyze(const Packing& p, py::kwargs kw) {
   return result;
 }
 
+// analyze --push-rattlers FILE: (the state with every rattler pushed against the
+// backbone in a random direction, the z^II configuration; a dict of the counts).
+py::tuple push_rattlers_of(const Packing& p, py::kwargs kw) {
+  PushCall c;
+  Keywords keywords(kw, "push_rattlers");
+  take_push(keywords, c);
+  keywords.finish();
+  const ContactForces forces = compute_static_forces(p);
+  RattlerPushResult r = push_rattlers(p, find_backbone(p, forces, c.backbone), c.push);
+  py::dict d;
+  d["pushed_rattlers"] = r.n_rattlers;
+  d["pushed_stable"] = r.n_stable;
+  d["pushed_unsettled"] = r.n_unsettled;
+  d["rattler_contacts"] = r.n_rattler_contacts;
+  return py::make_tuple(py::cast(std::move(r.packing)), d);
+}
+
 py::object rigidity_of(const Packing& p) {
   const ContactForces forces = compute_static_forces(p);
   return to_python(rigidity_json(rigidity(p, forces, RigidityOptions{})));
@@ -172,6 +189,10 @@ void bind_analyses(py::module_& m) {
         "The dict of `granpack analyze --json`: keywords pressure, rigidity, tol_force, "
         "tol_energy, force_threshold, min_contacts; pf, gr, zh, bond_order, min_energy (True: "
         "the tables as arrays), force_bounds=K and their fields (keywords(\"analyze\")).");
+  m.def("push_rattlers", &push_rattlers_of, py::arg("state"),
+        "analyze --push-rattlers: (State with every rattler pushed against the backbone, dict "
+        "pushed_rattlers, pushed_stable, pushed_unsettled, rattler_contacts); keywords "
+        "push_seed, ..., force_threshold, min_contacts (keywords(\"push_rattlers\")).");
   m.def("rigidity", &rigidity_of, py::arg("state"),
         "The backbone's force indeterminacy and mechanisms (analyze --rigidity's \"rigidity\").");
   m.def("predict", &predict, py::arg("state"), py::arg("phi") = py::none(),

@@ -8,7 +8,7 @@ namespace granpack::python {
 
 void bind_state(pybind11::module_& m);   // State, load (state_binding.cpp)
 void bind_solves(pybind11::module_& m);  // prepare, relax, cycle (solves.cpp)
-void bind_analyses(pybind11::module_& m);  // analyze, rigidity, predict (analyses.cpp)
+void bind_analyses(pybind11::module_& m);  // analyze, push_rattlers, rigidity, predict
 void bind_moduli(pybind11::module_& m);    // moduli (moduli.cpp)
 
 // A JSON object as Python values (dict, list, float, int, str, None), through Python's

@@ -27,6 +27,8 @@ void take_analyze(Keywords& k, AnalyzeCall& c) {
   k.fields(c.push).fields(c.bonds);
 }
 
+void take_push(Keywords& k, PushCall& c) { k.fields(c.backbone).fields(c.push); }
+
 void take_moduli(Keywords& k, ModuliCall& c) { k.fields(c.moduli); }
 
 }  // namespace granpack::python

@@ -144,6 +144,13 @@ struct AnalyzeCall {
 };
 void take_analyze(Keywords& k, AnalyzeCall& c);
 
+// analyze --push-rattlers: the backbone's fields and RattlerPushOptions (push_seed, ...).
+struct PushCall {
+  BackboneOptions backbone;
+  RattlerPushOptions push;
+};
+void take_push(Keywords& k, PushCall& c);
+
 // granpack moduli: ModuliOptions (contacts, eigenvalues, rattler_threshold, ...).
 struct ModuliCall {
   ModuliOptions moduli;

@@ -161,14 +161,16 @@ py::list keywords_of(const std::string& function) {
   CycleCall cycle;
   AnalyzeCall analyze;
   ModuliCall moduli;
+  PushCall push;
   if (function == "relax") take_relax(k, relax);
   else if (function == "prepare") take_prepare(k, prep);
   else if (function == "cycle") take_cycle(k, cycle);
   else if (function == "analyze") take_analyze(k, analyze);
   else if (function == "moduli") take_moduli(k, moduli);
+  else if (function == "push_rattlers") take_push(k, push);
   else
-    throw InputError("keywords(): function = '" + function +
-                     "'. Violated constraint: one of relax, prepare, cycle, analyze, moduli.");
+    throw InputError("keywords(): function = '" + function + "'. Violated constraint: one of "
+                     "relax, prepare, cycle, analyze, moduli, push_rattlers.");
   py::list list;
   for (const KeywordInfo& i : k.seen()) {
     py::dict d;
@@ -197,8 +199,8 @@ void bind_solves(py::module_& m) {
         "pmin, solver, vtu, moduli, contacts, ...: keywords(\"cycle\")); returns "
         "DIR/summary.json as a dict.");
   m.def("keywords", &keywords_of, py::arg("function"),
-        "The keywords of relax, prepare, cycle, analyze or moduli, from the Options structs' "
-        "field lists: a list of dicts (name, meaning, group, default, range).");
+        "The keywords of relax, prepare, cycle, analyze, moduli or push_rattlers, from the "
+        "Options structs' field lists: a list of dicts (name, meaning, group, default, range).");
 }
 
 }  // namespace granpack::python
