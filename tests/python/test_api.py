@@ -2,6 +2,7 @@
 interruption from a progress callback, and the exceptions of bad arguments."""
 import json
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -45,6 +46,77 @@ def test_relax_matches_cli_bit_for_bit(cli, d150, tmp_path):
     written = granpack.load(out)
     assert np.array_equal(state.positions, written.positions)
     assert np.array_equal(state.cell_lengths, written.cell_lengths)
+
+
+def csv_text(x):
+    """x as the CLI's tables print it (std::ostream, precision 10: %.10g; flags as 0/1)."""
+    if isinstance(x, (bool, np.bool_)):
+        return str(int(x))
+    if isinstance(x, (int, np.integer)):
+        return str(x)
+    return f"{x:.10g}"
+
+
+def test_analyze_tables_match_cli(cli, d100, tmp_path):
+    """pf, gr, zh and bond_order: the JSON keys the CLI prints with them, and the arrays
+    equal to the columns of its CSV files as it prints them (10 significant digits)."""
+    import csv
+    files = {t: str(tmp_path / (t + ".csv")) for t in ("pf", "gr", "zh", "bond_order_grains")}
+    c = run_json(cli, "analyze", d100, "--pf", files["pf"], "--gr", files["gr"], "--gr-rmax", "2",
+                 "--zh", files["zh"], "--phi0", "0.6", "--push-seed", "3", "--bond-order",
+                 "--bond-order-csv", files["bond_order_grains"], "--force-threshold", "1e-3")
+    p = granpack.analyze(granpack.load(d100), pf=True, gr=True, gr_rmax=2, zh=True, phi0=0.6,
+                         push_seed=3, bond_order=True, force_threshold=1e-3)
+    same_values({k: v for k, v in p.items() if k not in files}, c)
+    assert c["pushed_rattlers"] > 0 and "bond_order" in c
+    for table, path in files.items():
+        rows = list(csv.DictReader(open(path)))
+        columns = {k: v for k, v in p[table].items()}
+        if table == "bond_order_grains":
+            columns["grain"] = np.arange(len(rows))
+        assert set(columns) == set(rows[0]), (table, set(columns), set(rows[0]))
+        for name, values in columns.items():
+            assert len(values) == len(rows), (table, name)
+            assert [csv_text(x) for x in values] == [r[name] for r in rows], (table, name)
+    assert abs(np.sum(p["pf"]["density"] * 0.1) - 1) < 0.1  # P(f) integrates to ~1 (bins 0.1)
+    z1, z2 = p["zh"]["zI"], p["zh"]["zII"]
+    assert np.all(np.diff(z1) >= 0) and np.all(np.diff(z2) >= 0)  # pairs with gap <= h
+    assert z2[0] > z1[0]  # the pushed rattlers touch the backbone: more contacts at h = 0
+
+
+def test_push_rattlers_matches_cli(cli, d100, tmp_path):
+    """The pushed state of analyze --push-rattlers, every bit, and its counts."""
+    out = str(tmp_path / "pushed.gps")
+    c = run_json(cli, "analyze", d100, "--push-rattlers", out, "--push-seed", "5")
+    s = granpack.load(d100)
+    pushed, counts = granpack.push_rattlers(s, push_seed=5)
+    for k in ("pushed_rattlers", "pushed_stable", "pushed_unsettled"):
+        assert counts[k] == c[k], (k, counts, c)
+    assert counts["pushed_rattlers"] > 0
+    written = granpack.load(out)
+    assert np.array_equal(pushed.positions, written.positions)
+    assert not np.array_equal(pushed.positions, s.positions)  # the input is left as it was
+
+
+def test_force_networks_match_cli(cli, tmp_path):
+    """force_bounds and min_energy (Ipopt) on a frictionless A state at n = 60: the CLI's
+    JSON objects bit for bit, the network per contact equal to --min-energy-csv as printed,
+    each N inside its bounds and the minimum energy below the state's own."""
+    import csv
+    a60, table = str(tmp_path / "a60.gps"), str(tmp_path / "me.csv")
+    subprocess.run([cli, "prepare", "--protocol", "A", "--n", "60", "--seed", "1", "-o", a60,
+                    "-q"], check=True, capture_output=True)
+    c = run_json(cli, "analyze", a60, "--force-bounds", "2", "--min-energy", "--min-energy-csv",
+                 table, "-q")
+    p = granpack.analyze(granpack.load(a60), force_bounds=2, min_energy=True)
+    same_values({k: v for k, v in p.items() if k != "min_energy_contacts"}, c)
+    rows = list(csv.DictReader(open(table)))
+    assert set(p["min_energy_contacts"]) == set(rows[0])
+    for name, values in p["min_energy_contacts"].items():
+        assert [csv_text(x) for x in values] == [r[name] for r in rows], name
+    for b in p["force_bounds"]["contacts"]:
+        assert b["solved"] and b["N_min"] <= b["N"] <= b["N_max"], b
+    assert 0 < p["min_energy"]["energy"] <= p["min_energy"]["actual_energy"]
 
 
 def test_arrays_round_trip(d150, tmp_path):
@@ -163,21 +235,22 @@ def cli_options(cli, command):
 # CLI options that are no keyword: files, output switches, diagnostics of the CLI's own.
 NOT_KEYWORDS = {"help", "output", "json", "quiet", "newton_log", "check_stiffness",
                 "checkpoint_seconds", "elastic_limit", "out"}
-# CLI features the module does not have yet (docs/python.md, "Not in the module"): the
-# strained cell of relax and the cycle's moduli table (granpack moduli, issue 25).
-NOT_YET = {"relax": {"strain", "strain_stick"}, "cycle": {"moduli", "contacts"}}
+# analyze's options that write files the module returns otherwise (--bond-order-csv:
+# "bond_order_grains", --min-energy-csv: "min_energy_contacts", --push-rattlers FILE: the
+# State of granpack.push_rattlers), and the Ipopt log of --bounds-log (docs/python.md).
+ANALYZE_CLI_ONLY = {"bond_order_csv", "min_energy_csv", "push_rattlers", "bounds_log"}
 
 
-@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze"])
+@pytest.mark.parametrize("command", ["relax", "prepare", "cycle", "analyze", "moduli"])
 def test_every_cli_field_is_a_keyword(cli, command):
     """The keywords are the CLI's options (from the same field lists), and the fields the
     CLI leaves to programs (FieldInfo::programmatic) besides."""
     keywords = {k["name"] for k in granpack.keywords(command)}
-    cli = cli_options(cli, command) - NOT_KEYWORDS - NOT_YET.get(command, set())
-    if command == "analyze":  # the CSV tables of --pf, --gr, ... are the CLI's
-        cli = {o for o in cli if o in {"pressure", "rigidity", "tol_force", "tol_energy"}}
+    cli = cli_options(cli, command) - NOT_KEYWORDS
+    if command == "analyze":
+        cli -= ANALYZE_CLI_ONLY
     assert cli - keywords == set()
-    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze")
+    assert "newton_max_iterations" in keywords or command in ("prepare", "analyze", "moduli")
     for k in granpack.keywords(command):
         assert k["meaning"], k
 
