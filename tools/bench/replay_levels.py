@@ -3,19 +3,23 @@
 
 Two cycles of the same input part within a few levels: the DEM's unloading paths are
 chaotic, and a final residual of 1e-11 instead of 1e-13 P a^2 at one level is enough to
-send the next level's DEM elsewhere (docs/performance.md, 2026-12-20 late). Comparing two
-solvers by their whole cycles then compares two realisations of that chaos. This script
-compares them level by level instead: level k of the reference cycle DIR is relaxed again
-from DIR's own state of level k - 1 (level 0 from DIR's input), with the cycle's
-parameters (pressure, inertia bound of the branch, criteria, solver, and for auto the
-switch tolerance the cycle carried into the level), once per binary, the binaries
-interleaved per level. Every run of a level starts from the same bits, so the work
-counts (DEM steps, Newton iterations, GMRES iterations, factorisations) are a paired,
+send the next level's DEM elsewhere (docs/performance.md, "Comparing two binaries on a
+cycle"). Comparing two solvers by their whole cycles then compares two realisations of
+that chaos. This script compares them level by level instead: level k of the reference
+cycle DIR is relaxed again from DIR's own state of level k - 1 (level 0 from DIR's input),
+with the cycle's parameters (pressure, inertia bound of the branch, criteria, solver, and
+for auto the switch tolerance the cycle carried into the level), once per binary, the
+binaries interleaved per level. Every run of a level starts from the same bits, so the
+work counts (DEM steps, Newton iterations, GMRES iterations, factorisations) are a paired,
 deterministic comparison, and the seconds a paired one on a noisy box.
 
   tools/bench/replay_levels.py --cycle runs/A4000-auto --bin old=runs/bin/gp_old \\
       --bin new=build/granpack --out runs/replay-A4000.csv [--levels 1-8] [--core 0] \\
-      [--bin probe=build/granpack --extra "probe=--newton-divergence 3"]
+      [--callgrind] [--bin probe=build/granpack --extra "probe=--newton-divergence 3"]
+
+--callgrind runs every relax under valgrind's callgrind and records the instructions it
+executed (reading and writing the state included): a count the load of the machine does
+not change, where the seconds of a shared box scatter.
 
 Writes one CSV row per (level, binary) and prints per-binary totals and ratios to the
 first binary.
@@ -143,6 +147,16 @@ def command_words(head, opts, extra):
     return words + extra
 
 
+def callgrind_instructions(profile):
+    """The instructions (event Ir) of callgrind's profile file, which is then removed."""
+    with open(profile) as f:
+        for line in f:
+            if line.startswith(("summary:", "totals:")):
+                os.unlink(profile)
+                return int(line.split()[1])
+    sys.exit(f"{profile}: no instruction count")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cycle", required=True, help="reference cycle directory (cycle.csv, summary.json, states/)")
@@ -153,6 +167,8 @@ def main():
                          "(the same PATH may be given under two names)")
     ap.add_argument("--levels", default="", help="levels to replay, e.g. 1-8,12 (default all)")
     ap.add_argument("--core", type=int, default=-1, help="pin every run to this core (taskset)")
+    ap.add_argument("--callgrind", action="store_true",
+                    help="run each relax under valgrind --tool=callgrind and record its instruction count")
     ap.add_argument("--out", required=True, help="CSV file, one row per level and binary")
     a = ap.parse_args()
 
@@ -168,8 +184,9 @@ def main():
     n = len(rows)
     fields = ["level", "branch", "pressure", "binary", "steps", "dem_steps", "iterations",
               "factorizations", "krylov_iterations", "newton_attempts", "max_force_residual",
-              "phi", "solver_seconds", "wall", "termination"]
-    totals = {name: dict(steps=0, iterations=0, krylov=0, factorizations=0, seconds=0.0, above=0)
+              "phi", "solver_seconds", "wall", "instructions", "termination"]
+    totals = {name: dict(steps=0, iterations=0, krylov=0, factorizations=0, seconds=0.0, above=0,
+                         instructions=0)
               for name, _ in bins}
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
@@ -178,13 +195,16 @@ def main():
             start = summary["input"] if k == 0 else os.path.join(a.cycle, "states", f"level-{k - 1:03d}.gps")
             for name, path in bins:
                 out = tempfile.NamedTemporaryFile(suffix=".gps", delete=False).name
+                profile = out + ".callgrind"
                 head, opts = relax_args(summary, rows, k, start)
-                cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + [path] + \
-                    command_words(head, opts, extra.get(name, [])) + ["-o", out]
+                cmd = ([] if a.core < 0 else ["taskset", "-c", str(a.core)]) + \
+                    (["valgrind", "--tool=callgrind", "--callgrind-out-file=" + profile] if a.callgrind else []) + \
+                    [path] + command_words(head, opts, extra.get(name, [])) + ["-o", out]
                 t0 = time.time()
                 p = subprocess.run(cmd, capture_output=True, text=True)
                 wall = time.time() - t0
                 os.unlink(out)
+                instructions = callgrind_instructions(profile) if a.callgrind else 0
                 try:
                     j = json.loads(p.stdout)
                 except json.JSONDecodeError:
@@ -196,7 +216,7 @@ def main():
                            newton_attempts=j.get("newton_attempts", 0),
                            max_force_residual=j["max_force_residual"], phi=j["phi"],
                            solver_seconds=j["solver_seconds"], wall=round(wall, 3),
-                           termination=j["termination"])
+                           instructions=instructions, termination=j["termination"])
                 w.writerow(row)
                 f.flush()
                 t = totals[name]
@@ -205,16 +225,21 @@ def main():
                 t["krylov"] += row["krylov_iterations"]
                 t["factorizations"] += row["factorizations"]
                 t["seconds"] += row["solver_seconds"]
+                t["instructions"] += instructions
                 t["above"] += row["max_force_residual"] > float(summary["parameters"].get("newton_tol", 1e-10))
+                counted = f", {instructions / 1e6:.1f} M instructions" if a.callgrind else ""
                 print(f"level {k:2d} {name:>8}: {row['steps']:7d} steps ({row['iterations']} its, "
                       f"{row['krylov_iterations']} GMRES, {row['factorizations']} fact.), "
-                      f"{row['solver_seconds']:.2f} s, |F| {row['max_force_residual']:.2e}", flush=True)
+                      f"{row['solver_seconds']:.2f} s, |F| {row['max_force_residual']:.2e}{counted}", flush=True)
     base = totals[bins[0][0]]
     for name, _ in bins:
         t = totals[name]
+        counted = (f", {t['instructions'] / 1e6:.1f} M instructions "
+                   f"({t['instructions'] / max(base['instructions'], 1):.4f}x)") if a.callgrind else ""
         print(f"{name}: steps {t['steps']}, Newton iterations {t['iterations']}, GMRES {t['krylov']}, "
               f"factorisations {t['factorizations']}, {t['seconds']:.1f} s "
-              f"({t['seconds'] / max(base['seconds'], 1e-12):.3f}x), levels above the Newton tolerance {t['above']}")
+              f"({t['seconds'] / max(base['seconds'], 1e-12):.3f}x){counted}, "
+              f"levels above the Newton tolerance {t['above']}")
 
 
 if __name__ == "__main__":
