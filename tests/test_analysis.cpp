@@ -419,7 +419,7 @@ TEST_CASE("analysis: text summary names every quantity") {
   CHECK(std::count(text.begin(), text.end(), '\n') >= 10);
 }
 
-TEST_CASE("equilibrium: strict is the default; the mode's names round-trip") {
+TEST_CASE("equilibrium: strict is the default, and the mode's names round-trip") {
   CHECK(EquilibriumCriteria{}.mode == CriteriaMode::Strict);
   for (CriteriaMode m : {CriteriaMode::Strict, CriteriaMode::Paper})
     CHECK(criteria_mode_from_string(to_string(m)) == m);

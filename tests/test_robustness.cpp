@@ -168,7 +168,7 @@ TEST_CASE("robust: write_state refuses a state it could not read back and keeps 
   CHECK(dir.entries().size() == 1);  // no temporary left behind
 }
 
-TEST_CASE("robust: a FIFO as output is refused and stays a FIFO; /dev/null is written in place") {
+TEST_CASE("robust: a FIFO as output is refused and stays a FIFO, /dev/null is written in place") {
   TempDir dir("robust-fifo");
   const std::string fifo = dir.file("f.gps");
   REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
