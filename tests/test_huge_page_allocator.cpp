@@ -67,7 +67,10 @@ TEST_CASE("huge page allocator: large blocks are 2 MiB-aligned and keep their co
   void* small = huge_page_malloc(1000);
   CHECK(small != nullptr);
   std::free(small);
-  CHECK(huge_page_realloc(nullptr, big) != nullptr);  // realloc(nullptr) allocates (leaked: test)
+  void* fresh = huge_page_realloc(nullptr, big);  // realloc(nullptr) allocates
+  CHECK(fresh != nullptr);
+  CHECK(aligned(fresh));
+  std::free(fresh);
 }
 
 TEST_CASE("huge page allocator: calloc of a large block returns zeros, also on recycled memory") {
