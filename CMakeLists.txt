@@ -12,6 +12,10 @@ option(GRANPACK_OPENMP "DEM pair loop in OpenMP threads (--threads), if OpenMP i
 option(GRANPACK_BENCHMARKS "Build the Google Benchmark kernels in tools/bench" OFF)
 option(GRANPACK_TESTS "Build the doctest suite" ON)
 option(GRANPACK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+# The sanitizer build (tools/test.sh --sanitize) sets it OFF: Debian's uninstrumented python3
+# cannot load an ASan module without preloading clang's shared runtime, which the
+# statically instrumented CLI the Python tests call then refuses.
+option(GRANPACK_PYTHON "Build the Python module (tools/python) if pybind11 is found" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
@@ -73,7 +77,7 @@ endif()
 # Debian's interpreter (/usr/bin/python3, not whatever python3 is first on PATH). The
 # static libraries are then position-independent, so that the module can link them.
 set(GRANPACK_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the granpack module")
-if(EXISTS ${GRANPACK_PYTHON_EXECUTABLE})
+if(GRANPACK_PYTHON AND EXISTS ${GRANPACK_PYTHON_EXECUTABLE})
   set(PYTHON_EXECUTABLE ${GRANPACK_PYTHON_EXECUTABLE})
   set(Python_EXECUTABLE ${GRANPACK_PYTHON_EXECUTABLE})
   find_package(Python COMPONENTS Interpreter Development QUIET)
@@ -82,7 +86,7 @@ endif()
 if(pybind11_FOUND)
   set_target_properties(granpack granpack_solvers PROPERTIES POSITION_INDEPENDENT_CODE ON)
   set(GRANPACK_HAVE_PYTHON ON)
-else()
+elseif(GRANPACK_PYTHON)
   message(STATUS "granpack: pybind11 or ${GRANPACK_PYTHON_EXECUTABLE} not found, no Python module "
                  "(Debian: pybind11-dev python3-pybind11)")
 endif()

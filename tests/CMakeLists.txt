@@ -40,6 +40,10 @@ if(GRANPACK_HAVE_PYTHON)
     set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRANPACK_CLI=$<TARGET_FILE:granpack_cli>;MPLBACKEND=Agg")
   endforeach()
+elseif(NOT GRANPACK_PYTHON)  # the sanitizer build (CMakeLists.txt, GRANPACK_PYTHON)
+  add_test(NAME python.module COMMAND sh -c "echo 'python tests skipped: GRANPACK_PYTHON=OFF \
+(the sanitizer build: an ASan module needs an instrumented interpreter)'; exit 77")
+  set_tests_properties(python.module PROPERTIES SKIP_RETURN_CODE 77)
 else()  # said in the suite's summary, not silently left out
   add_test(NAME python.module COMMAND sh -c "echo 'python tests skipped: the module was not \
 built (pybind11 or /usr/bin/python3 missing at configure; Debian: pybind11-dev \

@@ -34,13 +34,14 @@ bash tools/apt_install.sh "${test_packages[@]}" ||
 
 # -O1 keeps the instrumented suite fast enough, -gline-tables-only gives the reports their
 # file:line at a fraction of -g's compile and link time; no OpenMP (clang's runtime is
-# another package, and the threaded loop is checked in the Release suite).
+# another package, and the threaded loop is checked in the Release suite); no Python module
+# (CMakeLists.txt, GRANPACK_PYTHON: Debian's python3 cannot load it instrumented).
 flags="-O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all"
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" -DGRANPACK_OPENMP=OFF -DGRANPACK_FUZZ=ON \
-  -DCMAKE_CXX_FLAGS_DEBUG="$flags -fsanitize=fuzzer-no-link" >&2
+  -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" -DGRANPACK_OPENMP=OFF -DGRANPACK_PYTHON=OFF \
+  -DGRANPACK_FUZZ=ON -DCMAKE_CXX_FLAGS_DEBUG="$flags -fsanitize=fuzzer-no-link" >&2
 cmake --build build-sanitize -j "$jobs" >&2
 cd build-sanitize
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
