@@ -4,7 +4,7 @@
 # sanitizer pass of CI (tools/test.sh --sanitize -L sanitize, .ci/run): every reader and
 # writer, the cycle and ensemble directories, the options and the error paths are in it.
 # The runs left out take minutes each under ASan+UBSan at -O1, where Eigen's code runs
-# 40-60 times slower than in Release (the moduli cases below: 9 CPU s against more than
+# 40-90 times slower than in Release (the moduli cases below: 9 CPU s against more than
 # 340); with them the stage would not fit its bound in .ci/run (README, "CI budget").
 # tools/test.sh --sanitize without -L runs them too.
 set(granpack_unsanitized_units
