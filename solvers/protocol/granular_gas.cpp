@@ -7,6 +7,7 @@
 #include <string>
 
 #include "model/errors.hpp"
+#include "protocol/random_vector.hpp"
 
 namespace granpack {
 
@@ -91,7 +92,7 @@ void random_sequential_addition(Packing& p, BinGrid& grid, double s, std::mt1993
                          (phi == target_phi ? std::string("; lower --phi0")
                                             : " (the start of the Monte Carlo growth to " +
                                                   std::to_string(target_phi) + "); raise --n"));
-      const Vec3 x(uni(rng) * L, uni(rng) * L, uni(rng) * L);
+      const Vec3 x = random_vec3(uni, rng) * L;
       if (overlaps(p, grid, k, x, s)) continue;
       p.position[k] = x;
       grid.insert(k, x);
@@ -125,7 +126,7 @@ void grow_by_monte_carlo(Packing& p, BinGrid& grid, double s, std::mt19937_64& r
     const double target = std::min(kFinal, s * (1.0 + growth));
     long accepted = 0;
     for (int k = 0; k < n; ++k) {
-      const Vec3 x = p.cell.wrap(p.position[k] + step * Vec3(uni(rng), uni(rng), uni(rng)));
+      const Vec3 x = p.cell.wrap(p.position[k] + step * random_vec3(uni, rng));
       const double c_new = clearance(p, grid, k, x);
       if (c_new < s) continue;
       if (c_new < target && c_new <= clearance(p, grid, k, p.position[k])) continue;

@@ -7,6 +7,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "dem/dem_solver.hpp"
 #include "model/errors.hpp"
+#include "protocol/random_vector.hpp"
 
 namespace granpack {
 
@@ -55,7 +56,7 @@ void dilate_and_agitate(Packing& p, double dilation, double agitation, double pr
   Vec3 momentum = Vec3::Zero();
   double mass = 0.0;
   for (int k = 0; k < n; ++k) {
-    p.velocity[k] = Vec3(normal(rng), normal(rng), normal(rng));
+    p.velocity[k] = random_vec3(normal, rng);
     p.angular_velocity[k].setZero();
     momentum += p.mass(k) * p.velocity[k];
     mass += p.mass(k);
