@@ -227,6 +227,13 @@ inline Mat3 stress_share(const Vec3& force, const Vec3& branch) {
   return force * branch.transpose();
 }
 
+// s += stress_share(force, branch), column by column: the same products and sums, so the
+// same bits, without the 3x3 temporary (which the DEM's pair loop stored and read back
+// across a stack slot at every contact: two failed store forwards per contact, perf).
+inline void add_stress_share(Mat3& s, const Vec3& force, const Vec3& branch) {
+  for (int b = 0; b < 3; ++b) s.col(b) += force * branch[b];
+}
+
 // Everything one contact needs for a step.
 struct ContactKinematics {
   Vec3 normal;          // unit, i -> j

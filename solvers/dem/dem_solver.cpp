@@ -117,13 +117,13 @@ __attribute__((always_inline)) inline void DemSolver::add_load(LoadSums& t, cons
   if (elastic_loads) {
     t.elastic[b] += l.elastic;
     t.elastic[a] -= l.elastic;
-    t.s_elastic += stress_share(l.elastic, l.branch);
+    add_stress_share(t.s_elastic, l.elastic, l.branch);
   }
   if (frictional) {
     t.moment[a] += l.moment_a;
     t.moment[b] += l.moment_b;
   }
-  t.s += stress_share(l.force, l.branch);
+  add_stress_share(t.s, l.force, l.branch);
   t.kcell += l.kcell;
   t.kmax = std::max(t.kmax, l.k_normal);
   ++t.touching;
