@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -53,28 +54,48 @@ DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
 #endif
 }
 
-// One pair's response over dt (its history updated in place); false if it does not touch.
-// The kinematics of contact k: normal, overlap, the velocity of j's contact point relative
-// to i's (affine term eps_dot . r included) and the twist rate, as hertz_mindlin_step wants.
-__attribute__((always_inline)) inline bool DemSolver::pair_load(const Packing& p,
+// The first pass of a force evaluation, over the listed pairs [begin, end): the touching
+// ones (|r| < R_i + R_j) listed in order from contacts_.pair[begin] on, with their branch
+// vectors r; the history of the pairs that separated since the last evaluation cleared
+// (a pair already apart, overlap 0 and T 0, is not written, so the history arrays of the
+// open pairs stay clean in cache). Returns the count of touching pairs. Without a branch
+// on touching (a coin toss for the branch predictor: ~1/3 of the listed pairs are open,
+// perf showed its mispredictions as 10 % of the pair loop's samples).
+std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::size_t end) {
+  const auto& R = p.radius;
+  std::size_t c = begin, o = begin;
+  for (std::size_t k = begin; k < end; ++k) {
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    const double rs = R[a] + R[b];
+    const bool touching = !(r.squaredNorm() >= rs * rs);  // a NaN distance touches, as before
+    const bool opened = !touching & (pairs_.overlap[k] != 0.0);
+    contacts_.pair[c] = static_cast<int>(k);
+    contacts_.branch[c] = r;
+    c += touching;
+    contacts_.opened[o] = static_cast<int>(k);
+    o += opened;
+  }
+  for (std::size_t q = begin; q < o; ++q) {
+    pairs_.overlap[contacts_.opened[q]] = 0.0;
+    pairs_.tangential_force[contacts_.opened[q]].setZero();
+  }
+  return c - begin;
+}
+
+// One touching pair's response over dt (its history updated in place), r its branch
+// vector. The kinematics of contact k: normal, overlap, the velocity of j's contact point
+// relative to i's (affine term eps_dot . r included) and the twist rate, as
+// hertz_mindlin_step wants.
+__attribute__((always_inline)) inline void DemSolver::pair_load(const Packing& p,
                                                                 const ForceStep& f,
-                                                                std::size_t k, PairLoad& out) {
+                                                                std::size_t k, const Vec3& r,
+                                                                PairLoad& out) {
   const bool frictional = f.frictional;
   const auto& R = p.radius;
   const int a = pairs_.i[k], b = pairs_.j[k];
-  const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
   const double rs = R[a] + R[b];
-  const double d2 = r.squaredNorm();
-  if (d2 >= rs * rs) {
-    // Separated: the history goes. A pair already apart (overlap 0, T 0) is not written,
-    // so the history arrays of the listed but open pairs stay clean in cache.
-    if (pairs_.overlap[k] != 0.0) {
-      pairs_.overlap[k] = 0.0;
-      pairs_.tangential_force[k].setZero();
-    }
-    return false;
-  }
-  const double d = std::sqrt(d2);
+  const double d = std::sqrt(r.squaredNorm());
   ContactKinematics kin;
   kin.normal = r / d;
   kin.overlap = rs - d;
@@ -101,7 +122,6 @@ __attribute__((always_inline)) inline bool DemSolver::pair_load(const Packing& p
     out.moment_a = m.i;
     out.moment_b = m.j;
   }
-  return true;
 }
 
 // Pair k's share of the grain loads, the stress (eq. (5), contact part) and the cell
@@ -129,6 +149,31 @@ __attribute__((always_inline)) inline void DemSolver::add_load(LoadSums& t, cons
   ++t.touching;
 }
 
+// The second pass: the loads of the touching pairs contacts_.pair[begin, begin + count),
+// in pair order, added into t.
+__attribute__((always_inline)) inline void DemSolver::sum_touching_loads(
+    LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin, std::size_t count) {
+  PairLoad l;
+  for (std::size_t c = begin; c < begin + count; ++c) {
+    const std::size_t k = contacts_.pair[c];
+    pair_load(p, f, k, contacts_.branch[c], l);
+    add_load(t, f, k, l);
+  }
+}
+
+// Thread `id` of `team`'s block of `count` items, as libgomp's schedule(static) deals them
+// (the first count % team threads one more): the force loop's blocks, and so its sums and
+// bits, are those of the earlier `omp for` over the pairs.
+static std::pair<long, long> static_block(long count, int team, int id) {
+  long q = count / team, extra = count % team;
+  if (id < extra) {
+    extra = 0;
+    ++q;
+  }
+  const long begin = q * id + extra;
+  return {begin, begin + q};
+}
+
 void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   ForceStep f;
   f.law = PairParams::of_material(p.material);
@@ -148,9 +193,7 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
     // Summed in a local whose address does not escape (its fields stay in registers
     // across the stores of the loop), copied out after it.
     LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
-    PairLoad l;
-    for (std::size_t k = 0; k < np; ++k)
-      if (pair_load(p, f, k, l)) add_load(t, f, k, l);
+    sum_touching_loads(t, p, f, 0, find_touching(p, 0, np));
     sums = t;
   } else {
     sums = sum_loads_threaded(p, f, threads);
@@ -191,13 +234,10 @@ DemSolver::LoadSums DemSolver::sum_loads_threaded(const Packing& p, const ForceS
     // share cache lines: measured 0.7x).
     LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
                thread_moment_[id].data(), thread_contact_[id].data()};
-    PairLoad l;
-#pragma omp for schedule(static)
-    for (long k = 0; k < npl; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      if (pair_load(p, f, kk, l)) add_load(t, f, kk, l);
-    }
+    const auto [begin, end] = static_block(npl, team, id);
+    sum_touching_loads(t, p, f, begin, find_touching(p, begin, end));
     thread_sums_[id] = t;
+#pragma omp barrier
 #pragma omp for schedule(static)
     for (int q = 0; q < n; ++q) {
       for (int th = 0; th < team; ++th) {
@@ -244,6 +284,9 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin, const std::vector<i
   const std::size_t np = pairs_.size();
   pair_eff_radius_.resize(np);
   pair_eff_mass_.resize(np);
+  contacts_.pair.resize(np);
+  contacts_.opened.resize(np);
+  contacts_.branch.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     pair_eff_radius_[k] = effective_radius(p.radius[a], p.radius[b]);

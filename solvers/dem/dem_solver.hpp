@@ -89,7 +89,10 @@ class DemSolver {
   // Forces, moments and stress at the current state; with elastic_loads also the grain
   // loads without viscous forces (what the equilibrium test judges).
   void compute_forces(Packing& p, double dt, bool elastic_loads);
-  bool pair_load(const Packing& p, const ForceStep& f, std::size_t k, PairLoad& out);
+  std::size_t find_touching(const Packing& p, std::size_t begin, std::size_t end);
+  void pair_load(const Packing& p, const ForceStep& f, std::size_t k, const Vec3& r, PairLoad& out);
+  void sum_touching_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
+                          std::size_t count);
   void add_load(LoadSums& t, const ForceStep& f, std::size_t k, const PairLoad& l) const;
   LoadSums sum_loads_threaded(const Packing& p, const ForceStep& f, int threads);
   // Stress (kinetic part added), static stress, cell stiffness, K_N max, contact count.
@@ -119,6 +122,12 @@ class DemSolver {
   // Per pair of pairs_: R* = R_i R_j / (R_i + R_j), m, and m* = m_i m_j / (m_i + m_j), kg
   // (two divisions a touching pair would otherwise pay at every step).
   std::vector<double> pair_eff_radius_, pair_eff_mass_;
+  // Scratch of one force evaluation, sized with the pair list (no allocation in the loop):
+  // the touching pairs and their branch vectors r = x_j - x_i (m), the pairs that separated.
+  struct TouchingPairs {
+    std::vector<int> pair, opened;
+    std::vector<Vec3> branch;
+  } contacts_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   // The user's number of the solver's grain k; empty while the grains keep the user's order.
   std::vector<int> user_id_;
