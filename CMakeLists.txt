@@ -34,6 +34,10 @@ file(GLOB_RECURSE GRANPACK_SOLVER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR
 add_library(granpack_solvers STATIC ${GRANPACK_SOLVER_SOURCES})
 target_include_directories(granpack_solvers PUBLIC ${PROJECT_SOURCE_DIR}/solvers)
 target_link_libraries(granpack_solvers PUBLIC granpack)
+# The DEM's normal pass vectorises its square roots only when sqrt need not set errno (the
+# values are the same: IEEE square roots either way).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/solvers/dem/dem_solver.cpp PROPERTIES
+                            COMPILE_OPTIONS -fno-math-errno)
 
 # Optional back-ends, guarded in one place (STYLE.md 7).
 pkg_check_modules(CHOLMOD IMPORTED_TARGET cholmod)

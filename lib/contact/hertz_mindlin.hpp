@@ -48,17 +48,21 @@ struct PairParams {
   }
 };
 
+// The overlap that the normal law sees: h, or 0 for h <= 0 (apart; then N = K_N = 0 by the
+// formulas themselves). A select, not a branch around the square root, so that a loop of
+// these kernels vectorises (the DEM's normal_pass); NaN stays NaN.
+inline double positive_overlap(double overlap) { return overlap <= 0.0 ? 0.0 : overlap; }
+
 // Hertz, eq. (1): N = (2/3) E~ sqrt(R*) h^(3/2), N. For equal spheres of diameter a,
 // R* = a/4 and this is N = E~ sqrt(a)/3 h^(3/2).
 inline double hertz_normal_force(double modulus, double eff_radius, double overlap) {
-  if (overlap <= 0.0) return 0.0;
-  return (2.0 / 3.0) * modulus * std::sqrt(eff_radius * overlap) * overlap;
+  const double h = positive_overlap(overlap);
+  return (2.0 / 3.0) * modulus * std::sqrt(eff_radius * h) * h;
 }
 
 // K_N = dN/dh = E~ sqrt(R* h), N/m.
 inline double hertz_normal_stiffness(double modulus, double eff_radius, double overlap) {
-  if (overlap <= 0.0) return 0.0;
-  return modulus * std::sqrt(eff_radius * overlap);
+  return modulus * std::sqrt(eff_radius * positive_overlap(overlap));
 }
 
 // Viscous coefficient, eqs. (3)-(4): alpha = zeta * 2 sqrt(m* K_N), kg/s, the fraction zeta
@@ -250,17 +254,31 @@ struct ContactResponse {
   bool sliding = false;
 };
 
-// One time step dt of a touching pair (h > 0): updates the history (tangential force,
-// normal, overlap) in place and returns the force. With mu = 0 the tangential part is
-// skipped entirely (a scene pays only for the physics it uses).
+// The normal law of one pair at overlap h: N (eq. (1)), N; K_N, N/m; the viscous
+// coefficient alpha (eqs. (3)-(4)), kg/s. Scalars only, so that a loop over contacts held
+// in arrays (the DEM's) can evaluate it for several contacts at once.
+struct NormalLaw {
+  double force, stiffness, damping;
+};
+inline NormalLaw normal_law(double modulus, double damping, double eff_radius, double eff_mass,
+                            double overlap) {
+  const double k_normal = hertz_normal_stiffness(modulus, eff_radius, overlap);
+  return {hertz_normal_force(modulus, eff_radius, overlap), k_normal,
+          normal_damping_coefficient(damping, eff_mass, k_normal)};
+}
+
+// One time step dt of a touching pair (h > 0) whose normal law `nl` at k.overlap is known:
+// updates the history (tangential force, normal, overlap) in place and returns the force.
+// With mu = 0 the tangential part is skipped entirely (a scene pays only for the physics it
+// uses).
 inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKinematics& k,
-                                          double dt, Vec3& t, Vec3& n_old, double& h_old) {
+                                          const NormalLaw& nl, double dt, Vec3& t, Vec3& n_old,
+                                          double& h_old) {
   ContactResponse out;
-  out.normal_elastic = hertz_normal_force(p.modulus, p.eff_radius, k.overlap);
-  out.k_normal = hertz_normal_stiffness(p.modulus, p.eff_radius, k.overlap);
+  out.normal_elastic = nl.force;
+  out.k_normal = nl.stiffness;
   const double vn = k.rel_velocity.dot(k.normal);  // > 0 when separating
-  out.normal_viscous =
-      -normal_damping_coefficient(p.damping, p.eff_mass, out.k_normal) * vn;  // hdot = -vn
+  out.normal_viscous = -nl.damping * vn;           // hdot = -vn
   out.force = (out.normal_elastic + out.normal_viscous) * k.normal;
   if (p.friction > 0.0) {
     if (h_old > 0.0) {
@@ -283,6 +301,13 @@ inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKine
   n_old = k.normal;
   h_old = k.overlap;
   return out;
+}
+
+// The same with the normal law evaluated here.
+inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKinematics& k,
+                                          double dt, Vec3& t, Vec3& n_old, double& h_old) {
+  const NormalLaw nl = normal_law(p.modulus, p.damping, p.eff_radius, p.eff_mass, k.overlap);
+  return hertz_mindlin_step(p, k, nl, dt, t, n_old, h_old);
 }
 
 }  // namespace granpack

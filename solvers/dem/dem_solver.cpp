@@ -54,15 +54,24 @@ DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
 #endif
 }
 
+void DemSolver::TouchingPairs::resize(std::size_t n) {
+  pair.resize(n);
+  opened.resize(n);
+  for (auto* v : {&rx, &ry, &rz, &eff_radius, &eff_mass, &nx, &ny, &nz, &overlap, &normal_force,
+                  &k_normal, &damping})
+    v->resize(n);
+}
+
 // The first pass of a force evaluation, over the listed pairs [begin, end): the touching
-// ones (|r| < R_i + R_j) listed in order from contacts_.pair[begin] on, with their branch
-// vectors r; the history of the pairs that separated since the last evaluation cleared
+// ones (|r| < R_i + R_j) listed in order from contacts_.pair[begin] on, with r, R_i + R_j,
+// R* and m*; the history of the pairs that separated since the last evaluation cleared
 // (a pair already apart, overlap 0 and T 0, is not written, so the history arrays of the
 // open pairs stay clean in cache). Returns the count of touching pairs. Without a branch
 // on touching (a coin toss for the branch predictor: ~1/3 of the listed pairs are open,
 // perf showed its mispredictions as 10 % of the pair loop's samples).
 std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::size_t end) {
   const auto& R = p.radius;
+  TouchingPairs& t = contacts_;
   std::size_t c = begin, o = begin;
   for (std::size_t k = begin; k < end; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
@@ -70,35 +79,61 @@ std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::s
     const double rs = R[a] + R[b];
     const bool touching = !(r.squaredNorm() >= rs * rs);  // a NaN distance touches, as before
     const bool opened = !touching & (pairs_.overlap[k] != 0.0);
-    contacts_.pair[c] = static_cast<int>(k);
-    contacts_.branch[c] = r;
+    t.pair[c] = static_cast<int>(k);
+    t.rx[c] = r[0], t.ry[c] = r[1], t.rz[c] = r[2];
+    t.overlap[c] = rs;
+    t.eff_radius[c] = pair_eff_radius_[k];
+    t.eff_mass[c] = pair_eff_mass_[k];
     c += touching;
-    contacts_.opened[o] = static_cast<int>(k);
+    t.opened[o] = static_cast<int>(k);
     o += opened;
   }
   for (std::size_t q = begin; q < o; ++q) {
-    pairs_.overlap[contacts_.opened[q]] = 0.0;
-    pairs_.tangential_force[contacts_.opened[q]].setZero();
+    pairs_.overlap[t.opened[q]] = 0.0;
+    pairs_.tangential_force[t.opened[q]].setZero();
   }
   return c - begin;
 }
 
-// One touching pair's response over dt (its history updated in place), r its branch
-// vector. The kinematics of contact k: normal, overlap, the velocity of j's contact point
+// The second pass, over the touching pairs [begin, begin + count): distance d = |r|, unit
+// normal n = r / d, overlap h = R_i + R_j - d and the normal law (normal_law: N, K_N,
+// alpha), one array each: a loop the compiler vectorises (its square roots and divisions
+// two contacts at a time), out of the dependency chain of each contact's tangential law.
+// The same operations in the same order as Eigen's r.squaredNorm() and r / d: the same bits.
+void DemSolver::normal_pass(const ForceStep& f, std::size_t begin, std::size_t count) {
+  TouchingPairs& t = contacts_;
+  const double modulus = f.law.modulus, damping = f.law.damping;
+#pragma GCC ivdep
+  for (std::size_t c = begin; c < begin + count; ++c) {
+    const double d = std::sqrt(t.rx[c] * t.rx[c] + t.ry[c] * t.ry[c] + t.rz[c] * t.rz[c]);
+    t.nx[c] = t.rx[c] / d;
+    t.ny[c] = t.ry[c] / d;
+    t.nz[c] = t.rz[c] / d;
+    const double h = t.overlap[c] - d;
+    t.overlap[c] = h;
+    const NormalLaw nl = normal_law(modulus, damping, t.eff_radius[c], t.eff_mass[c], h);
+    t.normal_force[c] = nl.force;
+    t.k_normal[c] = nl.stiffness;
+    t.damping[c] = nl.damping;
+  }
+}
+
+// Touching pair c's response over dt (its history updated in place). The kinematics of
+// contact k = contacts_.pair[c]: normal, overlap, the velocity of j's contact point
 // relative to i's (affine term eps_dot . r included) and the twist rate, as
 // hertz_mindlin_step wants.
 __attribute__((always_inline)) inline void DemSolver::pair_load(const Packing& p,
                                                                 const ForceStep& f,
-                                                                std::size_t k, const Vec3& r,
-                                                                PairLoad& out) {
+                                                                std::size_t c, PairLoad& out) {
   const bool frictional = f.frictional;
   const auto& R = p.radius;
+  const TouchingPairs& t = contacts_;
+  const std::size_t k = t.pair[c];
   const int a = pairs_.i[k], b = pairs_.j[k];
-  const double rs = R[a] + R[b];
-  const double d = std::sqrt(r.squaredNorm());
+  const Vec3 r(t.rx[c], t.ry[c], t.rz[c]);
   ContactKinematics kin;
-  kin.normal = r / d;
-  kin.overlap = rs - d;
+  kin.normal = Vec3(t.nx[c], t.ny[c], t.nz[c]);
+  kin.overlap = t.overlap[c];
   kin.rel_velocity = p.velocity[b] - p.velocity[a] + f.strain_rate.cwiseProduct(r);
   kin.twist_rate = 0.0;
   const double arm_a = contact_arm(R[a], kin.overlap), arm_b = contact_arm(R[b], kin.overlap);
@@ -108,15 +143,16 @@ __attribute__((always_inline)) inline void DemSolver::pair_load(const Packing& p
     kin.twist_rate = twist_about_normal(w[a], w[b], kin.normal);
   }
   PairParams q = f.law;
-  q.eff_radius = pair_eff_radius_[k];
-  q.eff_mass = pair_eff_mass_[k];
-  const ContactResponse c = hertz_mindlin_step(q, kin, f.dt, pairs_.tangential_force[k],
-                                               pairs_.normal[k], pairs_.overlap[k]);
-  out.force = c.force;
-  if (f.elastic_loads) out.elastic = c.force - c.normal_viscous * kin.normal;
+  q.eff_radius = t.eff_radius[c];
+  q.eff_mass = t.eff_mass[c];
+  const NormalLaw nl{t.normal_force[c], t.k_normal[c], t.damping[c]};
+  const ContactResponse cr = hertz_mindlin_step(q, kin, nl, f.dt, pairs_.tangential_force[k],
+                                                pairs_.normal[k], pairs_.overlap[k]);
+  out.force = cr.force;
+  if (f.elastic_loads) out.elastic = cr.force - cr.normal_viscous * kin.normal;
   out.branch = r;
-  out.kcell = c.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
-  out.k_normal = c.k_normal;
+  out.kcell = cr.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
+  out.k_normal = cr.k_normal;
   if (frictional) {
     const ContactMoments m = contact_moments(kin.normal, pairs_.tangential_force[k], arm_a, arm_b);
     out.moment_a = m.i;
@@ -152,13 +188,23 @@ __attribute__((always_inline)) inline void DemSolver::add_load(LoadSums& t, cons
 // The second pass: the loads of the touching pairs contacts_.pair[begin, begin + count),
 // in pair order, added into t.
 __attribute__((always_inline)) inline void DemSolver::sum_touching_loads(
-    LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin, std::size_t count) {
+    LoadSums& sums, const Packing& p, const ForceStep& f, std::size_t begin, std::size_t count) {
+  // Summed in a local whose address does not escape (its fields stay in registers across
+  // the stores of the loop), copied out after it.
+  LoadSums t = sums;
   PairLoad l;
   for (std::size_t c = begin; c < begin + count; ++c) {
-    const std::size_t k = contacts_.pair[c];
-    pair_load(p, f, k, contacts_.branch[c], l);
-    add_load(t, f, k, l);
+    pair_load(p, f, c, l);
+    add_load(t, f, contacts_.pair[c], l);
   }
+  sums = t;
+}
+
+void DemSolver::sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& f,
+                                std::size_t begin, std::size_t end) {
+  const std::size_t count = find_touching(p, begin, end);
+  normal_pass(f, begin, count);
+  sum_touching_loads(t, p, f, begin, count);
 }
 
 // Thread `id` of `team`'s block of `count` items, as libgomp's schedule(static) deals them
@@ -190,10 +236,8 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   const int threads = std::min<int>(opt_.threads, std::max<std::size_t>(1, np / 256));
   LoadSums sums;
   if (threads <= 1) {
-    // Summed in a local whose address does not escape (its fields stay in registers
-    // across the stores of the loop), copied out after it.
     LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
-    sum_touching_loads(t, p, f, 0, find_touching(p, 0, np));
+    sum_block_loads(t, p, f, 0, np);
     sums = t;
   } else {
     sums = sum_loads_threaded(p, f, threads);
@@ -235,7 +279,7 @@ DemSolver::LoadSums DemSolver::sum_loads_threaded(const Packing& p, const ForceS
     LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
                thread_moment_[id].data(), thread_contact_[id].data()};
     const auto [begin, end] = static_block(npl, team, id);
-    sum_touching_loads(t, p, f, begin, find_touching(p, begin, end));
+    sum_block_loads(t, p, f, begin, end);
     thread_sums_[id] = t;
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -284,9 +328,7 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin, const std::vector<i
   const std::size_t np = pairs_.size();
   pair_eff_radius_.resize(np);
   pair_eff_mass_.resize(np);
-  contacts_.pair.resize(np);
-  contacts_.opened.resize(np);
-  contacts_.branch.resize(np);
+  contacts_.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     pair_eff_radius_[k] = effective_radius(p.radius[a], p.radius[b]);

@@ -89,8 +89,13 @@ class DemSolver {
   // Forces, moments and stress at the current state; with elastic_loads also the grain
   // loads without viscous forces (what the equilibrium test judges).
   void compute_forces(Packing& p, double dt, bool elastic_loads);
+  // The force loop over the listed pairs [begin, end) (one thread's block), in three
+  // passes: find_touching, normal_pass, sum_touching_loads.
+  void sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
+                       std::size_t end);
   std::size_t find_touching(const Packing& p, std::size_t begin, std::size_t end);
-  void pair_load(const Packing& p, const ForceStep& f, std::size_t k, const Vec3& r, PairLoad& out);
+  void normal_pass(const ForceStep& f, std::size_t begin, std::size_t count);
+  void pair_load(const Packing& p, const ForceStep& f, std::size_t c, PairLoad& out);
   void sum_touching_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
                           std::size_t count);
   void add_load(LoadSums& t, const ForceStep& f, std::size_t k, const PairLoad& l) const;
@@ -122,11 +127,16 @@ class DemSolver {
   // Per pair of pairs_: R* = R_i R_j / (R_i + R_j), m, and m* = m_i m_j / (m_i + m_j), kg
   // (two divisions a touching pair would otherwise pay at every step).
   std::vector<double> pair_eff_radius_, pair_eff_mass_;
-  // Scratch of one force evaluation, sized with the pair list (no allocation in the loop):
-  // the touching pairs and their branch vectors r = x_j - x_i (m), the pairs that separated.
+  // Scratch of one force evaluation, sized with the pair list (no allocation in the loop),
+  // one array per quantity in the order the passes read them: the touching pairs (index
+  // into pairs_) with their branch vectors r = x_j - x_i (m), R*, m*, then their unit
+  // normals, overlaps h (m; R_i + R_j until normal_pass) and normal laws; the pairs that
+  // separated.
   struct TouchingPairs {
     std::vector<int> pair, opened;
-    std::vector<Vec3> branch;
+    std::vector<double> rx, ry, rz, eff_radius, eff_mass;
+    std::vector<double> nx, ny, nz, overlap, normal_force, k_normal, damping;
+    void resize(std::size_t n);
   } contacts_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   // The user's number of the solver's grain k; empty while the grains keep the user's order.
