@@ -3,14 +3,22 @@
 
 Usage:
   plot_moduli.py --out docs/figures SERIES=DIR [SERIES=DIR ...]
+  plot_moduli.py --table SERIES=DIR [SERIES=DIR ...]
 
 Each DIR is a `granpack cycle --moduli` output folder (DIR/moduli.csv); SERIES is the
 legend label (A, C, D ...). Draws K and G (filled: relaxed; open: affine Voigt K_V, G_V)
 against P with a line of slope 1/3 (Hertz: moduli ~ P^(1/3) at fixed structure).
-Writes OUT/moduli_vs_pressure.png.
+Writes OUT/moduli_vs_pressure.png. --table prints instead, per series, a markdown table of
+K/K_V, G/G_V, G/K, z*, x0, the force indeterminacy h per grain and the ratio r = (G/K_V) /
+(1.5 - 6/z*) (joined with DIR/cycle.csv on level), then the log-log slopes of K and G against
+P on the way up. Paper III: in poorly coordinated packings G, in units of the mean contact
+stiffness, is proportional to h per unit volume; with K_V = N_c <K_N> a^2 / (9V) and
+N_c = N z* (1 - x0) / 2 that reads G/K_V proportional to h / (z* (1 - x0)) = 1.5 - 6/z*,
+so r is constant where the claim holds.
 """
 import argparse
 import csv
+import math
 import os
 
 import matplotlib
@@ -29,11 +37,55 @@ def read_moduli(folder):
     return rows
 
 
+def read_cycle(folder):
+    """Rows of DIR/cycle.csv by level (branch, z_star, x0 as read)."""
+    with open(os.path.join(folder, "cycle.csv")) as f:
+        return {int(r["level"]): r for r in csv.DictReader(f)}
+
+
+def indeterminacy_per_grain(z_star, x0):
+    """h = H / N, H = 3 N_c - 6 N_backbone (frictional spheres: three force components per
+    contact, six equations per grain that is not a rattler): h = (1 - x0) (3 z*/2 - 6)."""
+    return (1.0 - x0) * (1.5 * z_star - 6.0)
+
+
+def print_table(series):
+    """Markdown rows of every rigid level of each series, then the up-branch slopes."""
+    print("| series | branch | P, Pa | K/K_V | G/G_V | G/K | z* | x0 | h | r |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    slopes = []
+    for spec in series:
+        label, folder = spec.split("=", 1)
+        cycle = read_cycle(folder)
+        up = []
+        for r in read_moduli(folder):
+            c = cycle[int(r["level"])]
+            z, x0 = float(c["z_star"]), float(c["x0"])
+            K, G = r["bulk_modulus"], r["shear_modulus"]
+            print(f"| {label} | {c['branch']} | {r['pressure']:.3g} | {K / r['bulk_modulus_voigt']:.3f} "
+                  f"| {G / r['shear_modulus_voigt']:.3f} | {G / K:.3f} | {z:.3f} | {x0:.4f} "
+                  f"| {indeterminacy_per_grain(z, x0):.3f} "
+                  f"| {G / r['bulk_modulus_voigt'] / (1.5 - 6.0 / z):.2f} |")
+            if c["branch"] == "up":
+                up.append(r)
+        if len(up) >= 2:
+            lp = math.log(up[-1]["pressure"] / up[0]["pressure"])
+            slopes.append((label, *(math.log(up[-1][k] / up[0][k]) / lp for k in ("bulk_modulus", "shear_modulus"))))
+    for label, sk, sg in slopes:
+        print(f"{label}: slope of K against P on the way up {sk:.3f}, of G {sg:.3f}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--out", help="folder of moduli_vs_pressure.png")
+    ap.add_argument("--table", action="store_true", help="print the markdown table instead of drawing")
     ap.add_argument("series", nargs="+", help="LABEL=DIR")
     args = ap.parse_args()
+    if args.table:
+        print_table(args.series)
+        return
+    if not args.out:
+        ap.error("--out is required unless --table")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     pressures = []
     for spec in args.series:
