@@ -505,6 +505,7 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   o.automatic.attempt_iterations = 1;
   int attempts = 0;
   bool converges = true;  // by Newton
+  bool skips = false;     // an attempt left out: it would repeat a failed one
   SUBCASE("from DEM at 1e-2, 1e-3, 1e-4") {
     // Attempts 1 and 2 cannot converge in one iteration and hand back to DEM; the last
     // has NewtonOptions::max_iterations and converges.
@@ -527,6 +528,14 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
     o.automatic.switch_tol_energy = std::nextafter(o.target.criteria.tol_energy, 1.0);
     attempts = 1;
   }
+  SUBCASE("a capped attempt that failed is not repeated from the same state") {
+    // The prepared state already meets 1e-2, 1e-3 and 1e-4: DEM makes no step before any
+    // attempt, so the second would start where the first failed. It is skipped; the last
+    // (max_iterations) converges.
+    o.target.pressure = 1e4;
+    attempts = 2;
+    skips = true;
+  }
   SUBCASE("a last attempt that fails is not repeated") {
     o.automatic.switch_tol_force = o.target.criteria.tol_force;
     o.automatic.switch_tol_energy = o.target.criteria.tol_energy;
@@ -538,6 +547,7 @@ TEST_CASE("newton: auto caps every attempt but the last at attempt_iterations") 
   INFO(s.message);
   CHECK(s.newton_attempts == attempts);
   if (attempts > 1) CHECK(s.message.find("no convergence in 1 iterations") != std::string::npos);
+  CHECK((s.message.find("Newton skipped") != std::string::npos) == skips);
   CHECK(s.equilibrium());
   if (converges) {
     CHECK(s.residual.max_force_residual < 1e-10);  // not DEM's: the last attempt converged

@@ -70,6 +70,9 @@ class AutoStrategy {
   RelaxSummary& r_;
   double tol_force_, tol_energy_;  // the current switch tolerances
   std::string log_;                // the account of the stages, for the message
+  // A capped Newton attempt failed from the present state (put back) and nothing has moved
+  // it since: the next capped attempt from it would repeat the same iterations.
+  bool failed_from_here_ = false;
 };
 
 // L-BFGS, then FIRE by `rule`; `before`: max(force residual, stress error) of the state the
@@ -174,10 +177,19 @@ AutoStrategy::Attempt AutoStrategy::dem_then_newton(int attempt) {
       attempt == a_.max_attempts ||
       (!tightens(tol_force_ / a_.retry_factor, user.tol_force, d.criteria.tol_force) &&
        !tightens(tol_energy_ / a_.retry_factor, user.tol_energy, d.criteria.tol_energy));
+  if (ds.steps > 0 || frictionless_stage()) failed_from_here_ = false;
+  // A state that already met these tolerances (DEM 0 steps) and that a capped attempt
+  // failed from goes straight to the tighter DEM stage: the same attempt again would end
+  // the same way (D, n = 4000, 100 kPa from 1e-3: two 20-iteration attempts to 1.9e-6).
+  if (failed_from_here_ && !last) {
+    log_ += "Newton skipped (it failed from this state), back to DEM; ";
+    return Attempt::Retry;
+  }
   if (newton_attempt(last)) {
     r_.newton_switch_tol = d.criteria.tol_force;
     return Attempt::Ended;
   }
+  failed_from_here_ = true;
   log_ += ", back to DEM; ";
   return last ? Attempt::GiveUp : Attempt::Retry;
 }
