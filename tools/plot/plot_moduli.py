@@ -4,8 +4,10 @@
 Usage:
   plot_moduli.py --out docs/figures SERIES=DIR [SERIES=DIR ...]
   plot_moduli.py --table SERIES=DIR [SERIES=DIR ...]
+  plot_moduli.py --csv docs/bench/moduli_cycle_C4000.csv SERIES=DIR
 
-Each DIR is a `granpack cycle --moduli` output folder (DIR/moduli.csv); SERIES is the
+Each DIR is a `granpack cycle --moduli` output folder (DIR/moduli.csv and DIR/cycle.csv),
+or a CSV that --csv wrote from one (the per-level files in docs/bench); SERIES is the
 legend label (A, C, D ...). Draws K and G (filled: relaxed; open: affine Voigt K_V, G_V)
 against P with a line of slope 1/3 (Hertz: moduli ~ P^(1/3) at fixed structure).
 Writes OUT/moduli_vs_pressure.png. --table prints instead, per series, a markdown table of
@@ -27,20 +29,27 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def read_moduli(folder):
-    """Rows of DIR/moduli.csv with every modulus present (rigid levels), as float dicts."""
-    rows = []
-    with open(os.path.join(folder, "moduli.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["rigid"] == "1":
-                rows.append({k: float(v) for k, v in r.items()})
-    return rows
+JOINED = ("level", "branch", "pressure", "phi", "z_star", "x0", "bulk_modulus", "shear_modulus",
+          "bulk_modulus_voigt", "shear_modulus_voigt", "rigid")
 
 
-def read_cycle(folder):
-    """Rows of DIR/cycle.csv by level (branch, z_star, x0 as read)."""
-    with open(os.path.join(folder, "cycle.csv")) as f:
-        return {int(r["level"]): r for r in csv.DictReader(f)}
+def read_joined(path):
+    """Every level of a series, DIR/moduli.csv joined with DIR/cycle.csv on level, or the
+    same columns (JOINED) from a CSV that --csv wrote (docs/bench/moduli_cycle_*.csv)."""
+    if os.path.isfile(path):
+        with open(path) as f:
+            return list(csv.DictReader(f))
+    with open(os.path.join(path, "cycle.csv")) as f:
+        cycle = {r["level"]: r for r in csv.DictReader(f)}
+    with open(os.path.join(path, "moduli.csv")) as f:
+        return [{k: (m[k] if k in m else cycle[m["level"]][k]) for k in JOINED}
+                for m in csv.DictReader(f)]
+
+
+def read_moduli(path):
+    """The rigid levels (every modulus present), numbers as floats, the branch as read."""
+    return [{k: (v if k == "branch" else float(v)) for k, v in r.items()}
+            for r in read_joined(path) if r["rigid"] == "1"]
 
 
 def indeterminacy_per_grain(z_star, x0):
@@ -56,17 +65,15 @@ def print_table(series):
     slopes = []
     for spec in series:
         label, folder = spec.split("=", 1)
-        cycle = read_cycle(folder)
         up = []
         for r in read_moduli(folder):
-            c = cycle[int(r["level"])]
-            z, x0 = float(c["z_star"]), float(c["x0"])
+            z, x0 = r["z_star"], r["x0"]
             K, G = r["bulk_modulus"], r["shear_modulus"]
-            print(f"| {label} | {c['branch']} | {r['pressure']:.3g} | {K / r['bulk_modulus_voigt']:.3f} "
+            print(f"| {label} | {r['branch']} | {r['pressure']:.3g} | {K / r['bulk_modulus_voigt']:.3f} "
                   f"| {G / r['shear_modulus_voigt']:.3f} | {G / K:.3f} | {z:.3f} | {x0:.4f} "
                   f"| {indeterminacy_per_grain(z, x0):.3f} "
                   f"| {G / r['bulk_modulus_voigt'] / (1.5 - 6.0 / z):.2f} |")
-            if c["branch"] == "up":
+            if r["branch"] == "up":
                 up.append(r)
         if len(up) >= 2:
             lp = math.log(up[-1]["pressure"] / up[0]["pressure"])
@@ -79,8 +86,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", help="folder of moduli_vs_pressure.png")
     ap.add_argument("--table", action="store_true", help="print the markdown table instead of drawing")
-    ap.add_argument("series", nargs="+", help="LABEL=DIR")
+    ap.add_argument("--csv", help="write the one series' levels (JOINED columns) to this CSV instead")
+    ap.add_argument("series", nargs="+", help="LABEL=DIR or LABEL=CSV (a file --csv wrote)")
     args = ap.parse_args()
+    if args.csv:
+        if len(args.series) != 1:
+            ap.error("--csv takes one series")
+        with open(args.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=JOINED, lineterminator="\n")
+            w.writeheader()
+            w.writerows(read_joined(args.series[0].split("=", 1)[1]))
+        return
     if args.table:
         print_table(args.series)
         return
