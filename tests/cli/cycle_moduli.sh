@@ -25,8 +25,18 @@ for key in ("bulk_modulus", "shear_modulus"):
     slope = math.log(m[top] / m[0]) / math.log(p[top] / p[0])
     assert 0.25 < slope < 0.45, (key, slope)
 PY
-if python3 -c "import matplotlib" 2> /dev/null; then
-  python3 "$root/tools/plot/plot_moduli.py" --out "$tmp/fig" D="$tmp/cyc"
+# Debian's python3 has matplotlib (tools/setup.sh); the first python3 on PATH may not.
+py=/usr/bin/python3
+if ! "$py" -c "import matplotlib" 2> /dev/null; then
+  echo "cycle_moduli: plot part skipped: $py cannot import matplotlib (Debian: python3-matplotlib)"
+else
+  "$py" "$root/tools/plot/plot_moduli.py" --out "$tmp/fig" D="$tmp/cyc"
   [ -s "$tmp/fig/moduli_vs_pressure.png" ] || fail "no figure"
+  # The per-level CSV (docs/bench's files) gives the same table as the directory it came from.
+  "$py" "$root/tools/plot/plot_moduli.py" --csv "$tmp/joined.csv" D="$tmp/cyc"
+  "$py" "$root/tools/plot/plot_moduli.py" --table D="$tmp/cyc" > "$tmp/from_dir.md"
+  "$py" "$root/tools/plot/plot_moduli.py" --table D="$tmp/joined.csv" > "$tmp/from_csv.md"
+  [ "$(grep -c '^| D |' "$tmp/from_dir.md")" -ge 2 ] || fail "no rigid level in the table"
+  cmp -s "$tmp/from_dir.md" "$tmp/from_csv.md" || fail "the CSV's table differs from the directory's"
 fi
 echo ok
