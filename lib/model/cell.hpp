@@ -27,6 +27,16 @@ struct Cell {
     for (int a = 0; a < 3; ++a) r[a] -= length[a] * nearest_integer(r[a] / length[a]);
     return r;
   }
+  // The same with the reciprocal lengths 1/L_alpha (1/m, `inverse_length()`) formed once
+  // for a loop: a product where minimum_image divides. The shift is the same integer
+  // multiple of L_alpha, so the same r, unless r_alpha / L_alpha is within an ulp of a half
+  // integer (|r_alpha| ~ L_alpha / 2, where either image is as near).
+  Vec3 inverse_length() const { return length.cwiseInverse(); }
+  Vec3 minimum_image(const Vec3& d, const Vec3& inv_length) const {
+    Vec3 r = d;
+    for (int a = 0; a < 3; ++a) r[a] -= length[a] * nearest_integer(r[a] * inv_length[a]);
+    return r;
+  }
 
   // Position folded into [0, L_alpha).
   Vec3 wrap(const Vec3& x) const {

@@ -72,10 +72,11 @@ void DemSolver::TouchingPairs::resize(std::size_t n) {
 std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::size_t end) {
   const auto& R = p.radius;
   TouchingPairs& t = contacts_;
+  const Vec3 inv_length = p.cell.inverse_length();
   std::size_t c = begin, o = begin;
   for (std::size_t k = begin; k < end; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
-    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a]);
+    const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a], inv_length);
     const double rs = R[a] + R[b];
     const bool touching = !(r.squaredNorm() >= rs * rs);  // a NaN distance touches, as before
     const bool opened = !touching & (pairs_.overlap[k] != 0.0);
