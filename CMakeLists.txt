@@ -42,6 +42,11 @@ target_link_libraries(granpack_solvers PUBLIC granpack)
 # values are the same: IEEE square roots either way).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/solvers/dem/dem_solver.cpp PROPERTIES
                             COMPILE_OPTIONS -fno-math-errno)
+# The tangential pass also forms both sides of a select (a division or a square root whose
+# result may be discarded), which GCC does only when FP exceptions are not watched: the
+# same IEEE values, no flag that anyone reads.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/contact/tangential_pass.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # Optional back-ends, guarded in one place (STYLE.md 7).
 pkg_check_modules(CHOLMOD IMPORTED_TARGET cholmod)

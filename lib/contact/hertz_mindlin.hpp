@@ -267,6 +267,29 @@ inline NormalLaw normal_law(double modulus, double damping, double eff_radius, d
           normal_damping_coefficient(damping, eff_mass, k_normal)};
 }
 
+// The tangential part of one time step dt of a touching pair (h > 0), eq. (2): T of the
+// last step (normal n_old, overlap h_old; h_old <= 0 for a new contact, which starts with
+// T = 0) carried with the pair's rotation and twist, then unloaded, loaded by K_T du_T and
+// projected onto the Coulomb circle. k_normal: K_N at k.overlap, N/m; normal_force: the
+// elastic N, N; vn = v . n, m/s (> 0 when separating). Returns T now, N; `sliding` tells
+// whether the Coulomb projection applied. lib/contact/tangential_pass.cpp evaluates the
+// same formulas over arrays of contacts, and this function for its rare contacts.
+inline Vec3 tangential_step(const PairParams& p, const ContactKinematics& k, double k_normal,
+                            double normal_force, double vn, double dt, const Vec3& t_old,
+                            const Vec3& n_old, double h_old, bool& sliding) {
+  Vec3 t = h_old > 0.0 ? rotate_tangential(t_old, n_old, k.normal, k.twist_rate * dt)
+                       : Vec3(Vec3::Zero());  // a new contact starts with no tangential force
+  const double kt_new = p.tangential_ratio * k_normal;
+  // K_T(h_old) matters only when unloading: K_T is monotone in h also in rounded
+  // arithmetic, so kt_new < kt_old implies h < h_old (the square root saved otherwise).
+  const double kt_old = k.overlap < h_old
+                            ? p.tangential_ratio * hertz_normal_stiffness(p.modulus, p.eff_radius, h_old)
+                            : kt_new;
+  const Vec3 du_t = (k.rel_velocity - vn * k.normal) * dt;
+  sliding = update_tangential_force(t, kt_old, kt_new, du_t, p.friction * normal_force);
+  return t;
+}
+
 // One time step dt of a touching pair (h > 0) whose normal law `nl` at k.overlap is known:
 // updates the history (tangential force, normal, overlap) in place and returns the force.
 // With mu = 0 the tangential part is skipped entirely (a scene pays only for the physics it
@@ -281,19 +304,8 @@ inline ContactResponse hertz_mindlin_step(const PairParams& p, const ContactKine
   out.normal_viscous = -nl.damping * vn;           // hdot = -vn
   out.force = (out.normal_elastic + out.normal_viscous) * k.normal;
   if (p.friction > 0.0) {
-    if (h_old > 0.0) {
-      t = rotate_tangential(t, n_old, k.normal, k.twist_rate * dt);
-    } else {
-      t.setZero();  // a new contact starts with no tangential force
-    }
-    const double kt_new = p.tangential_ratio * out.k_normal;
-    // K_T(h_old) matters only when unloading: K_T is monotone in h also in rounded
-    // arithmetic, so kt_new < kt_old implies h < h_old (the square root saved otherwise).
-    const double kt_old = k.overlap < h_old
-                              ? p.tangential_ratio * hertz_normal_stiffness(p.modulus, p.eff_radius, h_old)
-                              : kt_new;
-    const Vec3 du_t = (k.rel_velocity - vn * k.normal) * dt;
-    out.sliding = update_tangential_force(t, kt_old, kt_new, du_t, p.friction * out.normal_elastic);
+    t = tangential_step(p, k, out.k_normal, out.normal_elastic, vn, dt, t, n_old, h_old,
+                        out.sliding);
     out.force += t;
   } else {
     t.setZero();

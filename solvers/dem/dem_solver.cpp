@@ -13,6 +13,7 @@
 #endif
 
 #include "contact/hertz_mindlin.hpp"
+#include "contact/tangential_pass.hpp"
 #include "dem/grain_order.hpp"
 
 namespace granpack {
@@ -54,12 +55,24 @@ DemSolver::DemSolver(DemOptions options) : opt_(std::move(options)) {
 #endif
 }
 
-void DemSolver::TouchingPairs::resize(std::size_t n) {
+TangentialArrays DemSolver::TouchingPairs::tangential_arrays() {
+  return {nx.data(),     ny.data(),     nz.data(),     overlap.data(),     k_normal.data(),
+          normal_force.data(), eff_radius.data(), vx.data(), vy.data(), vz.data(),
+          twist_rate.data(), tx_old.data(), ty_old.data(), tz_old.data(), nx_old.data(),
+          ny_old.data(), nz_old.data(), overlap_old.data(), tx.data(), ty.data(), tz.data(),
+          vn.data(), redo.data()};
+}
+
+void DemSolver::TouchingPairs::resize(std::size_t n, bool frictional) {
   pair.resize(n);
   opened.resize(n);
   for (auto* v : {&rx, &ry, &rz, &eff_radius, &eff_mass, &nx, &ny, &nz, &overlap, &normal_force,
                   &k_normal, &damping})
     v->resize(n);
+  const std::size_t m = frictional ? n : 0;
+  for (auto* v : {&vx, &vy, &vz, &twist_rate, &tx_old, &ty_old, &tz_old, &nx_old, &ny_old,
+                  &nz_old, &overlap_old, &tx, &ty, &tz, &vn, &redo})
+    v->resize(m);
 }
 
 // The first pass of a force evaluation, over the listed pairs [begin, end): the touching
@@ -119,46 +132,78 @@ void DemSolver::normal_pass(const ForceStep& f, std::size_t begin, std::size_t c
   }
 }
 
-// Touching pair c's response over dt (its history updated in place). The kinematics of
-// contact k = contacts_.pair[c]: normal, overlap, the velocity of j's contact point
-// relative to i's (affine term eps_dot . r included) and the twist rate, as
-// hertz_mindlin_step wants.
+// With friction, the third pass over the touching pairs [begin, begin + count): the
+// velocity of j's contact point relative to i's (affine term eps_dot . r and the spins
+// included) and the twist rate, and the pair's history (T, normal, overlap of the last
+// step), one array each, for tangential_pass. The grains' and pairs' arrays are read here
+// at scattered indices, so that tangential_pass reads only contiguous arrays.
+void DemSolver::kinematics_pass(const Packing& p, const ForceStep& f, std::size_t begin,
+                                std::size_t count) {
+  const auto& R = p.radius;
+  const auto& w = p.angular_velocity;
+  TouchingPairs& t = contacts_;
+  for (std::size_t c = begin; c < begin + count; ++c) {
+    const std::size_t k = t.pair[c];
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    const Vec3 r(t.rx[c], t.ry[c], t.rz[c]), n(t.nx[c], t.ny[c], t.nz[c]);
+    const double h = t.overlap[c];
+    Vec3 v = p.velocity[b] - p.velocity[a] + f.strain_rate.cwiseProduct(r);
+    v += contact_point_spin_motion(contact_arm(R[a], h), w[a], contact_arm(R[b], h), w[b], n);
+    t.vx[c] = v[0], t.vy[c] = v[1], t.vz[c] = v[2];
+    t.twist_rate[c] = twist_about_normal(w[a], w[b], n);
+    const Vec3& t_old = pairs_.tangential_force[k];
+    const Vec3& n_old = pairs_.normal[k];
+    t.tx_old[c] = t_old[0], t.ty_old[c] = t_old[1], t.tz_old[c] = t_old[2];
+    t.nx_old[c] = n_old[0], t.ny_old[c] = n_old[1], t.nz_old[c] = n_old[2];
+    t.overlap_old[c] = pairs_.overlap[k];
+  }
+}
+
+// Touching pair c's response over dt (its history updated in place). Without friction,
+// hertz_mindlin_step on the kinematics of contact k = contacts_.pair[c] (normal, overlap,
+// the velocity of j's contact point relative to i's with the affine term eps_dot . r);
+// with friction, the loads of the T that tangential_pass left in contacts_.
 __attribute__((always_inline)) inline void DemSolver::pair_load(const Packing& p,
                                                                 const ForceStep& f,
                                                                 std::size_t c, PairLoad& out) {
-  const bool frictional = f.frictional;
-  const auto& R = p.radius;
   const TouchingPairs& t = contacts_;
   const std::size_t k = t.pair[c];
-  const int a = pairs_.i[k], b = pairs_.j[k];
   const Vec3 r(t.rx[c], t.ry[c], t.rz[c]);
-  ContactKinematics kin;
-  kin.normal = Vec3(t.nx[c], t.ny[c], t.nz[c]);
-  kin.overlap = t.overlap[c];
-  kin.rel_velocity = p.velocity[b] - p.velocity[a] + f.strain_rate.cwiseProduct(r);
-  kin.twist_rate = 0.0;
-  const double arm_a = contact_arm(R[a], kin.overlap), arm_b = contact_arm(R[b], kin.overlap);
-  if (frictional) {
-    const auto& w = p.angular_velocity;
-    kin.rel_velocity += contact_point_spin_motion(arm_a, w[a], arm_b, w[b], kin.normal);
-    kin.twist_rate = twist_about_normal(w[a], w[b], kin.normal);
-  }
-  PairParams q = f.law;
-  q.eff_radius = t.eff_radius[c];
-  q.eff_mass = t.eff_mass[c];
-  const NormalLaw nl{t.normal_force[c], t.k_normal[c], t.damping[c]};
-  const ContactResponse cr = hertz_mindlin_step(q, kin, nl, f.dt, pairs_.tangential_force[k],
-                                                pairs_.normal[k], pairs_.overlap[k]);
-  out.force = cr.force;
-  if (f.elastic_loads) out.elastic = cr.force - cr.normal_viscous * kin.normal;
-  out.branch = r;
-  out.kcell = cr.k_normal * r.cwiseProduct(kin.normal).cwiseAbs2();
-  out.k_normal = cr.k_normal;
-  if (frictional) {
-    const ContactMoments m = contact_moments(kin.normal, pairs_.tangential_force[k], arm_a, arm_b);
+  const Vec3 n(t.nx[c], t.ny[c], t.nz[c]);
+  const double h = t.overlap[c];
+  double normal_viscous;
+  if (f.frictional) {
+    const Vec3 tf(t.tx[c], t.ty[c], t.tz[c]);
+    normal_viscous = -t.damping[c] * t.vn[c];  // hdot = -vn, as in hertz_mindlin_step
+    out.force = (t.normal_force[c] + normal_viscous) * n + tf;
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    const ContactMoments m =
+        contact_moments(n, tf, contact_arm(p.radius[a], h), contact_arm(p.radius[b], h));
     out.moment_a = m.i;
     out.moment_b = m.j;
+    pairs_.tangential_force[k] = tf;
+    pairs_.normal[k] = n;
+    pairs_.overlap[k] = h;
+  } else {
+    const int a = pairs_.i[k], b = pairs_.j[k];
+    ContactKinematics kin;
+    kin.normal = n;
+    kin.overlap = h;
+    kin.rel_velocity = p.velocity[b] - p.velocity[a] + f.strain_rate.cwiseProduct(r);
+    kin.twist_rate = 0.0;
+    PairParams q = f.law;
+    q.eff_radius = t.eff_radius[c];
+    q.eff_mass = t.eff_mass[c];
+    const NormalLaw nl{t.normal_force[c], t.k_normal[c], t.damping[c]};
+    const ContactResponse cr = hertz_mindlin_step(q, kin, nl, f.dt, pairs_.tangential_force[k],
+                                                  pairs_.normal[k], pairs_.overlap[k]);
+    out.force = cr.force;
+    normal_viscous = cr.normal_viscous;
   }
+  if (f.elastic_loads) out.elastic = out.force - normal_viscous * n;
+  out.branch = r;
+  out.kcell = t.k_normal[c] * r.cwiseProduct(n).cwiseAbs2();
+  out.k_normal = t.k_normal[c];
 }
 
 // Pair k's share of the grain loads, the stress (eq. (5), contact part) and the cell
@@ -205,6 +250,10 @@ void DemSolver::sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& 
                                 std::size_t begin, std::size_t end) {
   const std::size_t count = find_touching(p, begin, end);
   normal_pass(f, begin, count);
+  if (f.frictional) {
+    kinematics_pass(p, f, begin, count);
+    tangential_pass(f.law, f.dt, contacts_.tangential_arrays(), begin, count);
+  }
   sum_touching_loads(t, p, f, begin, count);
 }
 
@@ -329,7 +378,7 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin, const std::vector<i
   const std::size_t np = pairs_.size();
   pair_eff_radius_.resize(np);
   pair_eff_mass_.resize(np);
-  contacts_.resize(np);
+  contacts_.resize(np, p.material.friction > 0.0);
   for (std::size_t k = 0; k < np; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     pair_eff_radius_[k] = effective_radius(p.radius[a], p.radius[b]);

@@ -15,6 +15,7 @@
 #include "common/solve_target.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "contact/pair_list.hpp"
+#include "contact/tangential_pass.hpp"
 #include "dem/dem_options.hpp"
 #include "model/packing.hpp"
 
@@ -89,12 +90,14 @@ class DemSolver {
   // Forces, moments and stress at the current state; with elastic_loads also the grain
   // loads without viscous forces (what the equilibrium test judges).
   void compute_forces(Packing& p, double dt, bool elastic_loads);
-  // The force loop over the listed pairs [begin, end) (one thread's block), in three
-  // passes: find_touching, normal_pass, sum_touching_loads.
+  // The force loop over the listed pairs [begin, end) (one thread's block), in passes:
+  // find_touching, normal_pass, with friction kinematics_pass and tangential_pass, then
+  // sum_touching_loads.
   void sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
                        std::size_t end);
   std::size_t find_touching(const Packing& p, std::size_t begin, std::size_t end);
   void normal_pass(const ForceStep& f, std::size_t begin, std::size_t count);
+  void kinematics_pass(const Packing& p, const ForceStep& f, std::size_t begin, std::size_t count);
   void pair_load(const Packing& p, const ForceStep& f, std::size_t c, PairLoad& out);
   void sum_touching_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
                           std::size_t count);
@@ -130,13 +133,18 @@ class DemSolver {
   // Scratch of one force evaluation, sized with the pair list (no allocation in the loop),
   // one array per quantity in the order the passes read them: the touching pairs (index
   // into pairs_) with their branch vectors r = x_j - x_i (m), R*, m*, then their unit
-  // normals, overlaps h (m; R_i + R_j until normal_pass) and normal laws; the pairs that
-  // separated.
+  // normals, overlaps h (m; R_i + R_j until normal_pass) and normal laws; with friction
+  // their kinematics and history (kinematics_pass) and the tangential law's output
+  // (tangential_pass); the pairs that separated.
   struct TouchingPairs {
     std::vector<int> pair, opened;
     std::vector<double> rx, ry, rz, eff_radius, eff_mass;
     std::vector<double> nx, ny, nz, overlap, normal_force, k_normal, damping;
-    void resize(std::size_t n);
+    std::vector<double> vx, vy, vz, twist_rate;      // m/s, rad/s
+    std::vector<double> tx_old, ty_old, tz_old, nx_old, ny_old, nz_old, overlap_old;
+    std::vector<double> tx, ty, tz, vn, redo;        // N, m/s
+    void resize(std::size_t n, bool frictional);
+    TangentialArrays tangential_arrays();
   } contacts_;
   std::vector<char> in_contact_;  // grain touched something at the last force evaluation
   // The user's number of the solver's grain k; empty while the grains keep the user's order.
