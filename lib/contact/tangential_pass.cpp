@@ -6,13 +6,24 @@ namespace granpack {
 
 namespace {
 
+// Each loop below is compiled twice, for SSE2 (x86-64's baseline: 2 contacts per
+// instruction) and AVX2 (4), the one the processor runs chosen at load time. Lanes are
+// independent (no sum across contacts) and no fma is formed (-ffp-contract=off), so both
+// give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GRANPACK_WIDE_LOOP __attribute__((target_clones("avx2", "default")))
+#else
+#define GRANPACK_WIDE_LOOP
+#endif
+
 // rotate_tangential (hertz_mindlin.hpp) for every contact with h_old > 0, T = 0 for the
 // others, without a branch: both sides of each of its tests are evaluated and one is
 // selected (the twist by small_angle_cos_sin's series; a zero twist then gives r * 1 +
 // (n x r) * 0, rotate_tangential's r). Contacts whose twist is 1e-3 rad or more, or whose
 // rotated T is off by more than 1e-6 in |T|^2 (the cases rotate_tangential treats with
 // another formula), get redo = 1.
-void transport_pass(double dt, const TangentialArrays& a, std::size_t begin, std::size_t end) {
+GRANPACK_WIDE_LOOP void transport_pass(double dt, const TangentialArrays& a, std::size_t begin,
+                                       std::size_t end) {
   const double* __restrict nx = a.nx;
   const double* __restrict ny = a.ny;
   const double* __restrict nz = a.nz;
@@ -69,8 +80,8 @@ void transport_pass(double dt, const TangentialArrays& a, std::size_t begin, std
 // update_tangential_force (hertz_mindlin.hpp) after the transport, without a branch: the
 // unloading scale K_T(h)/K_T(h_old) or 1, the elastic trial T - K_T du_T, and the Coulomb
 // return's factor mu N / |T| or 1 (K_T = alpha_T K_N, eq. (2)).
-void law_pass(const PairParams& law, double dt, const TangentialArrays& a, std::size_t begin,
-              std::size_t end) {
+GRANPACK_WIDE_LOOP void law_pass(const PairParams& law, double dt, const TangentialArrays& a,
+                                 std::size_t begin, std::size_t end) {
   const double* __restrict nx = a.nx;
   const double* __restrict ny = a.ny;
   const double* __restrict nz = a.nz;
