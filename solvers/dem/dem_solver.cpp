@@ -76,17 +76,18 @@ void DemSolver::TouchingPairs::resize(std::size_t n, bool frictional) {
 }
 
 // The first pass of a force evaluation, over the listed pairs [begin, end): the touching
-// ones (|r| < R_i + R_j) listed in order from contacts_.pair[begin] on, with r, R_i + R_j,
+// ones (|r| < R_i + R_j) listed in order from contacts_.pair[base] on, with r, R_i + R_j,
 // R* and m*; the history of the pairs that separated since the last evaluation cleared
 // (a pair already apart, overlap 0 and T 0, is not written, so the history arrays of the
 // open pairs stay clean in cache). Returns the count of touching pairs. Without a branch
 // on touching (a coin toss for the branch predictor: ~1/3 of the listed pairs are open,
 // perf showed its mispredictions as 10 % of the pair loop's samples).
-std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::size_t end) {
+std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::size_t end,
+                                     std::size_t base) {
   const auto& R = p.radius;
   TouchingPairs& t = contacts_;
   const Vec3 inv_length = p.cell.inverse_length();
-  std::size_t c = begin, o = begin;
+  std::size_t c = base, o = base;
   for (std::size_t k = begin; k < end; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     const Vec3 r = p.cell.minimum_image(p.position[b] - p.position[a], inv_length);
@@ -102,11 +103,11 @@ std::size_t DemSolver::find_touching(const Packing& p, std::size_t begin, std::s
     t.opened[o] = static_cast<int>(k);
     o += opened;
   }
-  for (std::size_t q = begin; q < o; ++q) {
+  for (std::size_t q = base; q < o; ++q) {
     pairs_.overlap[t.opened[q]] = 0.0;
     pairs_.tangential_force[t.opened[q]].setZero();
   }
-  return c - begin;
+  return c - base;
 }
 
 // The second pass, over the touching pairs [begin, begin + count): distance d = |r|, unit
@@ -246,15 +247,22 @@ __attribute__((always_inline)) inline void DemSolver::sum_touching_loads(
   sums = t;
 }
 
+// The passes over [begin, end) chunk by chunk of kPassChunk listed pairs, each chunk's
+// touching pairs in contacts_[base, base + count) (thread `id`'s base: id * kPassChunk):
+// the ~30 arrays of a chunk (~20 kB) stay in the L1 cache from one pass to the next (over
+// the whole pair list they took 2 MB at n = 4000 and doubled the L1 and L2 misses,
+// callgrind). The pairs are taken in the same order: the same sums, the same bits.
 void DemSolver::sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& f,
-                                std::size_t begin, std::size_t end) {
-  const std::size_t count = find_touching(p, begin, end);
-  normal_pass(f, begin, count);
-  if (f.frictional) {
-    kinematics_pass(p, f, begin, count);
-    tangential_pass(f.law, f.dt, contacts_.tangential_arrays(), begin, count);
+                                std::size_t begin, std::size_t end, std::size_t base) {
+  for (std::size_t kb = begin; kb < end; kb += kPassChunk) {
+    const std::size_t count = find_touching(p, kb, std::min(end, kb + kPassChunk), base);
+    normal_pass(f, base, count);
+    if (f.frictional) {
+      kinematics_pass(p, f, base, count);
+      tangential_pass(f.law, f.dt, contacts_.tangential_arrays(), base, count);
+    }
+    sum_touching_loads(t, p, f, base, count);
   }
-  sum_touching_loads(t, p, f, begin, count);
 }
 
 // Thread `id` of `team`'s block of `count` items, as libgomp's schedule(static) deals them
@@ -287,7 +295,7 @@ void DemSolver::compute_forces(Packing& p, double dt, bool elastic_loads) {
   LoadSums sums;
   if (threads <= 1) {
     LoadSums t{force_.data(), elastic_force_.data(), moment_.data(), in_contact_.data()};
-    sum_block_loads(t, p, f, 0, np);
+    sum_block_loads(t, p, f, 0, np, 0);
     sums = t;
   } else {
     sums = sum_loads_threaded(p, f, threads);
@@ -329,7 +337,7 @@ DemSolver::LoadSums DemSolver::sum_loads_threaded(const Packing& p, const ForceS
     LoadSums t{thread_force_[id].data(), thread_elastic_[id].data(),
                thread_moment_[id].data(), thread_contact_[id].data()};
     const auto [begin, end] = static_block(npl, team, id);
-    sum_block_loads(t, p, f, begin, end);
+    sum_block_loads(t, p, f, begin, end, static_cast<std::size_t>(id) * kPassChunk);
     thread_sums_[id] = t;
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -378,7 +386,7 @@ void DemSolver::rebuild_pairs(const Packing& p, double skin, const std::vector<i
   const std::size_t np = pairs_.size();
   pair_eff_radius_.resize(np);
   pair_eff_mass_.resize(np);
-  contacts_.resize(np, p.material.friction > 0.0);
+  contacts_.resize(kPassChunk * std::max(1, opt_.threads), p.material.friction > 0.0);
   for (std::size_t k = 0; k < np; ++k) {
     const int a = pairs_.i[k], b = pairs_.j[k];
     pair_eff_radius_[k] = effective_radius(p.radius[a], p.radius[b]);

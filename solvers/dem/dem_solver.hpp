@@ -90,12 +90,15 @@ class DemSolver {
   // Forces, moments and stress at the current state; with elastic_loads also the grain
   // loads without viscous forces (what the equilibrium test judges).
   void compute_forces(Packing& p, double dt, bool elastic_loads);
-  // The force loop over the listed pairs [begin, end) (one thread's block), in passes:
-  // find_touching, normal_pass, with friction kinematics_pass and tangential_pass, then
-  // sum_touching_loads.
+  // The force loop over the listed pairs [begin, end) (one thread's block), chunk by chunk
+  // of kPassChunk pairs in passes: find_touching, normal_pass, with friction
+  // kinematics_pass and tangential_pass, then sum_touching_loads; the chunk's touching
+  // pairs in contacts_ from `base` on (the thread's own kPassChunk entries).
+  static constexpr std::size_t kPassChunk = 128;
   void sum_block_loads(LoadSums& t, const Packing& p, const ForceStep& f, std::size_t begin,
-                       std::size_t end);
-  std::size_t find_touching(const Packing& p, std::size_t begin, std::size_t end);
+                       std::size_t end, std::size_t base);
+  std::size_t find_touching(const Packing& p, std::size_t begin, std::size_t end,
+                            std::size_t base);
   void normal_pass(const ForceStep& f, std::size_t begin, std::size_t count);
   void kinematics_pass(const Packing& p, const ForceStep& f, std::size_t begin, std::size_t count);
   void pair_load(const Packing& p, const ForceStep& f, std::size_t c, PairLoad& out);
@@ -130,8 +133,8 @@ class DemSolver {
   // Per pair of pairs_: R* = R_i R_j / (R_i + R_j), m, and m* = m_i m_j / (m_i + m_j), kg
   // (two divisions a touching pair would otherwise pay at every step).
   std::vector<double> pair_eff_radius_, pair_eff_mass_;
-  // Scratch of one force evaluation, sized with the pair list (no allocation in the loop),
-  // one array per quantity in the order the passes read them: the touching pairs (index
+  // Scratch of one chunk of the force loop, kPassChunk entries per thread (no allocation in
+  // the loop), one array per quantity in the order the passes read them: the touching pairs (index
   // into pairs_) with their branch vectors r = x_j - x_i (m), R*, m*, then their unit
   // normals, overlaps h (m; R_i + R_j until normal_pass) and normal laws; with friction
   // their kinematics and history (kinematics_pass) and the tangential law's output
