@@ -122,7 +122,18 @@ if(GRANPACK_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The harnesses' coverage (libFuzzer's edge counters and comparison traces) on the code
+# they read with only: the readers, the model they fill, the cycle and ensemble JSON. On
+# the whole library it slowed the sanitizer build's physics tests (Eigen's inner loops)
+# for no harness's benefit.
 if(GRANPACK_FUZZ)
+  file(GLOB GRANPACK_FUZZED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/io/*.cpp
+       ${PROJECT_SOURCE_DIR}/lib/model/*.cpp)
+  list(APPEND GRANPACK_FUZZED_SOURCES ${PROJECT_SOURCE_DIR}/solvers/protocol/cycle_run.cpp
+       ${PROJECT_SOURCE_DIR}/solvers/protocol/ensemble.cpp
+       ${PROJECT_SOURCE_DIR}/solvers/protocol/result_json.cpp)
+  set_property(SOURCE ${GRANPACK_FUZZED_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
+               -fsanitize=fuzzer-no-link)
   add_subdirectory(tests/fuzz)
 endif()
 

@@ -16,9 +16,12 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
 
 # CLI-level tests: shell scripts that drive build/granpack. Labelled "sanitize" (CI's
 # sanitizer pass) but these: long physics runs and the scripts that drive another program
-# (Slurm, MPI LAMMPS, Python) more than granpack's readers, writers and error paths.
+# (Slurm, MPI LAMMPS, Python) more than granpack's readers, writers and error paths; and
+# resume_fixtures, whose tables are the GCC Release build's to the last printed digit:
+# under clang at -O1 level 0's residual already differs in round-off (3.4e-11 against
+# 2.6e-11) and the cycle's path parts at level 2, in a fresh run as in the resumed one.
 set(GRANPACK_UNSANITIZED_CLI_TESTS analyze_tables ipopt_options lammps_export predict
-    relax_dilate replay_levels slurm_ensemble)
+    relax_dilate replay_levels resume_fixtures slurm_ensemble)
 file(GLOB GRANPACK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${GRANPACK_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)

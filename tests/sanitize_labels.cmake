@@ -4,8 +4,9 @@
 # sanitizer pass of CI (tools/test.sh --sanitize -L sanitize, .ci/run): every reader and
 # writer, the cycle and ensemble directories, the options and the error paths are in it.
 # The runs left out take minutes each under ASan+UBSan at -O1, where Eigen's code runs
-# 40-90 times slower than in Release (the moduli cases below: 9 CPU s against more than
-# 340); with them the stage would not fit its bound in .ci/run (README, "CI budget").
+# about 20 times slower than in Release (40-90 times before Eigen's assertions were
+# compiled out and libFuzzer's coverage kept to the readers: tools/test.sh); with them
+# the stage would not fit its bound in .ci/run (README, "CI budget").
 # tools/test.sh --sanitize without -L runs them too.
 set(granpack_unsanitized_units
   "protocol: A, C, D at n = 200"
@@ -27,7 +28,20 @@ set(granpack_unsanitized_units
   # Each prepares an A packing (n = 100) in its own process: 9 CPU s in Release, more than
   # 340 under ASan at -O1; the moduli code is run by the lattice and stick cases.
   "moduli: diagonal entries against central differences of strained equilibria (mu = 0)"
-  "moduli: below the Voigt bounds")
+  "moduli: below the Voigt bounds"
+  # Each a DEM preparation (n = 80 to 150) or a Newton run from one, 40 CPU s and more
+  # under ASan+UBSan at -O1 (the compression step: 43 against 1.9 in Release; the others
+  # 190-710 s on the loaded 2-core machine): the code paths are run by shorter cases,
+  # the preparation's checkpoints and resume by cli.prepare_resume, the auto solver and
+  # its switch tolerance by cli.cycle_resume (--solver auto, --switch-tol), the tap and
+  # its agitation by "protocol: a tap dilates homogeneously", the Newton step by the
+  # lattice and rattler-rich cases.
+  "protocol: a preparation stopped by its step budget resumes"
+  "protocol: C's free agitation runs at its own mu"
+  "newton: a compression step closes new contacts"
+  "newton: relax --solver auto from a DEM state at 1e-2"
+  "newton: auto caps every attempt but the last"
+  "cycle: a level's auto starts at the switch tolerance carried")
 foreach(test IN LISTS granpack_unit_tests)
   set(sanitized TRUE)
   foreach(prefix IN LISTS granpack_unsanitized_units)

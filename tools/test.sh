@@ -36,12 +36,17 @@ bash tools/apt_install.sh "${test_packages[@]}" ||
 # file:line at a fraction of -g's compile and link time; no OpenMP (clang's runtime is
 # another package, and the threaded loop is checked in the Release suite); no Python module
 # (CMakeLists.txt, GRANPACK_PYTHON: Debian's python3 cannot load it instrumented).
-flags="-O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all"
+# EIGEN_NO_DEBUG drops Eigen's own index assertions (the Debug build type keeps them), which
+# ASan's bounds checks overlap: the Newton cases ran 4 times slower with them and with
+# libFuzzer's coverage on the whole library (43 CPU s against 171 for "newton: a compression
+# step closes new contacts"); our own checks are exceptions and stay. The coverage is on
+# the readers' sources only (CMakeLists.txt, GRANPACK_FUZZED_SOURCES).
+flags="-O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all -DEIGEN_NO_DEBUG"
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" -DGRANPACK_OPENMP=OFF -DGRANPACK_PYTHON=OFF \
-  -DGRANPACK_FUZZ=ON -DCMAKE_CXX_FLAGS_DEBUG="$flags -fsanitize=fuzzer-no-link" >&2
+  -DGRANPACK_FUZZ=ON -DCMAKE_CXX_FLAGS_DEBUG="$flags" >&2
 cmake --build build-sanitize -j "$jobs" >&2
 cd build-sanitize
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
