@@ -12,8 +12,14 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   for (double r : radius) rmax = std::max(rmax, r);
   const double reach = 2.0 * rmax + skin;  // largest centre distance that can be listed
 
+  // Bins per axis, counted in double: a run that blows up (a cell of -1e93, UBSan's
+  // finding in cli.write_never_destroys) must reach its runaway guard, not convert an
+  // out-of-range double to int. 256 bins per axis at most (bins wider than reach stay exact).
   int nb[3];
-  for (int a = 0; a < 3; ++a) nb[a] = std::max(1, static_cast<int>(cell.length[a] / reach));
+  for (int a = 0; a < 3; ++a) {
+    const double bins = cell.length[a] / reach;
+    nb[a] = bins >= 1.0 ? static_cast<int>(std::min(bins, 256.0)) : 1;
+  }
   scratch_.clear();
 
   auto consider = [&](int p, int q) {
@@ -35,6 +41,7 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
     auto coord = [&](double x, int a) {
       double s = x / cell.length[a];
       s -= std::floor(s);
+      if (!(s >= 0.0)) s = 0.0;  // a non-finite coordinate: any bin, not an undefined cast
       return std::min(nb[a] - 1, static_cast<int>(s * nb[a]));
     };
     for (int k = 0; k < n; ++k) {
