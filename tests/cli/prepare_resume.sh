@@ -36,18 +36,19 @@ grep -q "starting over: .*d.gps.resume.json records a preparation that cannot be
   || fail "no starting-over line: $(cat "$T/c.err")"
 
 # 3. SIGKILL after a checkpoint: the record says "running"; the rerun resumes from it.
-# (n = 120, ~4 s whole: a loose D packing's creep after the resume is chaotic in length,
-# and at n = 300 it took from 20 s to over 10 min with one round-off or another.)
-"$GP" prepare --protocol D --n 120 --seed 5 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.3 -q &
+# (n = 120: a loose D packing's creep after the resume is chaotic in length, and at n = 300
+# it took from 20 s to over 10 min with one round-off or another. The whole run takes
+# 0.55 s in Release, so the first checkpoint comes early and is looked for often.)
+"$GP" prepare --protocol D --n 120 --seed 5 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.05 -q &
 pid=$!
-for _ in $(seq 1 300); do
+for _ in $(seq 1 1500); do
   grep -qs '"termination": "running"' "$T/k.gps.resume.json" && break
-  sleep 0.1
+  sleep 0.02
 done
 kill -9 $pid 2> /dev/null || fail "the preparation ended before its first checkpoint"
 wait $pid 2> /dev/null || true
 grep -q '"termination": "running"' "$T/k.gps.resume.json" || fail "no checkpoint record"
-"$GP" prepare --protocol D --n 120 --seed 5 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.3 \
+"$GP" prepare --protocol D --n 120 --seed 5 --pressure 1e4 -o "$T/k.gps" --checkpoint-seconds 0.05 \
   --json > "$T/k.json" 2> "$T/k.err" || fail "resume after kill: $(cat "$T/k.err")"
 grep -q "resuming the preparation" "$T/k.err" || fail "no resume after kill: $(cat "$T/k.err")"
 grep -q '"equilibrium": true' "$T/k.json" || fail "not in equilibrium after the resume"
