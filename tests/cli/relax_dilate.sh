@@ -33,12 +33,12 @@ assert r["equilibrium"] is True and o["phi"] < r["phi"], (o["phi"], r["phi"])
 PY
 
 # Killed outright (SIGKILL) during a slow contraction: the last checkpoint is in OUT.
-"$gp" relax "$in" -p 1e4 --dilate 0.005 --imax 1e-5 --checkpoint-seconds 0.2 -o "$tmp/kill.gps" --quiet > /dev/null &
+"$gp" relax "$in" -p 1e4 --dilate 0.005 --imax 1e-5 --checkpoint-seconds 0.1 -o "$tmp/kill.gps" --quiet > /dev/null &
 pid=$!
-sleep 2
-kill -9 $pid 2> /dev/null || fail "the slow contraction ended within 2 s: the kill test needs a longer run"
+sleep 1  # the whole contraction takes 3.3 s in Release
+kill -9 $pid 2> /dev/null || fail "the slow contraction ended within 1 s: the kill test needs a longer run"
 wait $pid 2> /dev/null || true
-[ -s "$tmp/kill.gps" ] || fail "no checkpoint written in 2 s with --checkpoint-seconds 0.2"
+[ -s "$tmp/kill.gps" ] || fail "no checkpoint written in 1 s with --checkpoint-seconds 0.1"
 "$gp" analyze "$tmp/kill.gps" --json > "$tmp/kill.json"
 python3 - "$tmp/open.json" "$tmp/kill.json" <<'PY'
 import json, sys
