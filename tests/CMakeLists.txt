@@ -20,8 +20,11 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
 # resume_fixtures, whose tables are the GCC Release build's to the last printed digit:
 # under clang at -O1 level 0's residual already differs in round-off (3.4e-11 against
 # 2.6e-11) and the cycle's path parts at level 2, in a fresh run as in the resumed one.
+# relax_strain (five back-ends at a strained cell, 400 s instrumented, the stage's longest):
+# the strained equilibria are in the label through the unit cases "moduli: diagonal entries
+# against central differences of strained equilibria".
 set(GRANPACK_UNSANITIZED_CLI_TESTS analyze_tables ipopt_options lammps_export predict
-    relax_dilate replay_levels resume_fixtures slurm_ensemble)
+    relax_dilate relax_strain replay_levels resume_fixtures slurm_ensemble)
 file(GLOB GRANPACK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${GRANPACK_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
